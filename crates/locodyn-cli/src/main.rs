@@ -1,0 +1,4 @@
+//! The `locodyn` command line.
+fn main() {
+    println!("locodyn {}", locodyn::VERSION);
+}

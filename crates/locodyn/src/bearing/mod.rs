@@ -1,0 +1,6 @@
+//! Rolling bearings: geometry, ratings (ISO 281, ISO 76), kinematics, static load distribution,
+//! and the roller–cage dynamics model of the traction motor bearing.
+
+pub mod geometry;
+
+pub use geometry::BearingGeometry;

@@ -1,0 +1,30 @@
+//! # locodyn
+//!
+//! Locomotive–track coupled dynamics with a traction drive (gear mesh, traction motor, motor
+//! bearings) and rolling-bearing fatigue life prediction.
+//!
+//! The library computes; it never reads files or prints. SI units everywhere inside: metres,
+//! seconds, kilograms, newtons, radians. Configuration keys carry their unit in their name and are
+//! converted once, in [`case`].
+//!
+//! Sign conventions of the planar model: `x` forward (direction of travel), `z` **downward**
+//! (Zhai's convention, so gravity is `+z`), pitch positive nose-down (right-hand about `y`
+//! pointing to the right of the direction of travel).
+
+pub mod bearing;
+pub mod case;
+pub mod constants;
+pub mod contact;
+pub mod error;
+pub mod gear;
+pub mod life;
+pub mod signal;
+pub mod simulation;
+pub mod solver;
+pub mod track;
+pub mod vehicle;
+
+pub use error::{Error, Result};
+
+/// Version of the library, written into every output.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

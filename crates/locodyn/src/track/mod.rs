@@ -1,0 +1,3 @@
+//! Track: Zhai's ballasted track and the track irregularity.
+
+pub mod irregularity;
