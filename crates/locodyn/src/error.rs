@@ -35,7 +35,15 @@ pub enum Error {
 
 impl Error {
     /// Shorthand for [`Error::InvalidInput`].
-    pub fn invalid(key: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
-        Error::InvalidInput { key: key.into(), value: value.to_string(), reason: reason.into() }
+    pub fn invalid(
+        key: impl Into<String>,
+        value: impl ToString,
+        reason: impl Into<String>,
+    ) -> Self {
+        Error::InvalidInput {
+            key: key.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
     }
 }
