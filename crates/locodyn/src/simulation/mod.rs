@@ -1,1 +1,11 @@
-//! (being written)
+//! Assembly of the coupled vehicle–track model, its static equilibrium, and the time loop with
+//! its observers.
+
+pub mod observer;
+pub mod static_solve;
+pub mod system;
+pub mod time_loop;
+
+pub use observer::{Observer, Recorder, StatsObserver};
+pub use system::{System, SystemLayout};
+pub use time_loop::{RunSettings, RunStats, run};

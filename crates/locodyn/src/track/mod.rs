@@ -1,3 +1,6 @@
-//! Track: Zhai's ballasted track and the track irregularity.
+//! Track: Zhai's ballasted track on a periodic (ring) layout, and the track irregularity.
 
+pub mod ballasted;
 pub mod irregularity;
+
+pub use ballasted::{BallastedTrack, TrackParams};

@@ -1,1 +1,77 @@
-//! (being written)
+//! Vehicles running on the track: the interface the coupled system sees, and the models.
+//!
+//! - [`single_wheel`]: unsprung mass on the rail, primary spring–damper, sprung mass; constant
+//!   forward speed. For flat-impact studies and validation.
+
+pub mod single_wheel;
+
+use crate::Result;
+
+pub use single_wheel::{SingleWheel, SingleWheelParams};
+
+/// Kinematics of one wheel at its contact with the rail.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelKinematics {
+    /// Travelled position of the contact along the track, m (absolute, not wrapped).
+    pub position_m: f64,
+    /// Vertical displacement of the wheel centre, m (positive downward).
+    pub z_m: f64,
+    /// Vertical velocity of the wheel centre, m/s (positive downward).
+    pub vz_m_s: f64,
+    /// Wheel rotation angle, rad (positive rolling forward), which drives the wheel defects.
+    pub rotation_rad: f64,
+}
+
+/// Forces of the rail on one wheel.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelForce {
+    /// Wheel–rail normal force, N (positive in compression; acts upward on the wheel).
+    pub normal_n: f64,
+}
+
+/// A vehicle model coupled to the track through its wheels.
+pub trait Vehicle {
+    /// Number of vehicle DOFs.
+    fn dof(&self) -> usize;
+
+    /// Number of wheels in contact with the (single, planar) rail.
+    fn wheel_count(&self) -> usize;
+
+    /// Nominal rolling radius of wheel `j`, m.
+    fn wheel_radius_m(&self, j: usize) -> f64;
+
+    /// Kinematics of wheel `j` from the vehicle state at time `t_s` (s).
+    fn wheel_kinematics(&self, t_s: f64, x: &[f64], v: &[f64], j: usize) -> WheelKinematics;
+
+    /// Vehicle accelerations for the given wheel–rail forces (one per wheel).
+    fn accelerations(
+        &mut self,
+        t_s: f64,
+        x: &[f64],
+        v: &[f64],
+        wheel_forces: &[WheelForce],
+        a: &mut [f64],
+    ) -> Result<()>;
+
+    /// Initial vehicle state (displacements, velocities) before the static solve.
+    fn initial_state(&self) -> (Vec<f64>, Vec<f64>);
+
+    /// For each DOF, whether the static equilibrium solve determines it (false for rotations
+    /// and other DOFs without a static stiffness).
+    fn static_dofs(&self) -> Vec<bool>;
+
+    /// Static (weight) load of wheel `j` from the vehicle data, N.
+    fn static_wheel_load_n(&self, j: usize) -> f64;
+
+    /// Total weight of the vehicle, N.
+    fn weight_n(&self) -> f64;
+
+    /// Forward speed, m/s.
+    fn speed_m_s(&self) -> f64;
+
+    /// Names (with unit suffix) of the vehicle's own output channels.
+    fn channel_names(&self) -> Vec<String>;
+
+    /// Writes the vehicle's output channels for the current state.
+    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]);
+}

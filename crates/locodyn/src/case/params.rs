@@ -1,0 +1,255 @@
+//! One table documents every case key: what it is, its unit, the source of its default, and its
+//! allowed range. `locodyn init` writes it as comments; [`check_ranges`] validates against it; a
+//! test checks that no key of the case is missing from it.
+
+use crate::{Error, Result};
+
+/// Documentation and allowed range of one case key.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamDoc {
+    /// Key path; array items as `defects[].length_mm`.
+    pub key: &'static str,
+    /// Unit (as in the key name), or "-" for dimensionless / text.
+    pub unit: &'static str,
+    /// What the value is.
+    pub doc: &'static str,
+    /// Where the default comes from, or "estimate".
+    pub source: &'static str,
+    /// Smallest allowed value (numeric keys), `f64::NAN` for none.
+    pub min: f64,
+    /// Whether `min` itself is allowed.
+    pub min_inclusive: bool,
+    /// Largest allowed value (numeric keys), `f64::NAN` for none.
+    pub max: f64,
+}
+
+const NONE: f64 = f64::NAN;
+
+macro_rules! p {
+    ($key:literal, $unit:literal, $doc:literal, $src:expr) => {
+        ParamDoc {
+            key: $key,
+            unit: $unit,
+            doc: $doc,
+            source: $src,
+            min: NONE,
+            min_inclusive: true,
+            max: NONE,
+        }
+    };
+    ($key:literal, $unit:literal, $doc:literal, $src:expr, > $min:expr, <= $max:expr) => {
+        ParamDoc {
+            key: $key,
+            unit: $unit,
+            doc: $doc,
+            source: $src,
+            min: $min,
+            min_inclusive: false,
+            max: $max,
+        }
+    };
+    ($key:literal, $unit:literal, $doc:literal, $src:expr, >= $min:expr, <= $max:expr) => {
+        ParamDoc {
+            key: $key,
+            unit: $unit,
+            doc: $doc,
+            source: $src,
+            min: $min,
+            min_inclusive: true,
+            max: $max,
+        }
+    };
+}
+
+const ZHAI2004: &str = "Zhai, Wang & Lin (2004) J. Sound Vib. 270:673-683, Table 1, per rail seat (dynamics.md §2.1) [C]";
+const CN60: &str = "Chinese 60 kg/m rail (dynamics.md §2.1) [C2]";
+const ISSUE2: &str =
+    "single-wheel flat-impact case of the locodyn validation (25 t axle, 122.6 kN wheel load)";
+
+/// Every key of the case, in file order.
+pub const PARAMS: &[ParamDoc] = &[
+    p!(
+        "name",
+        "-",
+        "Name of the case; the default output folder is out/<name>",
+        "-"
+    ),
+    p!("run.duration_s", "s", "Simulated duration", "paper Figures 5-9 show 10 s windows (estimate)", > 0.0, <= 3600.0),
+    p!("run.speed_kmh", "km/h", "Forward speed", "paper §3: 80 km/h", > 0.0, <= 400.0),
+    p!("run.time_step_s", "s", "Vehicle-track time step (Zhai explicit, stable for omega_max*dt < 2)", "paper §2.4: 5e-5 s", > 1e-7, <= 1e-3),
+    p!("run.output_interval_s", "s", "Interval of the recorded time histories (a multiple of the time step)", "estimate: 10 kHz sampling", > 0.0, <= 1.0),
+    p!("run.settle_time_s", "s", "Start-up time excluded from statistics and spectra", "estimate", >= 0.0, <= 3600.0),
+    p!("vehicle.model", "-", "Vehicle model: single-wheel", "-"),
+    p!("vehicle.single_wheel.unsprung_mass_kg", "kg", "Unsprung mass on the rail", ISSUE2, > 0.0, <= 1e5),
+    p!("vehicle.single_wheel.sprung_mass_kg", "kg", "Sprung mass on the primary suspension", ISSUE2, > 0.0, <= 1e6),
+    p!("vehicle.single_wheel.primary_stiffness_n_m", "N/m", "Primary suspension stiffness", ISSUE2, > 0.0, <= 1e10),
+    p!("vehicle.single_wheel.primary_damping_ns_m", "N*s/m", "Primary suspension damping", ISSUE2, >= 0.0, <= 1e8),
+    p!("vehicle.single_wheel.wheel_radius_m", "m", "Wheel rolling radius", "HXD1C 1250 mm new wheel (dynamics.md §3.1) [C]", > 0.1, <= 1.0),
+    p!("track.rail_youngs_modulus_pa", "Pa", "Rail Young's modulus", CN60, > 1e9, <= 1e13),
+    p!("track.rail_second_moment_m4", "m^4", "Rail second moment of area", CN60, > 1e-7, <= 1e-3),
+    p!("track.rail_mass_kg_m", "kg/m", "Rail mass per metre", CN60, > 1.0, <= 1000.0),
+    p!("track.rail_modal_damping_ratio", "-", "Modal damping ratio of the rail bending modes", "Zhai's model has none (dynamics.md §2.2)", >= 0.0, <= 0.5),
+    p!("track.rail_min_wavelength_m", "m", "Shortest rail mode wavelength kept (sets the number of modes)", "2 sleeper bays, f_max about 1.75 kHz: converged, docs/convergence.md", > 0.0, <= 1e4),
+    p!("track.pad_stiffness_n_m", "N/m", "Rail pad stiffness", ZHAI2004, > 1e5, <= 1e11),
+    p!("track.pad_damping_ns_m", "N*s/m", "Rail pad damping", ZHAI2004, >= 0.0, <= 1e8),
+    p!("track.sleeper_mass_kg", "kg", "Half-sleeper mass", ZHAI2004, > 1.0, <= 1e4),
+    p!("track.sleeper_spacing_m", "m", "Sleeper spacing", ZHAI2004, > 0.3, <= 1.0),
+    p!("track.sleeper_count", "-", "Sleeper bays of the periodic (ring) track; even", "estimate: 128 bays = 69.8 m, converged, docs/convergence.md", >= 8.0, <= 8192.0),
+    p!("track.ballast_mass_kg", "kg", "Vibrating ballast mass per rail seat", ZHAI2004, > 1.0, <= 1e5),
+    p!("track.ballast_stiffness_n_m", "N/m", "Ballast vertical stiffness", ZHAI2004, > 1e5, <= 1e11),
+    p!("track.ballast_damping_ns_m", "N*s/m", "Ballast vertical damping", ZHAI2004, >= 0.0, <= 1e8),
+    p!("track.ballast_shear_stiffness_n_m", "N/m", "Shear stiffness between adjacent ballast blocks", "Zhai 2004 [M]; 7.8e7 in a public Zhai-model code [C]", >= 0.0, <= 1e11),
+    p!("track.ballast_shear_damping_ns_m", "N*s/m", "Shear damping between adjacent ballast blocks", "Zhai 2004 [M]; 8e4 in a public Zhai-model code [C]", >= 0.0, <= 1e8),
+    p!("track.subgrade_stiffness_n_m", "N/m", "Subgrade stiffness", ZHAI2004, > 1e5, <= 1e11),
+    p!("track.subgrade_damping_ns_m", "N*s/m", "Subgrade damping", ZHAI2004, >= 0.0, <= 1e8),
+    p!(
+        "contact.tread",
+        "-",
+        "Tread type for the Hertz constant: conical (G = 4.57 R^-0.149 1e-8) or worn (G = 3.86 R^-0.115 1e-8)",
+        "Zhai's model (dynamics.md §2.3) [C]"
+    ),
+    p!("contact.hertz_constant_m_n23", "m/N^(2/3)", "Hertz contact constant G; 0 = from the tread formula", "dynamics.md §2.3", >= 0.0, <= 1e-6),
+    p!(
+        "irregularity.kind",
+        "-",
+        "Track irregularity: none, spectrum (random sample of a PSD) or measured (CSV file)",
+        "-"
+    ),
+    p!(
+        "irregularity.spectrum",
+        "-",
+        "PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk",
+        "dynamics.md §5"
+    ),
+    p!("irregularity.min_wavelength_m", "m", "Shortest wavelength of the random sample", "dynamics.md §5.4: 0.5-50 m or 1-50 m common", > 0.01, <= 1000.0),
+    p!("irregularity.max_wavelength_m", "m", "Longest wavelength of the random sample", "dynamics.md §5.4", > 0.01, <= 1000.0),
+    p!("irregularity.seed", "-", "Seed of the ChaCha random generator", "-", >= 0.0, <= 1.8446744073709552e19),
+    p!("irregularity.fade_in_m", "m", "Fade-in length at the start of the track", "estimate (dynamics.md §5.4 ramps the first 10-20 %)", >= 0.0, <= 1e5),
+    p!(
+        "irregularity.file",
+        "-",
+        "Measured profile with kind = measured: CSV, columns position m, elevation m (down), relative to the case file",
+        "-"
+    ),
+    p!("defects[].wheel", "-", "Wheel number, from 1", "-", >= 1.0, <= 64.0),
+    p!(
+        "defects[].kind",
+        "-",
+        "rounded-flat (haversine), chord-flat (fresh) or polygon",
+        "MODEL.md §3.2"
+    ),
+    p!("defects[].length_mm", "mm", "Flat length", "paper §3: 30 mm", >= 0.0, <= 200.0),
+    p!("defects[].depth_mm", "mm", "Flat depth; 0 = from the length (L^2/16R rounded, sagitta chord)", "dynamics.md §2.4 [M]", >= 0.0, <= 10.0),
+    p!("defects[].start_angle_deg", "deg", "Wheel rotation angle at which the flat's leading edge reaches the rail", "estimate", >= -360000.0, <= 360000.0),
+    p!("defects[].order", "-", "Polygon order (harmonics per revolution)", "-", >= 0.0, <= 1000.0),
+    p!("defects[].amplitude_mm", "mm", "Polygon radius amplitude", "-", >= -5.0, <= 5.0),
+    p!("defects[].phase_deg", "deg", "Polygon phase", "-", >= -360000.0, <= 360000.0),
+];
+
+/// The documentation of `key` (array items as `defects[].x`).
+pub fn param_doc(key: &str) -> Option<&'static ParamDoc> {
+    PARAMS.iter().find(|p| p.key == key)
+}
+
+fn range_text(p: &ParamDoc) -> String {
+    let lo = if p.min_inclusive { "≥" } else { ">" };
+    format!("allowed: {lo} {} and ≤ {} {}", p.min, p.max, p.unit)
+}
+
+/// Checks every numeric key of the serialised case against its range.
+pub(super) fn check_ranges(case: &toml::Value) -> Result<()> {
+    fn walk(v: &toml::Value, key: &str, doc_key: &str) -> Result<()> {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, child) in t {
+                    let key2 = if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    };
+                    let doc2 = if doc_key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{doc_key}.{k}")
+                    };
+                    walk(child, &key2, &doc2)?;
+                }
+                Ok(())
+            }
+            toml::Value::Array(items) => {
+                for (i, child) in items.iter().enumerate() {
+                    walk(child, &format!("{key}[{i}]"), &format!("{doc_key}[]"))?;
+                }
+                Ok(())
+            }
+            toml::Value::Float(_) | toml::Value::Integer(_) => {
+                let x = match v {
+                    toml::Value::Float(f) => *f,
+                    toml::Value::Integer(i) => *i as f64,
+                    _ => unreachable!(),
+                };
+                let Some(p) = param_doc(doc_key) else {
+                    return Ok(());
+                };
+                if p.min.is_nan() {
+                    return Ok(());
+                }
+                let low_ok = if p.min_inclusive {
+                    x >= p.min
+                } else {
+                    x > p.min
+                };
+                if !(low_ok && x <= p.max) {
+                    return Err(Error::invalid(key, x, range_text(p)));
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+    walk(case, "", "")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+
+    /// Every key of the default case is documented (and nothing documented is stale).
+    #[test]
+    fn every_key_documented() {
+        let v = toml::Value::try_from(Case::default()).unwrap();
+        let mut keys = Vec::new();
+        fn collect(v: &toml::Value, key: &str, out: &mut Vec<String>) {
+            match v {
+                toml::Value::Table(t) => {
+                    for (k, c) in t {
+                        let k2 = if key.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{key}.{k}")
+                        };
+                        collect(c, &k2, out);
+                    }
+                }
+                toml::Value::Array(items) => {
+                    for c in items {
+                        collect(c, &format!("{key}[]"), out);
+                    }
+                }
+                _ => out.push(key.to_string()),
+            }
+        }
+        collect(&v, "", &mut keys);
+        for k in &keys {
+            assert!(param_doc(k).is_some(), "undocumented case key {k}");
+        }
+        for p in PARAMS {
+            assert!(
+                keys.iter().any(|k| k == p.key),
+                "documented key {} not in the case",
+                p.key
+            );
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! Static equilibrium of a second-order model by Newton's method with a finite-difference
+//! Jacobian and a dense LU factorisation (setup time only, never in the time loop).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::solver::SecondOrderModel;
+use crate::{Error, Result};
+
+/// Solves `a(x, v = 0) = 0` for the DOFs marked in `free`, starting from `x`; the other DOFs
+/// keep their values. Returns the number of Newton iterations.
+pub fn static_equilibrium<M: SecondOrderModel>(
+    model: &mut M,
+    x: &mut [f64],
+    free: &[bool],
+) -> Result<usize> {
+    let n = x.len();
+    let idx: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
+    let m = idx.len();
+    let v = vec![0.0; n];
+    let mut a = vec![0.0; n];
+    let mut a_pert = vec![0.0; n];
+    let norm = |a: &[f64]| idx.iter().map(|&i| a[i] * a[i]).sum::<f64>().sqrt();
+    model.accelerations(0.0, x, &v, &mut a)?;
+    let mut r0 = norm(&a);
+    for iteration in 1..=50 {
+        let mut jac = DMatrix::<f64>::zeros(m, m);
+        for (col, &j) in idx.iter().enumerate() {
+            let h = 1e-8 * x[j].abs().max(1e-3);
+            let saved = x[j];
+            x[j] = saved + h;
+            model.accelerations(0.0, x, &v, &mut a_pert)?;
+            x[j] = saved;
+            for (row, &i) in idx.iter().enumerate() {
+                jac[(row, col)] = (a_pert[i] - a[i]) / h;
+            }
+        }
+        let rhs = DVector::from_iterator(m, idx.iter().map(|&i| -a[i]));
+        let dx = jac.lu().solve(&rhs).ok_or_else(|| Error::Numerical {
+            time_s: 0.0,
+            what: "the static stiffness matrix is singular".into(),
+            advice: "A body has no static support: check that every mass is connected by a \
+                     spring, and that no wheel starts out of contact"
+                .into(),
+        })?;
+        // Backtracking: halve the step until the residual falls.
+        let x0: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
+        let mut scale = 1.0;
+        loop {
+            for (k, &i) in idx.iter().enumerate() {
+                x[i] = x0[k] + scale * dx[k];
+            }
+            model.accelerations(0.0, x, &v, &mut a)?;
+            let r = norm(&a);
+            if r < r0 || scale < 1e-4 {
+                r0 = r;
+                break;
+            }
+            scale *= 0.5;
+        }
+        let step = dx.amax() * scale;
+        if step < 1e-13 || r0 < 1e-9 {
+            return Ok(iteration);
+        }
+    }
+    Err(Error::Numerical {
+        time_s: 0.0,
+        what: "the static equilibrium did not converge in 50 Newton iterations".into(),
+        advice: "Check the masses, stiffnesses and contact constants for unphysical values".into(),
+    })
+}

@@ -1,0 +1,214 @@
+//! The coupled system: a vehicle, the ballasted track, and the wheel–rail contacts between them.
+
+use crate::contact::{HertzContact, WheelProfile};
+use crate::solver::SecondOrderModel;
+use crate::track::BallastedTrack;
+use crate::track::irregularity::IrregularityProfile;
+use crate::vehicle::{Vehicle, WheelForce};
+use crate::{Error, Result};
+
+/// Ranges of the blocks in the global state vector.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SystemLayout {
+    /// Vehicle DOFs.
+    pub vehicle: std::ops::Range<usize>,
+    /// Track DOFs (rail modes, sleepers, ballast).
+    pub track: std::ops::Range<usize>,
+}
+
+/// Contact quantities of one wheel at the last evaluated step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactState {
+    /// Wheel–rail normal force, N.
+    pub force_n: f64,
+    /// Contact compression δZ, m.
+    pub compression_m: f64,
+    /// Rail displacement under the wheel, m (down).
+    pub rail_displacement_m: f64,
+    /// Track irregularity at the contact, m (down).
+    pub irregularity_m: f64,
+    /// Radius reduction of the wheel defects at the contact, m.
+    pub defect_m: f64,
+}
+
+/// Largest admissible contact compression before the run is stopped, m. Far above any physical
+/// value (2 mm is a force of several MN); reaching it means the step is too large.
+const MAX_COMPRESSION_M: f64 = 2e-3;
+
+/// The coupled vehicle–track system.
+pub struct System<V: Vehicle> {
+    /// The vehicle.
+    pub vehicle: V,
+    /// The track.
+    pub track: BallastedTrack,
+    /// Wheel profiles (radius and defects), one per wheel.
+    pub wheels: Vec<WheelProfile>,
+    /// Hertz contact of each wheel.
+    pub hertz: Vec<HertzContact>,
+    /// Track irregularity (the same rail under every wheel), if any.
+    pub irregularity: Option<IrregularityProfile>,
+    /// When false, defects and irregularity are switched off (static equilibrium).
+    pub excitations: bool,
+    layout: SystemLayout,
+    shapes: Vec<Vec<f64>>,
+    forces: Vec<WheelForce>,
+    contacts: Vec<ContactState>,
+}
+
+impl<V: Vehicle> System<V> {
+    /// Assembles the system.
+    pub fn new(
+        vehicle: V,
+        track: BallastedTrack,
+        wheels: Vec<WheelProfile>,
+        hertz: Vec<HertzContact>,
+        irregularity: Option<IrregularityProfile>,
+    ) -> Self {
+        let nw = vehicle.wheel_count();
+        assert_eq!(wheels.len(), nw, "one wheel profile per wheel");
+        assert_eq!(hertz.len(), nw, "one contact per wheel");
+        let nv = vehicle.dof();
+        let layout = SystemLayout {
+            vehicle: 0..nv,
+            track: nv..nv + track.dof(),
+        };
+        let modes = track.mode_count();
+        System {
+            vehicle,
+            wheels,
+            hertz,
+            irregularity,
+            excitations: true,
+            layout,
+            shapes: vec![vec![0.0; modes]; nw],
+            forces: vec![WheelForce::default(); nw],
+            contacts: vec![ContactState::default(); nw],
+            track,
+        }
+    }
+
+    /// Block layout of the state.
+    pub fn layout(&self) -> &SystemLayout {
+        &self.layout
+    }
+
+    /// Contact state of every wheel at the last evaluation.
+    pub fn contacts(&self) -> &[ContactState] {
+        &self.contacts
+    }
+
+    /// Initial state guess: vehicle initial state, wheels pressed in by their static Hertz
+    /// compression, track at rest.
+    pub fn initial_guess(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.dof();
+        let (xv, vv) = self.vehicle.initial_state();
+        let mut x = vec![0.0; n];
+        let mut v = vec![0.0; n];
+        x[self.layout.vehicle.clone()].copy_from_slice(&xv);
+        v[self.layout.vehicle.clone()].copy_from_slice(&vv);
+        (x, v)
+    }
+
+    /// Which DOFs the static solve determines.
+    pub fn static_dofs(&self) -> Vec<bool> {
+        let mut mask = self.vehicle.static_dofs();
+        mask.resize(self.dof(), true);
+        mask
+    }
+
+    /// Names of all output channels (with units).
+    pub fn channel_names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        for j in 0..self.vehicle.wheel_count() {
+            let w = j + 1;
+            names.push(format!("wheel_{w}_rail_force_n"));
+            names.push(format!("wheel_{w}_rail_displacement_m"));
+            names.push(format!("wheel_{w}_excitation_m"));
+        }
+        names.extend(self.vehicle.channel_names());
+        names
+    }
+
+    /// Number of output channels.
+    pub fn channel_count(&self) -> usize {
+        3 * self.vehicle.wheel_count() + self.vehicle.channel_names().len()
+    }
+
+    /// Writes all output channels for the current state (after an acceleration evaluation).
+    pub fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+        let nw = self.vehicle.wheel_count();
+        for (j, c) in self.contacts.iter().enumerate() {
+            out[3 * j] = c.force_n;
+            out[3 * j + 1] = c.rail_displacement_m;
+            out[3 * j + 2] = c.irregularity_m + c.defect_m;
+        }
+        let r = self.layout.vehicle.clone();
+        self.vehicle
+            .channels(&x[r.clone()], &v[r.clone()], &a[r], &mut out[3 * nw..]);
+    }
+}
+
+impl<V: Vehicle> SecondOrderModel for System<V> {
+    fn dof(&self) -> usize {
+        self.layout.track.end
+    }
+
+    fn accelerations(&mut self, t_s: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
+        let (rv, rt) = (self.layout.vehicle.clone(), self.layout.track.clone());
+        let modes = self.track.mode_count();
+        let (xv, xt) = (&x[rv.clone()], &x[rt.clone()]);
+        let (vv, vt) = (&v[rv.clone()], &v[rt.clone()]);
+        // Contact forces from the current state.
+        for j in 0..self.vehicle.wheel_count() {
+            let k = self.vehicle.wheel_kinematics(t_s, xv, vv, j);
+            self.track.mode_shapes_at(k.position_m, &mut self.shapes[j]);
+            let rail = BallastedTrack::rail_at(&self.shapes[j], &xt[..modes]);
+            let (irr, defect) = if self.excitations {
+                let irr = self
+                    .irregularity
+                    .as_ref()
+                    .map_or(0.0, |p| p.elevation_at(k.position_m));
+                (irr, self.wheels[j].radius_reduction_m(k.rotation_rad))
+            } else {
+                (0.0, 0.0)
+            };
+            let compression = k.z_m - rail - irr - defect;
+            if compression > MAX_COMPRESSION_M || !compression.is_finite() {
+                return Err(Error::Numerical {
+                    time_s: t_s,
+                    what: format!(
+                        "wheel {} compresses the rail by {:.3} mm (limit {:.1} mm)",
+                        j + 1,
+                        compression * 1e3,
+                        MAX_COMPRESSION_M * 1e3
+                    ),
+                    advice: "The time step is too large for the contact stiffness or the case is \
+                             unphysical: reduce run.time_step_s (e.g. halve it) and check the \
+                             masses and stiffnesses"
+                        .into(),
+                });
+            }
+            let force = self.hertz[j].force(compression);
+            self.forces[j] = WheelForce { normal_n: force };
+            self.contacts[j] = ContactState {
+                force_n: force,
+                compression_m: compression,
+                rail_displacement_m: rail,
+                irregularity_m: irr,
+                defect_m: defect,
+            };
+        }
+        let (av, at) = a.split_at_mut(rt.start);
+        self.vehicle
+            .accelerations(t_s, xv, vv, &self.forces, &mut av[rv])?;
+        self.track.accelerations(xt, vt, at);
+        for j in 0..self.vehicle.wheel_count() {
+            BallastedTrack::add_point_force(
+                &self.shapes[j],
+                self.forces[j].normal_n,
+                &mut at[..modes],
+            );
+        }
+        Ok(())
+    }
+}

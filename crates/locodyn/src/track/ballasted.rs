@@ -1,0 +1,433 @@
+//! Zhai's ballasted track (Zhai, Wang & Lin 2004, J. Sound Vib. 270:673–683): an Euler–Bernoulli
+//! rail in modal coordinates on discrete rail pads, sleepers, ballast blocks coupled to their
+//! neighbours by shear springs and dampers, and subgrade springs and dampers.
+//!
+//! # Unbounded run length: a periodic track
+//! The rail is a closed ring of `N` sleeper bays (length `L = N·l_s`) described by Fourier modes
+//! instead of the sine modes of a simply supported span. The vehicle runs round and round it, so
+//! a run of any length costs the same per simulated second, needs the same memory, and the
+//! wheels never meet a boundary. What the vehicle left in the track one lap earlier has decayed
+//! long before it comes round again (ballast and pad damping; check with the ring length in the
+//! convergence study). The track irregularity is not periodic: it is a function of the absolute
+//! travelled position, applied at the contact.
+//!
+//! # Modes and the fast transform
+//! Unit-modal-mass shapes: `Y_0 = 1/√(m L)`, `Y_kc = √(2/(m L))·cos(2πkx/L)`,
+//! `Y_ks = √(2/(m L))·sin(2πkx/L)`, `k = 1..K`, with `ω_k² = (EI/m)(2πk/L)⁴`. Because the
+//! sleepers are uniformly spaced, the mode shapes sampled at the sleepers form a real DFT matrix
+//! (modes above `N/2` alias onto lower bins), so the rail displacement at every sleeper and the
+//! modal projection of every pad force are one real FFT each: `O(N log N)` per step instead of
+//! `O(N·K)`.
+//!
+//! Planar convention: one rail, half the axle load per wheel, all support values per rail seat
+//! (Zhai's convention, dynamics.md §2.1). `z` positive downward. Gravity acts on the vehicle only:
+//! track displacements are measured from the unloaded track.
+
+use std::sync::Arc;
+
+use realfft::num_complex::Complex;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+
+use crate::{Error, Result};
+
+/// Parameters of the ballasted track, SI, per rail seat.
+///
+/// Defaults: CN60 rail and Zhai, Wang & Lin (2004) Table 1 (dynamics.md §2.1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackParams {
+    /// Rail Young's modulus E, Pa.
+    pub rail_youngs_modulus_pa: f64,
+    /// Rail second moment of area I, m⁴.
+    pub rail_second_moment_m4: f64,
+    /// Rail mass per unit length m_r, kg/m.
+    pub rail_mass_kg_m: f64,
+    /// Modal damping ratio of every rail bending mode (dimensionless).
+    pub rail_modal_damping_ratio: f64,
+    /// Shortest rail mode wavelength kept, m (sets the number of modes K = ⌊L/λ_min⌋).
+    pub rail_min_wavelength_m: f64,
+    /// Rail pad stiffness k_p, N/m.
+    pub pad_stiffness_n_m: f64,
+    /// Rail pad damping c_p, N·s/m.
+    pub pad_damping_ns_m: f64,
+    /// Sleeper mass per rail seat (half sleeper) M_s, kg.
+    pub sleeper_mass_kg: f64,
+    /// Sleeper spacing l_s, m.
+    pub sleeper_spacing_m: f64,
+    /// Number of sleeper bays of the periodic track, N (even).
+    pub sleeper_count: usize,
+    /// Vibrating ballast mass per rail seat M_b, kg.
+    pub ballast_mass_kg: f64,
+    /// Ballast vertical stiffness k_b, N/m.
+    pub ballast_stiffness_n_m: f64,
+    /// Ballast vertical damping c_b, N·s/m.
+    pub ballast_damping_ns_m: f64,
+    /// Shear stiffness between adjacent ballast blocks k_w, N/m.
+    pub ballast_shear_stiffness_n_m: f64,
+    /// Shear damping between adjacent ballast blocks c_w, N·s/m.
+    pub ballast_shear_damping_ns_m: f64,
+    /// Subgrade stiffness k_f, N/m.
+    pub subgrade_stiffness_n_m: f64,
+    /// Subgrade damping c_f, N·s/m.
+    pub subgrade_damping_ns_m: f64,
+}
+
+impl Default for TrackParams {
+    fn default() -> Self {
+        TrackParams {
+            rail_youngs_modulus_pa: 2.059e11,
+            rail_second_moment_m4: 3.217e-5,
+            rail_mass_kg_m: 60.64,
+            rail_modal_damping_ratio: 0.0,
+            rail_min_wavelength_m: 1.09,
+            pad_stiffness_n_m: 6.5e7,
+            pad_damping_ns_m: 7.5e4,
+            sleeper_mass_kg: 125.5,
+            sleeper_spacing_m: 0.545,
+            sleeper_count: 128,
+            ballast_mass_kg: 531.4,
+            ballast_stiffness_n_m: 1.3775e8,
+            ballast_damping_ns_m: 5.88e4,
+            ballast_shear_stiffness_n_m: 7.84e7,
+            ballast_shear_damping_ns_m: 8.0e4,
+            subgrade_stiffness_n_m: 7.75e7,
+            subgrade_damping_ns_m: 3.115e4,
+        }
+    }
+}
+
+impl TrackParams {
+    /// Length of the periodic track L = N·l_s, m.
+    pub fn length_m(&self) -> f64 {
+        self.sleeper_count as f64 * self.sleeper_spacing_m
+    }
+
+    /// Highest harmonic K kept.
+    pub fn harmonic_count(&self) -> usize {
+        (self.length_m() / self.rail_min_wavelength_m + 1e-9).floor() as usize
+    }
+
+    /// Support stiffness per metre of rail: pad, ballast and subgrade in series divided by the
+    /// sleeper spacing, N/m² (the Winkler foundation modulus of the beam-on-elastic-foundation
+    /// check).
+    pub fn foundation_modulus_n_m2(&self) -> f64 {
+        let series = 1.0
+            / (1.0 / self.pad_stiffness_n_m
+                + 1.0 / self.ballast_stiffness_n_m
+                + 1.0 / self.subgrade_stiffness_n_m);
+        series / self.sleeper_spacing_m
+    }
+
+    /// Rail bending stiffness EI, N·m².
+    pub fn bending_stiffness_n_m2(&self) -> f64 {
+        self.rail_youngs_modulus_pa * self.rail_second_moment_m4
+    }
+
+    /// Checks the parameters; `prefix` is the key path of the track table in the case.
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let n = self.sleeper_count;
+        if !(8..=8192).contains(&n) || n % 2 != 0 {
+            return Err(Error::invalid(
+                format!("{prefix}.sleeper_count"),
+                n,
+                "allowed: an even count from 8 to 8192 sleeper bays",
+            ));
+        }
+        let k = self.harmonic_count();
+        if k < 1 || k > n {
+            return Err(Error::invalid(
+                format!("{prefix}.rail_min_wavelength_m"),
+                self.rail_min_wavelength_m,
+                format!(
+                    "allowed: from the sleeper spacing {} m up to the track length {} m",
+                    self.sleeper_spacing_m,
+                    self.length_m()
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The periodic ballasted track: state layout, precomputed modal data and FFT plans.
+///
+/// State block layout (length [`BallastedTrack::dof`]): `[rail modes | sleepers | ballast]`,
+/// rail modes ordered `q_0, q_1c, q_1s, q_2c, q_2s, …`.
+pub struct BallastedTrack {
+    p: TrackParams,
+    n: usize,
+    harmonics: usize,
+    length_m: f64,
+    /// Mode-shape amplitude of the k = 0 mode, 1/√(m L), 1/√kg.
+    c0: f64,
+    /// Mode-shape amplitude of the k ≥ 1 modes, √(2/(m L)), 1/√kg.
+    c: f64,
+    omega2: Vec<f64>,
+    two_zeta_omega: Vec<f64>,
+    r2c: Arc<dyn RealToComplex<f64>>,
+    c2r: Arc<dyn ComplexToReal<f64>>,
+    spectrum: Vec<Complex<f64>>,
+    real: Vec<f64>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl std::fmt::Debug for BallastedTrack {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BallastedTrack")
+            .field("params", &self.p)
+            .field("modes", &self.mode_count())
+            .finish()
+    }
+}
+
+impl BallastedTrack {
+    /// Builds the track; validates the parameters first.
+    pub fn new(p: TrackParams) -> Result<Self> {
+        p.validate("track")?;
+        let n = p.sleeper_count;
+        let harmonics = p.harmonic_count();
+        let length_m = p.length_m();
+        let m_l = p.rail_mass_kg_m * length_m;
+        let ei_m = p.bending_stiffness_n_m2() / p.rail_mass_kg_m;
+        let modes = 1 + 2 * harmonics;
+        let mut omega2 = vec![0.0; modes];
+        let mut two_zeta_omega = vec![0.0; modes];
+        for k in 1..=harmonics {
+            let wavenumber = 2.0 * std::f64::consts::PI * k as f64 / length_m;
+            let w2 = ei_m * wavenumber.powi(4);
+            for idx in [2 * k - 1, 2 * k] {
+                omega2[idx] = w2;
+                two_zeta_omega[idx] = 2.0 * p.rail_modal_damping_ratio * w2.sqrt();
+            }
+        }
+        let mut planner = RealFftPlanner::<f64>::new();
+        let r2c = planner.plan_fft_forward(n);
+        let c2r = planner.plan_fft_inverse(n);
+        let scratch_len = r2c.get_scratch_len().max(c2r.get_scratch_len());
+        Ok(BallastedTrack {
+            n,
+            harmonics,
+            length_m,
+            c0: 1.0 / m_l.sqrt(),
+            c: (2.0 / m_l).sqrt(),
+            omega2,
+            two_zeta_omega,
+            spectrum: vec![Complex::new(0.0, 0.0); n / 2 + 1],
+            real: vec![0.0; n],
+            scratch: vec![Complex::new(0.0, 0.0); scratch_len],
+            r2c,
+            c2r,
+            p,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &TrackParams {
+        &self.p
+    }
+
+    /// Number of rail modes 1 + 2K.
+    pub fn mode_count(&self) -> usize {
+        1 + 2 * self.harmonics
+    }
+
+    /// Number of sleepers N.
+    pub fn sleeper_count(&self) -> usize {
+        self.n
+    }
+
+    /// Length of the periodic track, m.
+    pub fn length_m(&self) -> f64 {
+        self.length_m
+    }
+
+    /// Number of DOFs of the track block.
+    pub fn dof(&self) -> usize {
+        self.mode_count() + 2 * self.n
+    }
+
+    /// Range of the sleeper DOFs inside the track block.
+    pub fn sleeper_range(&self) -> std::ops::Range<usize> {
+        self.mode_count()..self.mode_count() + self.n
+    }
+
+    /// Range of the ballast DOFs inside the track block.
+    pub fn ballast_range(&self) -> std::ops::Range<usize> {
+        self.mode_count() + self.n..self.dof()
+    }
+
+    /// Highest rail modal natural frequency, Hz (for the time-step check).
+    pub fn max_rail_frequency_hz(&self) -> f64 {
+        self.omega2.iter().fold(0.0_f64, |a, &b| a.max(b)).sqrt() / (2.0 * std::f64::consts::PI)
+    }
+
+    /// Writes the unit-modal-mass shape values `Y_k(x)` of every rail mode at position `x_m`
+    /// (any real position; the track is periodic) into `shape` (length [`Self::mode_count`]).
+    pub fn mode_shapes_at(&self, x_m: f64, shape: &mut [f64]) {
+        let theta = 2.0 * std::f64::consts::PI * x_m.rem_euclid(self.length_m) / self.length_m;
+        let step = Complex::new(theta.cos(), theta.sin());
+        let mut rot = Complex::new(1.0, 0.0);
+        shape[0] = self.c0;
+        for k in 1..=self.harmonics {
+            rot *= step;
+            // Re-normalise occasionally against drift of the recurrence.
+            if k % 64 == 0 {
+                let a = theta * k as f64;
+                rot = Complex::new(a.cos(), a.sin());
+            }
+            shape[2 * k - 1] = self.c * rot.re;
+            shape[2 * k] = self.c * rot.im;
+        }
+    }
+
+    /// Adds the track's internal forces (rail bending, pads, sleepers, ballast, subgrade) as
+    /// accelerations of the track block; `x`, `v`, `a` are the track block of the state.
+    /// Wheel forces are added by the caller with [`Self::add_point_force`].
+    pub fn accelerations(&mut self, x: &[f64], v: &[f64], a: &mut [f64]) {
+        let modes = self.mode_count();
+        let n = self.n;
+        let half = n / 2;
+        let (kp, cp) = (self.p.pad_stiffness_n_m, self.p.pad_damping_ns_m);
+        let (q, zs, zb) = (&x[..modes], &x[modes..modes + n], &x[modes + n..]);
+        let (qd, vs, vb) = (&v[..modes], &v[modes..modes + n], &v[modes + n..]);
+
+        // 1. kp·z_r + cp·ż_r at every sleeper by one inverse real FFT of the folded modes.
+        for s in self.spectrum.iter_mut() {
+            *s = Complex::new(0.0, 0.0);
+        }
+        self.spectrum[0].re = self.c0 * (kp * q[0] + cp * qd[0]);
+        for k in 1..=self.harmonics {
+            let uc = kp * q[2 * k - 1] + cp * qd[2 * k - 1];
+            let us = kp * q[2 * k] + cp * qd[2 * k];
+            let r = k % n;
+            if r == 0 {
+                self.spectrum[0].re += self.c * uc;
+            } else if r < half {
+                self.spectrum[r] += Complex::new(0.5 * self.c * uc, -0.5 * self.c * us);
+            } else if r == half {
+                self.spectrum[half].re += self.c * uc;
+            } else {
+                self.spectrum[n - r] += Complex::new(0.5 * self.c * uc, 0.5 * self.c * us);
+            }
+        }
+        self.spectrum[0].im = 0.0;
+        self.spectrum[half].im = 0.0;
+        // The imaginary parts of the first and last bins are zero, so this cannot fail.
+        let _ =
+            self.c2r
+                .process_with_scratch(&mut self.spectrum, &mut self.real, &mut self.scratch);
+
+        // 2. Pad forces F_i (N, positive pushing the sleeper down) overwrite `real`.
+        for i in 0..n {
+            self.real[i] -= kp * zs[i] + cp * vs[i];
+        }
+
+        // 3. Sleepers and ballast.
+        let (ms, mb) = (self.p.sleeper_mass_kg, self.p.ballast_mass_kg);
+        let (kb, cb) = (self.p.ballast_stiffness_n_m, self.p.ballast_damping_ns_m);
+        let (kw, cw) = (
+            self.p.ballast_shear_stiffness_n_m,
+            self.p.ballast_shear_damping_ns_m,
+        );
+        let (kf, cf) = (self.p.subgrade_stiffness_n_m, self.p.subgrade_damping_ns_m);
+        let (a_modes, rest) = a.split_at_mut(modes);
+        let (a_s, a_b) = rest.split_at_mut(n);
+        for i in 0..n {
+            let ballast = kb * (zs[i] - zb[i]) + cb * (vs[i] - vb[i]);
+            a_s[i] = (self.real[i] - ballast) / ms;
+            let prev = if i == 0 { n - 1 } else { i - 1 };
+            let next = if i + 1 == n { 0 } else { i + 1 };
+            let shear =
+                kw * (2.0 * zb[i] - zb[prev] - zb[next]) + cw * (2.0 * vb[i] - vb[prev] - vb[next]);
+            a_b[i] = (ballast - kf * zb[i] - cf * vb[i] - shear) / mb;
+        }
+
+        // 4. Modal projection of the pad forces by one forward real FFT.
+        let _ =
+            self.r2c
+                .process_with_scratch(&mut self.real, &mut self.spectrum, &mut self.scratch);
+        a_modes[0] = -self.c0 * self.spectrum[0].re;
+        for k in 1..=self.harmonics {
+            let r = k % n;
+            let (cos_sum, sin_sum) = if r <= half {
+                (self.spectrum[r].re, -self.spectrum[r].im)
+            } else {
+                (self.spectrum[n - r].re, self.spectrum[n - r].im)
+            };
+            let (ic, is) = (2 * k - 1, 2 * k);
+            a_modes[ic] =
+                -self.c * cos_sum - self.omega2[ic] * q[ic] - self.two_zeta_omega[ic] * qd[ic];
+            a_modes[is] =
+                -self.c * sin_sum - self.omega2[is] * q[is] - self.two_zeta_omega[is] * qd[is];
+        }
+    }
+
+    /// Adds a vertical point force `force_n` (N, positive downward on the rail) acting at the
+    /// position whose mode shapes are `shape`, to the modal accelerations `a_modes`.
+    pub fn add_point_force(shape: &[f64], force_n: f64, a_modes: &mut [f64]) {
+        for (a, y) in a_modes.iter_mut().zip(shape) {
+            *a += force_n * y;
+        }
+    }
+
+    /// Rail displacement (m) or velocity (m/s) at the position of `shape` from the modal
+    /// coordinates `q` (or their rates).
+    pub fn rail_at(shape: &[f64], q: &[f64]) -> f64 {
+        shape.iter().zip(q).map(|(y, q)| y * q).sum()
+    }
+
+    /// Rail displacement at sleeper `i` from the modal coordinates (direct sum; for tests and
+    /// outputs, not the hot loop), m.
+    pub fn rail_at_sleeper(&self, i: usize, q: &[f64]) -> f64 {
+        let mut shape = vec![0.0; self.mode_count()];
+        self.mode_shapes_at(i as f64 * self.p.sleeper_spacing_m, &mut shape);
+        Self::rail_at(&shape, q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The FFT path must equal the direct modal sums, including aliased modes above N/2.
+    #[test]
+    fn fft_projection_matches_direct_sums() {
+        let p = TrackParams {
+            sleeper_count: 16,
+            rail_min_wavelength_m: 0.6,
+            pad_damping_ns_m: 0.0,
+            ballast_shear_stiffness_n_m: 0.0,
+            ..TrackParams::default()
+        };
+        let mut t = BallastedTrack::new(p.clone()).unwrap();
+        let modes = t.mode_count();
+        assert!(t.harmonics > 8, "aliased modes must be exercised");
+        let n = t.sleeper_count();
+        let mut x = vec![0.0; t.dof()];
+        for (i, xi) in x.iter_mut().enumerate().take(modes) {
+            *xi = ((i * 7 + 3) % 11) as f64 * 1e-4 - 5e-4;
+        }
+        let v = vec![0.0; t.dof()];
+        let mut a = vec![0.0; t.dof()];
+        t.accelerations(&x, &v, &mut a);
+        // Direct: pad forces F_i = kp·z_r(x_i) (sleepers at rest), modal force −Σ F_i Y_k(x_i).
+        let mut shape = vec![0.0; modes];
+        let mut direct = vec![0.0; modes];
+        for i in 0..n {
+            t.mode_shapes_at(i as f64 * p.sleeper_spacing_m, &mut shape);
+            let f = p.pad_stiffness_n_m * BallastedTrack::rail_at(&shape, &x[..modes]);
+            for k in 0..modes {
+                direct[k] -= f * shape[k];
+            }
+            let sleeper_acc = f / p.sleeper_mass_kg;
+            assert!((a[modes + i] - sleeper_acc).abs() < 1e-9 * sleeper_acc.abs().max(1.0));
+        }
+        for k in 0..modes {
+            let expected = direct[k] - t.omega2[k] * x[k];
+            assert!(
+                (a[k] - expected).abs() < 1e-9 * expected.abs().max(1.0),
+                "mode {k}: {} vs {expected}",
+                a[k]
+            );
+        }
+    }
+}
