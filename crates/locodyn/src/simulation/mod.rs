@@ -2,10 +2,12 @@
 //! its observers.
 
 pub mod observer;
+pub mod scenario;
 pub mod static_solve;
 pub mod system;
 pub mod time_loop;
 
-pub use observer::{Observer, Recorder, StatsObserver};
+pub use observer::{ChannelStats, Observer, Recorder, StatsObserver};
+pub use scenario::{ExternalInputs, RunOutput, Simulation};
 pub use system::{System, SystemLayout};
 pub use time_loop::{RunSettings, RunStats, run};

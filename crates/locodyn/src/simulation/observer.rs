@@ -100,6 +100,7 @@ impl Observer for StatsObserver {
 #[derive(Debug, Clone)]
 pub struct Recorder {
     every: u64,
+    start_s: f64,
     /// Sample times, s.
     pub time_s: Vec<f64>,
     /// One vector per channel.
@@ -107,10 +108,12 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// Records every `every`-th step of `channels` channels, with room for `capacity` samples.
-    pub fn new(channels: usize, every: u64, capacity: usize) -> Self {
+    /// Records every `every`-th step of `channels` channels from `start_s` (s) on, with room for
+    /// `capacity` samples.
+    pub fn new(channels: usize, every: u64, capacity: usize, start_s: f64) -> Self {
         Recorder {
             every: every.max(1),
+            start_s,
             time_s: Vec::with_capacity(capacity),
             data: (0..channels)
                 .map(|_| Vec::with_capacity(capacity))
@@ -121,7 +124,7 @@ impl Recorder {
 
 impl Observer for Recorder {
     fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]) {
-        if step % self.every == 0 {
+        if step % self.every == 0 && t_s + 1e-12 >= self.start_s {
             self.time_s.push(t_s);
             for (d, &x) in self.data.iter_mut().zip(channels) {
                 d.push(x);

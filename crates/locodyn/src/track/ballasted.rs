@@ -133,13 +133,13 @@ impl TrackParams {
             ));
         }
         let k = self.harmonic_count();
-        if k < 1 || k > n {
+        if k < 1 || k > 4 * n {
             return Err(Error::invalid(
                 format!("{prefix}.rail_min_wavelength_m"),
                 self.rail_min_wavelength_m,
                 format!(
-                    "allowed: from the sleeper spacing {} m up to the track length {} m",
-                    self.sleeper_spacing_m,
+                    "allowed: from a quarter of the sleeper spacing {} m up to the track length {} m",
+                    0.25 * self.sleeper_spacing_m,
                     self.length_m()
                 ),
             ));
@@ -359,6 +359,11 @@ impl BallastedTrack {
             a_modes[is] =
                 -self.c * sin_sum - self.omega2[is] * q[is] - self.two_zeta_omega[is] * qd[is];
         }
+    }
+
+    /// Coordinate of the uniform (k = 0) rail mode that displaces the whole rail by `z_m` (m).
+    pub fn uniform_mode_coordinate(&self, z_m: f64) -> f64 {
+        z_m / self.c0
     }
 
     /// Adds a vertical point force `force_n` (N, positive downward on the rail) acting at the

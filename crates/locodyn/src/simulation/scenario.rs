@@ -1,0 +1,280 @@
+//! From a case to a running simulation and its results.
+
+use super::observer::{ChannelStats, Observer, Recorder, StatsObserver};
+use super::static_solve::static_equilibrium;
+use super::system::System;
+use super::time_loop::{RunSettings, RunStats, run};
+use crate::case::{Case, DefectKind, IrregularityKind, VehicleModel};
+use crate::contact::defect::{chord_flat_depth_m, rounded_flat_depth_m};
+use crate::contact::{HertzContact, WheelDefect, WheelProfile};
+use crate::solver::SecondOrderModel;
+use crate::solver::zhai::State;
+use crate::track::BallastedTrack;
+use crate::track::irregularity::IrregularityProfile;
+use crate::vehicle::{SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics};
+use crate::{Error, Result};
+
+/// Inputs that come from outside the case text (read by the caller, e.g. from files).
+#[derive(Debug, Clone, Default)]
+pub struct ExternalInputs {
+    /// Measured irregularity points (position m, elevation m positive downward), for
+    /// `irregularity.kind = "measured"`.
+    pub measured_profile: Option<Vec<(f64, f64)>>,
+}
+
+/// A simulation built from a case, at static equilibrium, ready to run.
+pub struct Simulation {
+    /// The resolved case.
+    pub case: Case,
+    /// The coupled system.
+    pub system: System<Box<dyn Vehicle>>,
+    /// The state (at static equilibrium before the run).
+    pub state: State,
+    /// Run settings in SI.
+    pub settings: RunSettings,
+    /// Static wheel–rail force of every wheel, N.
+    pub static_wheel_forces_n: Vec<f64>,
+    /// Newton iterations of the static equilibrium.
+    pub static_iterations: usize,
+}
+
+/// Results of a run.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// Channel names with unit suffix.
+    pub channel_names: Vec<String>,
+    /// Recorded sample times, s (from the settle time on).
+    pub time_s: Vec<f64>,
+    /// Recorded channels, one vector each.
+    pub data: Vec<Vec<f64>>,
+    /// Statistics of every channel over every step after the settle time.
+    pub stats: Vec<ChannelStats>,
+    /// Static wheel–rail forces, N.
+    pub static_wheel_forces_n: Vec<f64>,
+    /// Speed, m/s.
+    pub speed_m_s: f64,
+    /// Distance run over the whole duration, m.
+    pub distance_m: f64,
+    /// Wheel rotation frequency f_w = v/(2πR) of wheel 1, Hz.
+    pub wheel_rotation_hz: f64,
+    /// Work and speed of the run.
+    pub performance: RunStats,
+}
+
+impl Vehicle for Box<dyn Vehicle> {
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn wheel_count(&self) -> usize {
+        (**self).wheel_count()
+    }
+    fn wheel_radius_m(&self, j: usize) -> f64 {
+        (**self).wheel_radius_m(j)
+    }
+    fn wheel_kinematics(&self, t_s: f64, x: &[f64], v: &[f64], j: usize) -> WheelKinematics {
+        (**self).wheel_kinematics(t_s, x, v, j)
+    }
+    fn accelerations(
+        &mut self,
+        t_s: f64,
+        x: &[f64],
+        v: &[f64],
+        f: &[WheelForce],
+        a: &mut [f64],
+    ) -> Result<()> {
+        (**self).accelerations(t_s, x, v, f, a)
+    }
+    fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        (**self).initial_state()
+    }
+    fn static_dofs(&self) -> Vec<bool> {
+        (**self).static_dofs()
+    }
+    fn static_wheel_load_n(&self, j: usize) -> f64 {
+        (**self).static_wheel_load_n(j)
+    }
+    fn weight_n(&self) -> f64 {
+        (**self).weight_n()
+    }
+    fn speed_m_s(&self) -> f64 {
+        (**self).speed_m_s()
+    }
+    fn channel_names(&self) -> Vec<String> {
+        (**self).channel_names()
+    }
+    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+        (**self).channels(x, v, a, out)
+    }
+}
+
+/// Distance before the first wheel at t = 0 where the vehicle starts on the track, m: the
+/// irregularity fade-in lies ahead of it.
+const START_POSITION_M: f64 = 0.0;
+
+fn wheel_defects(case: &Case, wheel: usize, radius_m: f64) -> Vec<WheelDefect> {
+    case.defects
+        .iter()
+        .filter(|d| d.wheel == wheel)
+        .map(|d| {
+            let length_m = d.length_mm * 1e-3;
+            let start_angle_rad = d.start_angle_deg.to_radians();
+            match d.kind {
+                DefectKind::RoundedFlat => WheelDefect::RoundedFlat {
+                    length_m,
+                    depth_m: if d.depth_mm > 0.0 {
+                        d.depth_mm * 1e-3
+                    } else {
+                        rounded_flat_depth_m(length_m, radius_m)
+                    },
+                    start_angle_rad,
+                },
+                DefectKind::ChordFlat => WheelDefect::ChordFlat {
+                    length_m,
+                    depth_m: if d.depth_mm > 0.0 {
+                        d.depth_mm * 1e-3
+                    } else {
+                        chord_flat_depth_m(length_m.min(2.0 * radius_m), radius_m)
+                    },
+                    start_angle_rad,
+                },
+                DefectKind::Polygon => WheelDefect::Polygon {
+                    order: d.order,
+                    amplitude_m: d.amplitude_mm * 1e-3,
+                    phase_rad: d.phase_deg.to_radians(),
+                },
+            }
+        })
+        .collect()
+}
+
+impl Simulation {
+    /// Builds the model of `case`, solves its static equilibrium and sets up the run.
+    pub fn from_case(case: &Case, inputs: &ExternalInputs) -> Result<Self> {
+        case.validate()?;
+        let speed_m_s = case.run.speed_kmh / 3.6;
+        let vehicle: Box<dyn Vehicle> = match case.vehicle.model {
+            VehicleModel::SingleWheel => {
+                let s = &case.vehicle.single_wheel;
+                Box::new(SingleWheel::new(SingleWheelParams {
+                    unsprung_mass_kg: s.unsprung_mass_kg,
+                    sprung_mass_kg: s.sprung_mass_kg,
+                    primary_stiffness_n_m: s.primary_stiffness_n_m,
+                    primary_damping_ns_m: s.primary_damping_ns_m,
+                    wheel_radius_m: s.wheel_radius_m,
+                    speed_m_s,
+                    start_position_m: START_POSITION_M,
+                }))
+            }
+        };
+        let track = BallastedTrack::new(case.track.to_params())?;
+        let nw = vehicle.wheel_count();
+        let mut wheels = Vec::with_capacity(nw);
+        let mut hertz = Vec::with_capacity(nw);
+        for j in 0..nw {
+            let radius = vehicle.wheel_radius_m(j);
+            wheels.push(WheelProfile::new(
+                radius,
+                wheel_defects(case, j + 1, radius),
+                "defects",
+            )?);
+            let g = if case.contact.hertz_constant_m_n23 > 0.0 {
+                case.contact.hertz_constant_m_n23
+            } else {
+                case.contact.tread.contact_constant(radius)
+            };
+            hertz.push(HertzContact { g_m_n23: g });
+        }
+        let irregularity = build_irregularity(case, inputs, speed_m_s)?;
+        let mut system = System::new(vehicle, track, wheels, hertz, irregularity);
+
+        // Static equilibrium without excitations, starting with the wheels pressed into a rail
+        // lifted by the static Hertz compression (so every contact starts closed).
+        let (mut x, v) = system.initial_guess();
+        let lift = system.hertz[0].compression(system.vehicle.static_wheel_load_n(0));
+        let q0 = system.layout().track.start;
+        x[q0] = -system.track.uniform_mode_coordinate(lift);
+        system.excitations = false;
+        let free = system.static_dofs();
+        let static_iterations = static_equilibrium(&mut system, &mut x, &free)?;
+        let mut a = vec![0.0; x.len()];
+        system.accelerations(0.0, &x, &v, &mut a)?;
+        let static_wheel_forces_n: Vec<f64> = system.contacts().iter().map(|c| c.force_n).collect();
+        system.excitations = true;
+        let state = State::new(&mut system, 0.0, x, v)?;
+        Ok(Simulation {
+            case: case.clone(),
+            system,
+            state,
+            settings: RunSettings {
+                duration_s: case.run.duration_s,
+                time_step_s: case.run.time_step_s,
+            },
+            static_wheel_forces_n,
+            static_iterations,
+        })
+    }
+
+    /// Runs the simulation; `progress(fraction)` is called about a hundred times.
+    pub fn run(&mut self, progress: &mut dyn FnMut(f64)) -> Result<RunOutput> {
+        let channels = self.system.channel_count();
+        let every = (self.case.run.output_interval_s / self.case.run.time_step_s).round() as u64;
+        let settle = self.case.run.settle_time_s;
+        let capacity = ((self.case.run.duration_s - settle) / self.case.run.output_interval_s)
+            .ceil()
+            .max(0.0) as usize
+            + 2;
+        let mut recorder = Recorder::new(channels, every, capacity, settle);
+        let mut stats = StatsObserver::new(channels, settle);
+        let performance = {
+            let mut observers: [&mut dyn Observer; 2] = [&mut recorder, &mut stats];
+            run(
+                &mut self.system,
+                &mut self.state,
+                &self.settings,
+                &mut observers,
+                progress,
+            )?
+        };
+        let speed_m_s = self.system.vehicle.speed_m_s();
+        Ok(RunOutput {
+            channel_names: self.system.channel_names(),
+            time_s: recorder.time_s,
+            data: recorder.data,
+            stats: stats.stats,
+            static_wheel_forces_n: self.static_wheel_forces_n.clone(),
+            speed_m_s,
+            distance_m: speed_m_s * self.case.run.duration_s,
+            wheel_rotation_hz: speed_m_s
+                / (2.0 * std::f64::consts::PI * self.system.vehicle.wheel_radius_m(0)),
+            performance,
+        })
+    }
+}
+
+fn build_irregularity(
+    case: &Case,
+    inputs: &ExternalInputs,
+    _speed_m_s: f64,
+) -> Result<Option<IrregularityProfile>> {
+    match case.irregularity.kind {
+        IrregularityKind::None => Ok(None),
+        IrregularityKind::Measured => {
+            let points = inputs.measured_profile.as_ref().ok_or_else(|| {
+                Error::invalid(
+                    "irregularity.file",
+                    &case.irregularity.file,
+                    "the measured profile was not read",
+                )
+            })?;
+            Ok(Some(IrregularityProfile::from_points(
+                points,
+                "irregularity.file",
+            )?))
+        }
+        IrregularityKind::Spectrum => Err(Error::invalid(
+            "irregularity.kind",
+            "spectrum",
+            "not available yet",
+        )),
+    }
+}

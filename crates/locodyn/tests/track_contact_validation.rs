@@ -1,0 +1,216 @@
+//! Track, contact and wheel-flat checks of VALIDATION.md against closed forms.
+
+use locodyn::case::{Case, DefectCase, DefectKind};
+use locodyn::simulation::{ExternalInputs, Simulation};
+use locodyn::solver::SecondOrderModel;
+use locodyn::solver::zhai::{State, Zhai};
+use locodyn::track::{BallastedTrack, TrackParams};
+
+fn healthy_case() -> Case {
+    let mut c = Case::default();
+    c.defects.clear();
+    c
+}
+
+/// Static rail deflection under the wheel from the static equilibrium of the coupled model.
+fn static_rail_deflection(case: &Case) -> (f64, f64) {
+    let sim = Simulation::from_case(case, &ExternalInputs::default()).unwrap();
+    let c = sim.system.contacts()[0];
+    (c.rail_displacement_m, sim.static_wheel_forces_n[0])
+}
+
+/// VALIDATION.md "Track": static deflection under a single wheel load against the beam on
+/// elastic foundation, w0 = P·β/(2k), β = (k/(4EI))^(1/4), k = pad, ballast and subgrade in
+/// series per sleeper spacing (Timoshenko; Winkler foundation). Ballast shear off, because the
+/// Winkler formula has none. Discrete supports: stiffer at a sleeper, softer between sleepers.
+#[test]
+fn beam_on_elastic_foundation_static_deflection() {
+    let mut case = healthy_case();
+    case.track.ballast_shear_stiffness_n_m = 0.0;
+    case.track.rail_min_wavelength_m = 0.3;
+    let p = case.track.to_params();
+    let k = p.foundation_modulus_n_m2();
+    let beta = (k / (4.0 * p.bending_stiffness_n_m2())).powf(0.25);
+    let (w_at_sleeper, load) = static_rail_deflection(&case);
+    let w0 = load * beta / (2.0 * k);
+    let err = w_at_sleeper / w0 - 1.0;
+    assert!(
+        err.abs() < 0.05,
+        "at a sleeper: {w_at_sleeper} m vs BOEF {w0} m ({err:+.3})"
+    );
+    // The static load equals the wheel weight: (1200 + 11300) kg · g.
+    assert!(
+        (load / (12500.0 * 9.80665) - 1.0).abs() < 1e-6,
+        "static wheel load {load}"
+    );
+}
+
+/// Static deflection converges in the number of rail modes (shortest wavelength).
+#[test]
+fn static_deflection_converges_in_modes() {
+    let mut w = Vec::new();
+    for lmin in [2.18, 1.09, 0.545] {
+        let mut case = healthy_case();
+        case.track.rail_min_wavelength_m = lmin;
+        w.push(static_rail_deflection(&case).0);
+    }
+    let d1 = (w[1] - w[0]).abs();
+    let d2 = (w[2] - w[1]).abs();
+    assert!(d2 < 0.5 * d1, "differences must shrink: {w:?}");
+    assert!(d2 / w[2] < 0.02, "{w:?}");
+}
+
+struct TrackOnly(BallastedTrack);
+
+impl SecondOrderModel for TrackOnly {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn accelerations(
+        &mut self,
+        _t: f64,
+        x: &[f64],
+        v: &[f64],
+        a: &mut [f64],
+    ) -> locodyn::Result<()> {
+        self.0.accelerations(x, v, a);
+        Ok(())
+    }
+}
+
+/// VALIDATION.md "Track": pinned–pinned resonance of the discretely supported rail near
+/// (π/l_s)²·√(EI/m)/(2π) (Euler beam): the point receptance midway between sleepers peaks there,
+/// while at a sleeper it does not.
+#[test]
+fn pinned_pinned_resonance() {
+    let p = TrackParams {
+        rail_min_wavelength_m: 0.545 * 2.0 / 3.0,
+        sleeper_count: 64,
+        ..TrackParams::default()
+    };
+    let f_pp = (std::f64::consts::PI / p.sleeper_spacing_m).powi(2)
+        * (p.bending_stiffness_n_m2() / p.rail_mass_kg_m).sqrt()
+        / (2.0 * std::f64::consts::PI);
+    let response = |x_m: f64| -> (f64, f64) {
+        let mut model = TrackOnly(BallastedTrack::new(p.clone()).unwrap());
+        let modes = model.0.mode_count();
+        let mut shape = vec![0.0; modes];
+        model.0.mode_shapes_at(x_m, &mut shape);
+        let n = model.dof();
+        let mut v = vec![0.0; n];
+        v[..modes].copy_from_slice(&shape); // unit impulse at x_m
+        let mut s = State::new(&mut model, 0.0, vec![0.0; n], v).unwrap();
+        let mut z = Zhai::new(n);
+        let dt = 1e-5;
+        let samples: Vec<f64> = (0..4000)
+            .map(|_| {
+                z.step(&mut model, &mut s, dt).unwrap();
+                BallastedTrack::rail_at(&shape, &s.x[..modes])
+            })
+            .collect();
+        // Direct DFT magnitude at 1..3 kHz, the largest peak.
+        let mut best = (0.0, 0.0);
+        let mut f = 1000.0;
+        while f <= 3000.0 {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, y) in samples.iter().enumerate() {
+                let ph = 2.0 * std::f64::consts::PI * f * i as f64 * dt;
+                re += y * ph.cos();
+                im += y * ph.sin();
+            }
+            let mag = (re * re + im * im).sqrt();
+            if mag > best.1 {
+                best = (f, mag);
+            }
+            f += 5.0;
+        }
+        best
+    };
+    let (f_mid, m_mid) = response(0.5 * p.sleeper_spacing_m);
+    let (_, m_sleeper) = response(0.0);
+    assert!(
+        (f_mid / f_pp - 1.0).abs() < 0.03,
+        "peak {f_mid} Hz vs pinned-pinned {f_pp} Hz"
+    );
+    assert!(
+        m_mid > 3.0 * m_sleeper,
+        "the peak is a mid-span resonance: {m_mid} vs {m_sleeper}"
+    );
+}
+
+fn flat_case(length_mm: f64, speed_kmh: f64) -> Case {
+    let mut c = Case::default();
+    c.run.speed_kmh = speed_kmh;
+    c.run.duration_s = 0.6;
+    c.run.settle_time_s = 0.0;
+    c.defects = vec![DefectCase {
+        wheel: 1,
+        kind: DefectKind::RoundedFlat,
+        length_mm,
+        start_angle_deg: 30.0,
+        ..DefectCase::default()
+    }];
+    c
+}
+
+fn force_extremes(case: &Case) -> (f64, f64) {
+    let mut sim = Simulation::from_case(case, &ExternalInputs::default()).unwrap();
+    let out = sim.run(&mut |_| {}).unwrap();
+    let s = out.stats[0];
+    (s.min, s.max)
+}
+
+/// VALIDATION.md "Wheel–rail contact and flat": on a rigid track a haversine flat with
+/// D = L²/(16R) first loses contact at V_c = √(8·R·P0/m_u)/π whatever its length (from the
+/// curvature demand (D/2)(2πV/L)² = P0/m_u); with track compliance the threshold rises. On the
+/// default (compliant) track the wheel keeps contact at V_c for 40 and 60 mm flats, and a long
+/// 120 mm flat, which excites the wheel–track resonance harder, loses it by 3·V_c.
+#[test]
+fn flat_contact_loss_threshold_rises_with_track_compliance() {
+    let m_u: f64 = 1200.0;
+    let p0 = 12500.0 * 9.80665;
+    let v_c = (8.0 * 0.625 * p0 / m_u).sqrt() / std::f64::consts::PI;
+    assert!((v_c * 3.6 - 25.9).abs() < 0.1, "V_c = {} km/h", v_c * 3.6);
+    for length_mm in [40.0, 60.0] {
+        let (min, _) = force_extremes(&flat_case(length_mm, v_c * 3.6));
+        assert!(
+            min > 0.5 * p0,
+            "L = {length_mm} mm keeps contact at V_c: min {min} N"
+        );
+    }
+    let (min, _) = force_extremes(&flat_case(120.0, 3.0 * v_c * 3.6));
+    assert_eq!(min, 0.0, "a 120 mm flat loses contact at 3 V_c");
+}
+
+/// The flat's impact repeats once per wheel revolution, at f_w = v/(2πR) (VALIDATION.md).
+#[test]
+fn flat_impact_repeats_once_per_revolution() {
+    let mut case = flat_case(40.0, 80.0);
+    case.run.duration_s = 1.0;
+    let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+    let out = sim.run(&mut |_| {}).unwrap();
+    let f = &out.data[0];
+    let t = &out.time_s;
+    let static_load = out.static_wheel_forces_n[0];
+    // Times where the force first exceeds 1.5× static after a quiet spell.
+    let mut hits = Vec::new();
+    let mut last = -1.0;
+    for (ti, fi) in t.iter().zip(f) {
+        if *fi > 1.2 * static_load && ti - last > 0.05 {
+            hits.push(*ti);
+            last = *ti;
+        }
+        if *fi > 1.2 * static_load {
+            last = *ti;
+        }
+    }
+    let period = 2.0 * std::f64::consts::PI * 0.625 / (80.0 / 3.6);
+    assert!(hits.len() >= 4, "impacts {hits:?}");
+    for w in hits.windows(2) {
+        assert!(
+            ((w[1] - w[0]) / period - 1.0).abs() < 0.01,
+            "spacing {} vs {period}",
+            w[1] - w[0]
+        );
+    }
+}
