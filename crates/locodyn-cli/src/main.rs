@@ -2,9 +2,13 @@
 
 mod cmd_bearing;
 mod cmd_gear;
+mod cmd_init;
+mod cmd_run;
 mod cmd_track;
 mod exit;
+mod output;
 mod plot;
+mod report;
 
 use clap::{Parser, Subcommand};
 
@@ -18,6 +22,10 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run one case (a TOML file, or the built-in reference case) and write its results.
+    Run(cmd_run::RunArgs),
+    /// Write a complete, commented case file: every key, its unit, default and source.
+    Init(cmd_init::InitArgs),
     /// Rolling-bearing calculators: ISO 281 / ISO 76 ratings, Lundberg–Palmgren, ISO/TS 16281.
     Bearing(cmd_bearing::BearingArgs),
     /// Gear calculators: time-varying mesh stiffness, contact ratio.
@@ -29,6 +37,8 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(args) => cmd_run::run(args),
+        Command::Init(args) => cmd_init::run(args),
         Command::Bearing(args) => cmd_bearing::run(args),
         Command::Gear(args) => cmd_gear::run(args),
         Command::Track(args) => cmd_track::run(args),

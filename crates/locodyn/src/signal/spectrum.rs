@@ -238,8 +238,7 @@ pub fn find_peak_near(
     }
     let mut best: Option<usize> = None;
     for (i, (&f, &v)) in frequency.iter().zip(values).enumerate() {
-        if (f - target).abs() <= tolerance && v.is_finite() && best.is_none_or(|b| v > values[b])
-        {
+        if (f - target).abs() <= tolerance && v.is_finite() && best.is_none_or(|b| v > values[b]) {
             best = Some(i);
         }
     }
@@ -396,14 +395,14 @@ mod tests {
         let (n, fs) = (4096, 1000.0);
         let df = fs / n as f64;
         let f = 100.5 * df;
-        let s = amplitude_spectrum(&sine(n, fs, f, 1.0, 0.0), fs, SpectrumOptions::default())
-            .unwrap();
+        let s =
+            amplitude_spectrum(&sine(n, fs, f, 1.0, 0.0), fs, SpectrumOptions::default()).unwrap();
         let p = s.peak_near(f, 1.5 * df).unwrap();
         let loss_db = 20.0 * p.value.log10();
         assert!((loss_db + 1.42).abs() < 0.01, "{loss_db} dB");
         let f2 = 100.3 * df;
-        let s = amplitude_spectrum(&sine(n, fs, f2, 1.0, 0.0), fs, SpectrumOptions::default())
-            .unwrap();
+        let s =
+            amplitude_spectrum(&sine(n, fs, f2, 1.0, 0.0), fs, SpectrumOptions::default()).unwrap();
         let p = s.peak_near(f2, 1.5 * df).unwrap();
         assert!((p.interpolated_frequency - f2).abs() < 0.1 * df);
     }

@@ -215,7 +215,9 @@ mod tests {
 
     #[test]
     fn merge_equals_single_pass() {
-        let x: Vec<f64> = (0..500).map(|i| ((i * 37) % 101) as f64 * 0.3 - 7.0).collect();
+        let x: Vec<f64> = (0..500)
+            .map(|i| ((i * 37) % 101) as f64 * 0.3 - 7.0)
+            .collect();
         let whole = RunningStats::from_slice(&x);
         let mut a = RunningStats::from_slice(&x[..123]);
         a.merge(&RunningStats::from_slice(&x[123..]));
