@@ -1,9 +1,55 @@
-//! Criterion benchmarks of the hot paths.
-use criterion::{Criterion, criterion_group, criterion_main};
+//! Criterion benchmarks of the vehicle–track hot paths: one coupled step, the track forces
+//! alone, and a whole 10 s single-wheel run at 80 km/h (the real-time factor of README).
 
-fn placeholder(c: &mut Criterion) {
-    c.bench_function("noop", |b| b.iter(|| 1 + 1));
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use locodyn::case::Case;
+use locodyn::simulation::{ExternalInputs, Simulation};
+use locodyn::solver::zhai::Zhai;
+use locodyn::track::{BallastedTrack, TrackParams};
+
+fn vehicle_track_step(c: &mut Criterion) {
+    let case = Case::default();
+    let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+    let mut zhai = Zhai::new(sim.state.x.len());
+    let dt = case.run.time_step_s;
+    c.bench_function("single_wheel_vehicle_track_step", |b| {
+        b.iter(|| {
+            zhai.step(&mut sim.system, &mut sim.state, black_box(dt))
+                .unwrap()
+        })
+    });
 }
 
-criterion_group!(benches, placeholder);
+fn track_forces(c: &mut Criterion) {
+    let mut track = BallastedTrack::new(TrackParams::default()).unwrap();
+    let n = track.dof();
+    let x: Vec<f64> = (0..n).map(|i| 1e-5 * (i as f64).sin()).collect();
+    let v: Vec<f64> = (0..n).map(|i| 1e-3 * (i as f64).cos()).collect();
+    let mut a = vec![0.0; n];
+    c.bench_function("track_accelerations_128_sleepers", |b| {
+        b.iter(|| track.accelerations(black_box(&x), black_box(&v), &mut a))
+    });
+}
+
+fn single_wheel_run_10s(c: &mut Criterion) {
+    let mut group = c.benchmark_group("runs");
+    group.sample_size(10);
+    group.bench_function("single_wheel_10s_80kmh_30mm_flat", |b| {
+        b.iter(|| {
+            let mut sim =
+                Simulation::from_case(&Case::default(), &ExternalInputs::default()).unwrap();
+            sim.run(&mut |_| {}).unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    vehicle_track_step,
+    track_forces,
+    single_wheel_run_10s
+);
 criterion_main!(benches);

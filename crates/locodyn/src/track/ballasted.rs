@@ -163,6 +163,9 @@ pub struct BallastedTrack {
     c: f64,
     omega2: Vec<f64>,
     two_zeta_omega: Vec<f64>,
+    /// Per harmonic k (index k − 1): the DFT bin its sleeper values alias onto, and the sign
+    /// s_k of its sine part there (−1 for bins k mod N ≤ N/2, +1 above, 0 at bins 0 and N/2).
+    fold: Vec<(usize, f64)>,
     r2c: Arc<dyn RealToComplex<f64>>,
     c2r: Arc<dyn ComplexToReal<f64>>,
     spectrum: Vec<Complex<f64>>,
@@ -199,6 +202,18 @@ impl BallastedTrack {
                 two_zeta_omega[idx] = 2.0 * p.rail_modal_damping_ratio * w2.sqrt();
             }
         }
+        let fold = (1..=harmonics)
+            .map(|k| {
+                let r = k % n;
+                if r == 0 || 2 * r == n {
+                    (r, 0.0)
+                } else if 2 * r < n {
+                    (r, -1.0)
+                } else {
+                    (n - r, 1.0)
+                }
+            })
+            .collect();
         let mut planner = RealFftPlanner::<f64>::new();
         let r2c = planner.plan_fft_forward(n);
         let c2r = planner.plan_fft_inverse(n);
@@ -211,6 +226,7 @@ impl BallastedTrack {
             c: (2.0 / m_l).sqrt(),
             omega2,
             two_zeta_omega,
+            fold,
             spectrum: vec![Complex::new(0.0, 0.0); n / 2 + 1],
             real: vec![0.0; n],
             scratch: vec![Complex::new(0.0, 0.0); scratch_len],
@@ -285,7 +301,6 @@ impl BallastedTrack {
     pub fn accelerations(&mut self, x: &[f64], v: &[f64], a: &mut [f64]) {
         let modes = self.mode_count();
         let n = self.n;
-        let half = n / 2;
         let (kp, cp) = (self.p.pad_stiffness_n_m, self.p.pad_damping_ns_m);
         let (q, zs, zb) = (&x[..modes], &x[modes..modes + n], &x[modes + n..]);
         let (qd, vs, vb) = (&v[..modes], &v[modes..modes + n], &v[modes + n..]);
@@ -295,22 +310,18 @@ impl BallastedTrack {
             *s = Complex::new(0.0, 0.0);
         }
         self.spectrum[0].re = self.c0 * (kp * q[0] + cp * qd[0]);
-        for k in 1..=self.harmonics {
-            let uc = kp * q[2 * k - 1] + cp * qd[2 * k - 1];
-            let us = kp * q[2 * k] + cp * qd[2 * k];
-            let r = k % n;
-            if r == 0 {
-                self.spectrum[0].re += self.c * uc;
-            } else if r < half {
-                self.spectrum[r] += Complex::new(0.5 * self.c * uc, -0.5 * self.c * us);
-            } else if r == half {
-                self.spectrum[half].re += self.c * uc;
-            } else {
-                self.spectrum[n - r] += Complex::new(0.5 * self.c * uc, 0.5 * self.c * us);
-            }
+        // Bins 0 and N/2 take the cosine part at full weight, the others at half weight.
+        let (c, half_c) = (self.c, 0.5 * self.c);
+        for (k, &(bin, sign)) in self.fold.iter().enumerate() {
+            let (ic, is) = (2 * k + 1, 2 * k + 2);
+            let uc = kp * q[ic] + cp * qd[ic];
+            let us = kp * q[is] + cp * qd[is];
+            let wc = if sign == 0.0 { c } else { half_c };
+            self.spectrum[bin].re += wc * uc;
+            self.spectrum[bin].im += half_c * sign * us;
         }
         self.spectrum[0].im = 0.0;
-        self.spectrum[half].im = 0.0;
+        self.spectrum[n / 2].im = 0.0;
         // The imaginary parts of the first and last bins are zero, so this cannot fail.
         let _ =
             self.c2r
@@ -346,18 +357,12 @@ impl BallastedTrack {
             self.r2c
                 .process_with_scratch(&mut self.real, &mut self.spectrum, &mut self.scratch);
         a_modes[0] = -self.c0 * self.spectrum[0].re;
-        for k in 1..=self.harmonics {
-            let r = k % n;
-            let (cos_sum, sin_sum) = if r <= half {
-                (self.spectrum[r].re, -self.spectrum[r].im)
-            } else {
-                (self.spectrum[n - r].re, self.spectrum[n - r].im)
-            };
-            let (ic, is) = (2 * k - 1, 2 * k);
-            a_modes[ic] =
-                -self.c * cos_sum - self.omega2[ic] * q[ic] - self.two_zeta_omega[ic] * qd[ic];
-            a_modes[is] =
-                -self.c * sin_sum - self.omega2[is] * q[is] - self.two_zeta_omega[is] * qd[is];
+        for (k, &(bin, sign)) in self.fold.iter().enumerate() {
+            let (ic, is) = (2 * k + 1, 2 * k + 2);
+            let cos_sum = self.spectrum[bin].re;
+            let sin_sum = sign * self.spectrum[bin].im;
+            a_modes[ic] = -c * cos_sum - self.omega2[ic] * q[ic] - self.two_zeta_omega[ic] * qd[ic];
+            a_modes[is] = -c * sin_sum - self.omega2[is] * q[is] - self.two_zeta_omega[is] * qd[is];
         }
     }
 
