@@ -214,3 +214,48 @@ fn flat_impact_repeats_once_per_revolution() {
         );
     }
 }
+
+/// Peak and minimum wheel–rail force over at least three flat impacts (after 0.2 s settling),
+/// on the default track, for the issue-2 flat-impact case.
+fn impact_extremes(length_mm: f64, speed_kmh: f64) -> (f64, f64) {
+    let mut c = flat_case(length_mm, speed_kmh);
+    let revolution_s = 2.0 * std::f64::consts::PI * 0.625 / (speed_kmh / 3.6);
+    c.run.settle_time_s = 0.2;
+    c.run.duration_s = 0.2 + 3.2 * revolution_s;
+    force_extremes(&c)
+}
+
+/// Flat impact versus speed, 20–120 km/h, 40 and 60 mm rounded flats (D = L²/16R), default
+/// track, 122.6 kN wheel load: the peak force rises with speed at every step and is higher for
+/// the deeper flat; the minimum falls with speed and is lower for the deeper flat, which loses
+/// contact first (at 140 km/h, where the 40 mm flat still keeps it). The table is printed for
+/// README (`--nocapture`).
+#[test]
+fn flat_impact_versus_speed() {
+    let speeds = [20.0, 40.0, 60.0, 80.0, 100.0, 120.0, 140.0];
+    let mut table = Vec::new();
+    for &v in &speeds {
+        let a = impact_extremes(40.0, v);
+        let b = impact_extremes(60.0, v);
+        eprintln!(
+            "| {v:.0} | {:.1} | {:.1} | {:.1} | {:.1} |",
+            a.1 / 1e3,
+            a.0 / 1e3,
+            b.1 / 1e3,
+            b.0 / 1e3
+        );
+        table.push((a, b));
+    }
+    let p0 = 12500.0 * 9.80665;
+    for (i, (a, b)) in table.iter().enumerate() {
+        assert!(b.1 > a.1 && b.0 < a.0, "at {} km/h the 60 mm flat is harsher", speeds[i]);
+        assert!(a.1 > p0 && a.0 < p0);
+    }
+    for w in table.windows(2) {
+        assert!(w[1].0.1 > w[0].0.1 && w[1].1.1 > w[0].1.1, "peaks rise with speed");
+        assert!(w[1].0.0 < w[0].0.0 || w[1].0.0 == 0.0, "minima fall with speed");
+    }
+    let last = table[table.len() - 1];
+    assert_eq!(last.1.0, 0.0, "the 60 mm flat loses contact at 140 km/h");
+    assert!(last.0.0 > 0.0, "the 40 mm flat keeps contact at 140 km/h");
+}
