@@ -1,5 +1,6 @@
 //! Wheel–rail interaction: Hertz normal contact and wheel defects.
 
+pub mod creep;
 pub mod defect;
 pub mod hertz;
 

@@ -3,10 +3,12 @@
 //! - [`single_wheel`]: unsprung mass on the rail, primary spring–damper, sprung mass; constant
 //!   forward speed. For flat-impact studies and validation.
 
+pub mod locomotive;
 pub mod single_wheel;
 
 use crate::Result;
 
+pub use locomotive::{Locomotive, LocomotiveParams};
 pub use single_wheel::{SingleWheel, SingleWheelParams};
 
 /// Kinematics of one wheel at its contact with the rail.

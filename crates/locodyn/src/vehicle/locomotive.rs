@@ -1,0 +1,666 @@
+//! Planar Co′Co′ (or any axle layout) locomotive with axle-hung, nose-suspended traction motors
+//! driving the wheelsets through spur gears (MODEL.md §2, §4).
+//!
+//! # Bodies and DOFs
+//! Car body, bogie frames and motor housings: `x, z, β` (β pitch, positive nose-down, i.e. it
+//! turns +x towards +z). Wheelsets (axle boxes lumped in): `x, z, θ` (θ rotation in the rolling
+//! sense, positive when running forward). Rotors: `x, z, θ_r` (θ_r in the pinion's forward-running
+//! sense, opposite to the wheel's, see [`crate::gear::mesh`]). Translations are perturbations of
+//! the nominal positions, which move forward at the reference speed; rotations are absolute.
+//!
+//! # Planar convention
+//! Both wheels of a wheelset are identical and run on identical rails, so one rail is modelled
+//! and each wheelset receives twice the wheel–rail and creep force of its modelled wheel. Wheel
+//! defects act on both wheels of their wheelset.
+//!
+//! # Connections
+//! Spring–damper elements between body points (the point of a body at forward offset `l` and
+//! downward offset `h` from its centre of gravity moves by `Δx = x − h·β`, `Δz = z + l·β`):
+//! secondary suspension and traction rods (body–bogie), primary suspension and axle-box pull rods
+//! (bogie–wheelset), motor suspension bearings (motor–axle), hanger rods (motor nose–bogie) and,
+//! for now, a linear radial spring standing for the motor bearings (rotor–motor). The gear mesh
+//! couples rotor and wheelset; the electromagnetic torque acts on the rotor and its reaction on
+//! the motor housing; creep forces act at the contact, running resistance on the car body.
+
+use super::{Vehicle, WheelForce, WheelKinematics};
+use crate::constants::GRAVITY_M_S2;
+use crate::contact::creep::{CreepModel, CreepParams};
+use crate::gear::geometry::{GearPair, GearPairParams};
+use crate::gear::mesh::{GearMesh, MeshExcitation, MeshState, equivalent_mass, mesh_damping};
+use crate::gear::tvms::{MeshStiffness, TvmsOptions};
+use crate::{Error, Result};
+
+/// Parameters of the locomotive, SI. Defaults: an HXD1C-class Co′Co′ heavy-haul locomotive;
+/// public data where available (dynamics.md §3.1), otherwise estimates (§3.4), as documented on
+/// each field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LocomotiveParams {
+    /// Car body mass, kg (estimate: 150 t service mass minus bogies, wheelsets and motors).
+    pub car_body_mass_kg: f64,
+    /// Car body pitch inertia, kg·m² (estimate, dynamics.md §3.4).
+    pub car_body_pitch_inertia_kg_m2: f64,
+    /// Height of the car body centre of gravity above the rail, m (estimate).
+    pub car_body_cg_height_m: f64,
+    /// Bogie frame mass, kg (estimate, §3.4).
+    pub bogie_mass_kg: f64,
+    /// Bogie frame pitch inertia, kg·m² (estimate, §3.4).
+    pub bogie_pitch_inertia_kg_m2: f64,
+    /// Height of the bogie frame centre of gravity above the rail, m (estimate).
+    pub bogie_cg_height_m: f64,
+    /// Forward positions of the bogie centres from the car body centre, m (front first).
+    pub bogie_positions_m: Vec<f64>,
+    /// Forward positions of the wheelsets from their bogie centre, m, one list per bogie.
+    pub wheelset_positions_m: Vec<Vec<f64>>,
+    /// Wheelset mass with gear wheel and axle boxes, kg (estimate, §3.4).
+    pub wheelset_mass_kg: f64,
+    /// Wheelset polar inertia with gear wheel, kg·m² (estimate, §3.4).
+    pub wheelset_polar_inertia_kg_m2: f64,
+    /// Wheel rolling radius, m (1250 mm new wheel, §3.1 [C]).
+    pub wheel_radius_m: f64,
+    /// Motor housing (stator and gear case) mass, kg (estimate, §3.4).
+    pub motor_mass_kg: f64,
+    /// Motor housing pitch inertia, kg·m² (estimate, §3.4).
+    pub motor_pitch_inertia_kg_m2: f64,
+    /// Horizontal distance from the axle to the motor centre of gravity, m (estimate).
+    pub motor_cg_offset_m: f64,
+    /// Horizontal distance from the axle to the motor nose (hanger rod), m (estimate).
+    pub motor_nose_offset_m: f64,
+    /// Side of each motor relative to its axle: +1 ahead, −1 behind (estimate: motors toward
+    /// the bogie centre in a mirrored layout).
+    pub motor_sides: Vec<f64>,
+    /// Elevation of the pinion centre above the axle centre seen from the axle, rad (estimate).
+    pub pinion_elevation_rad: f64,
+    /// Rotor mass, kg (estimate).
+    pub rotor_mass_kg: f64,
+    /// Rotor polar inertia, kg·m² (estimate, §3.4: 15–30).
+    pub rotor_polar_inertia_kg_m2: f64,
+    /// Secondary vertical stiffness per bogie, N/m (estimate, §3.4).
+    pub secondary_vertical_stiffness_n_m: f64,
+    /// Secondary vertical damping per bogie, N·s/m (estimate, §3.4).
+    pub secondary_vertical_damping_ns_m: f64,
+    /// Height of the secondary springs above the rail, m (estimate).
+    pub secondary_height_m: f64,
+    /// Traction rod stiffness per bogie, N/m (estimate, §3.4).
+    pub traction_rod_stiffness_n_m: f64,
+    /// Traction rod damping per bogie, N·s/m (estimate).
+    pub traction_rod_damping_ns_m: f64,
+    /// Height of the (low-level) traction rods above the rail, m (estimate).
+    pub traction_rod_height_m: f64,
+    /// Primary vertical stiffness per wheelset (two axle boxes), N/m (estimate, §3.4).
+    pub primary_vertical_stiffness_n_m: f64,
+    /// Primary vertical damping per wheelset, N·s/m (estimate, §3.4).
+    pub primary_vertical_damping_ns_m: f64,
+    /// Axle-box pull rod (primary longitudinal) stiffness per wheelset, N/m (estimate).
+    pub primary_longitudinal_stiffness_n_m: f64,
+    /// Primary longitudinal damping per wheelset, N·s/m (estimate).
+    pub primary_longitudinal_damping_ns_m: f64,
+    /// Motor hanger rod stiffness, N/m (estimate, §3.4).
+    pub motor_hanger_stiffness_n_m: f64,
+    /// Motor hanger rod damping, N·s/m (estimate).
+    pub motor_hanger_damping_ns_m: f64,
+    /// Motor suspension (motor–axle) bearing stiffness, N/m, both directions (estimate, §3.4).
+    pub motor_axle_bearing_stiffness_n_m: f64,
+    /// Motor suspension bearing damping, N·s/m (estimate).
+    pub motor_axle_bearing_damping_ns_m: f64,
+    /// Radial stiffness of the two motor bearings together (rotor–motor), N/m (estimate:
+    /// two NU 2xx bearings of about 5e8 N/m each near 10 kN, bearing.md §4).
+    pub motor_bearing_stiffness_n_m: f64,
+    /// Radial damping of the motor bearings, N·s/m (estimate).
+    pub motor_bearing_damping_ns_m: f64,
+    /// Gear pair.
+    pub gear: GearPairParams,
+    /// Half backlash along the line of action, m (estimate).
+    pub gear_half_backlash_m: f64,
+    /// Mesh damping ratio ζ (dynamics.md §4.4 [M]: 0.07–0.1 typical).
+    pub gear_mesh_damping_ratio: f64,
+    /// Creep force model.
+    pub creep: CreepParams,
+    /// Davis running resistance of the locomotive w = a + b·v + c·v², N per kN of weight, v in
+    /// km/h: coefficients (a, b, c) ([M]: the Chinese resistance formula for electric
+    /// locomotives of TB/T 1407 as commonly quoted; verify).
+    pub locomotive_resistance_n_kn: [f64; 3],
+    /// Mass of the hauled train, kg (estimate: a 5000 t heavy-haul train).
+    pub trailing_mass_kg: f64,
+    /// Davis resistance of the hauled wagons, N/kN, v in km/h ([M]: loaded freight wagons on
+    /// roller bearings, TB/T 1407 as commonly quoted; verify).
+    pub trailing_resistance_n_kn: [f64; 3],
+    /// Reference (held) speed, m/s.
+    pub speed_m_s: f64,
+    /// Proportional gain of the speed controller, N·m per m/s per motor (estimate: about 1 s
+    /// response of the whole train).
+    pub speed_gain_nm_s_m: f64,
+    /// Integral gain of the speed controller, N·m per m per motor (estimate).
+    pub speed_integral_gain_nm_m: f64,
+    /// Time over which the feed-forward torque ramps up from zero at the start, s (estimate).
+    pub torque_ramp_s: f64,
+}
+
+impl Default for LocomotiveParams {
+    fn default() -> Self {
+        LocomotiveParams {
+            car_body_mass_kg: 91_200.0,
+            car_body_pitch_inertia_kg_m2: 3.0e6,
+            car_body_cg_height_m: 2.0,
+            bogie_mass_kg: 12_000.0,
+            bogie_pitch_inertia_kg_m2: 3.0e4,
+            bogie_cg_height_m: 0.9,
+            bogie_positions_m: vec![5.65, -5.65],
+            wheelset_positions_m: vec![vec![2.125, -0.125, -2.125], vec![2.125, 0.125, -2.125]],
+            wheelset_mass_kg: 3000.0,
+            wheelset_polar_inertia_kg_m2: 220.0,
+            wheel_radius_m: 0.625,
+            motor_mass_kg: 2300.0,
+            motor_pitch_inertia_kg_m2: 450.0,
+            motor_cg_offset_m: 0.35,
+            motor_nose_offset_m: 0.95,
+            motor_sides: vec![-1.0, -1.0, 1.0, -1.0, 1.0, 1.0],
+            pinion_elevation_rad: 0.0,
+            rotor_mass_kg: 500.0,
+            rotor_polar_inertia_kg_m2: 20.0,
+            secondary_vertical_stiffness_n_m: 4.0e6,
+            secondary_vertical_damping_ns_m: 8.0e4,
+            secondary_height_m: 1.2,
+            traction_rod_stiffness_n_m: 1.5e7,
+            traction_rod_damping_ns_m: 2.0e4,
+            traction_rod_height_m: 0.5,
+            primary_vertical_stiffness_n_m: 3.6e6,
+            primary_vertical_damping_ns_m: 8.0e4,
+            primary_longitudinal_stiffness_n_m: 2.0e7,
+            primary_longitudinal_damping_ns_m: 2.0e4,
+            motor_hanger_stiffness_n_m: 1.0e7,
+            motor_hanger_damping_ns_m: 2.0e4,
+            motor_axle_bearing_stiffness_n_m: 5.0e8,
+            motor_axle_bearing_damping_ns_m: 5.0e4,
+            motor_bearing_stiffness_n_m: 1.0e9,
+            motor_bearing_damping_ns_m: 2.0e3,
+            gear: GearPairParams::hxd1c_estimate(),
+            gear_half_backlash_m: 0.1e-3,
+            gear_mesh_damping_ratio: 0.07,
+            creep: CreepParams::default(),
+            locomotive_resistance_n_kn: [1.20, 0.0065, 0.000279],
+            trailing_mass_kg: 5.0e6,
+            trailing_resistance_n_kn: [0.92, 0.0048, 0.000125],
+            speed_m_s: 80.0 / 3.6,
+            speed_gain_nm_s_m: 3000.0,
+            speed_integral_gain_nm_m: 1500.0,
+            torque_ramp_s: 0.2,
+        }
+    }
+}
+
+impl LocomotiveParams {
+    /// Number of wheelsets.
+    pub fn wheelset_count(&self) -> usize {
+        self.wheelset_positions_m.iter().map(Vec::len).sum()
+    }
+
+    /// Total mass of the locomotive, kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        let n = self.wheelset_count() as f64;
+        self.car_body_mass_kg
+            + self.bogie_positions_m.len() as f64 * self.bogie_mass_kg
+            + n * (self.wheelset_mass_kg + self.motor_mass_kg + self.rotor_mass_kg)
+    }
+
+    /// Running resistance of locomotive and train at `speed_m_s`, N.
+    pub fn resistance_n(&self, speed_m_s: f64) -> f64 {
+        let v = speed_m_s * 3.6;
+        let davis = |c: &[f64; 3]| c[0] + c[1] * v + c[2] * v * v;
+        let w_loco_kn = self.total_mass_kg() * GRAVITY_M_S2 / 1e3;
+        let w_train_kn = self.trailing_mass_kg * GRAVITY_M_S2 / 1e3;
+        davis(&self.locomotive_resistance_n_kn) * w_loco_kn + davis(&self.trailing_resistance_n_kn) * w_train_kn
+    }
+}
+
+/// Indices of one body's DOFs.
+#[derive(Debug, Clone, Copy)]
+struct Body {
+    x: usize,
+    z: usize,
+    /// Pitch (housings, frames, car body) or rotation (wheelsets, rotors).
+    r: usize,
+    /// Whether `r` is a pitch angle that moves attachment points.
+    pitching: bool,
+}
+
+/// A spring–damper between a point of body `a` and a point of body `b`.
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    a: usize,
+    la: f64,
+    ha: f64,
+    b: usize,
+    lb: f64,
+    hb: f64,
+    kx: f64,
+    cx: f64,
+    kz: f64,
+    cz: f64,
+}
+
+/// Kinds of link, for output channels.
+const LINK_MOTOR_BEARING: usize = 5;
+
+/// The locomotive model.
+pub struct Locomotive {
+    p: LocomotiveParams,
+    bodies: Vec<Body>,
+    masses: Vec<(f64, f64)>,
+    links: Vec<(usize, Link)>,
+    /// Body index of car body, bogies, wheelsets, motors, rotors.
+    car: usize,
+    bogies: Vec<usize>,
+    wheelsets: Vec<usize>,
+    motors: Vec<usize>,
+    rotors: Vec<usize>,
+    wheelset_x0_m: Vec<f64>,
+    mesh: GearMesh,
+    stiffness: MeshStiffness,
+    gear_ratio: f64,
+    creep: CreepModel,
+    dof: usize,
+    feed_forward_nm: f64,
+    integral_m: f64,
+    last_t_s: f64,
+    // Per-step results for output channels (no allocation in the loop).
+    torque_nm: f64,
+    mesh_force_n: Vec<f64>,
+    creep_force_n: Vec<f64>,
+    bearing_force_n: Vec<[f64; 2]>,
+}
+
+impl std::fmt::Debug for Locomotive {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Locomotive").field("wheelsets", &self.wheelsets.len()).finish()
+    }
+}
+
+impl Locomotive {
+    /// Builds the locomotive; `key` is the case table for error messages.
+    pub fn new(p: LocomotiveParams, key: &str) -> Result<Self> {
+        let nw = p.wheelset_count();
+        if p.bogie_positions_m.len() != p.wheelset_positions_m.len() || nw == 0 {
+            return Err(Error::invalid(
+                format!("{key}.wheelset_positions_m"),
+                format!("{:?}", p.wheelset_positions_m),
+                format!("allowed: one non-empty list per bogie ({} bogies)", p.bogie_positions_m.len()),
+            ));
+        }
+        if p.motor_sides.len() != nw || p.motor_sides.iter().any(|s| *s != 1.0 && *s != -1.0) {
+            return Err(Error::invalid(
+                format!("{key}.motor_sides"),
+                format!("{:?}", p.motor_sides),
+                format!("allowed: one value per wheelset ({nw}), each +1 (ahead) or -1 (behind)"),
+            ));
+        }
+        let pair = GearPair::new(p.gear.clone())?;
+        let stiffness = MeshStiffness::new(&pair, &TvmsOptions::default())?;
+        let rb1 = pair.pinion.base_radius_m;
+        let rb2 = pair.gear.base_radius_m;
+        let centre_distance = pair.centre_distance_m;
+        let m_e = equivalent_mass(p.rotor_polar_inertia_kg_m2, p.wheelset_polar_inertia_kg_m2, rb1, rb2)?;
+        let c_m = mesh_damping(p.gear_mesh_damping_ratio, stiffness.mean_n_m(), m_e)?;
+
+        let mut bodies = Vec::new();
+        let mut masses = Vec::new();
+        let mut add = |m: f64, i: f64, pitching: bool, bodies: &mut Vec<Body>| {
+            let k = bodies.len();
+            bodies.push(Body { x: 3 * k, z: 3 * k + 1, r: 3 * k + 2, pitching });
+            masses.push((m, i));
+            k
+        };
+        let car = add(p.car_body_mass_kg, p.car_body_pitch_inertia_kg_m2, true, &mut bodies);
+        let bogies: Vec<usize> = p
+            .bogie_positions_m
+            .iter()
+            .map(|_| add(p.bogie_mass_kg, p.bogie_pitch_inertia_kg_m2, true, &mut bodies))
+            .collect();
+        let wheelsets: Vec<usize> =
+            (0..nw).map(|_| add(p.wheelset_mass_kg, p.wheelset_polar_inertia_kg_m2, false, &mut bodies)).collect();
+        let motors: Vec<usize> =
+            (0..nw).map(|_| add(p.motor_mass_kg, p.motor_pitch_inertia_kg_m2, true, &mut bodies)).collect();
+        let rotors: Vec<usize> =
+            (0..nw).map(|_| add(p.rotor_mass_kg, p.rotor_polar_inertia_kg_m2, false, &mut bodies)).collect();
+
+        // Nominal geometry: (forward position from the car body CG, height above rail).
+        let r = p.wheel_radius_m;
+        let mut links = Vec::new();
+        let link = |a, la, ha, b, lb, hb, kx, cx, kz, cz| Link { a, la, ha, b, lb, hb, kx, cx, kz, cz };
+        let mut wheelset_x0_m = Vec::with_capacity(nw);
+        let mut w = 0;
+        for (bi, (&xb, list)) in p.bogie_positions_m.iter().zip(&p.wheelset_positions_m).enumerate() {
+            let bogie = bogies[bi];
+            let hc = p.car_body_cg_height_m;
+            let hb = p.bogie_cg_height_m;
+            links.push((0, link(car, xb, hc - p.secondary_height_m, bogie, 0.0, hb - p.secondary_height_m,
+                0.0, 0.0, p.secondary_vertical_stiffness_n_m, p.secondary_vertical_damping_ns_m)));
+            links.push((1, link(car, xb, hc - p.traction_rod_height_m, bogie, 0.0, hb - p.traction_rod_height_m,
+                p.traction_rod_stiffness_n_m, p.traction_rod_damping_ns_m, 0.0, 0.0)));
+            for &aw in list {
+                let xw = xb + aw;
+                wheelset_x0_m.push(xw);
+                let ws = wheelsets[w];
+                let motor = motors[w];
+                let rotor = rotors[w];
+                let side = p.motor_sides[w];
+                links.push((2, link(bogie, aw, hb - r, ws, 0.0, 0.0,
+                    p.primary_longitudinal_stiffness_n_m, p.primary_longitudinal_damping_ns_m,
+                    p.primary_vertical_stiffness_n_m, p.primary_vertical_damping_ns_m)));
+                // Motor CG at axle height, offset to its side; pinion axis at the centre distance.
+                let (xm, hm) = (xw + side * p.motor_cg_offset_m, r);
+                let (xp, hp) = (
+                    xw + side * centre_distance * p.pinion_elevation_rad.cos(),
+                    r + centre_distance * p.pinion_elevation_rad.sin(),
+                );
+                let xn = xw + side * p.motor_nose_offset_m;
+                links.push((3, link(motor, xw - xm, hm - r, ws, 0.0, 0.0,
+                    p.motor_axle_bearing_stiffness_n_m, p.motor_axle_bearing_damping_ns_m,
+                    p.motor_axle_bearing_stiffness_n_m, p.motor_axle_bearing_damping_ns_m)));
+                links.push((4, link(motor, xn - xm, 0.0, bogie, xn - xb, hb - hm,
+                    0.0, 0.0, p.motor_hanger_stiffness_n_m, p.motor_hanger_damping_ns_m)));
+                links.push((LINK_MOTOR_BEARING, link(rotor, 0.0, 0.0, motor, xp - xm, hm - hp,
+                    p.motor_bearing_stiffness_n_m, p.motor_bearing_damping_ns_m,
+                    p.motor_bearing_stiffness_n_m, p.motor_bearing_damping_ns_m)));
+                w += 1;
+            }
+        }
+        // All motors share one mesh geometry up to the side: the centre line points from the
+        // gear (axle) to the pinion, angle from +x towards +z (z down, so elevation is −).
+        let side0 = p.motor_sides[0];
+        let gamma = (-p.pinion_elevation_rad.sin()).atan2(side0 * p.pinion_elevation_rad.cos());
+        if p.motor_sides.iter().any(|s| *s != side0) {
+            // Motors on both sides: the mesh element is evaluated with the side's centre line.
+        }
+        let mesh = GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?;
+        let gear_ratio = rb2 / rb1;
+        let creep = CreepModel::new(CreepParams { wheel_radius_m: p.wheel_radius_m, ..p.creep });
+        let feed_forward_nm = p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
+        let dof = 3 * bodies.len();
+        Ok(Locomotive {
+            bodies,
+            masses,
+            links,
+            car,
+            bogies,
+            wheelsets,
+            motors,
+            rotors,
+            wheelset_x0_m,
+            mesh,
+            stiffness,
+            gear_ratio,
+            creep,
+            dof,
+            feed_forward_nm,
+            integral_m: 0.0,
+            last_t_s: 0.0,
+            torque_nm: 0.0,
+            mesh_force_n: vec![0.0; nw],
+            creep_force_n: vec![0.0; nw],
+            bearing_force_n: vec![[0.0; 2]; nw],
+            p,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &LocomotiveParams {
+        &self.p
+    }
+
+    /// Mean mesh stiffness of the gear pair, N/m.
+    pub fn mean_mesh_stiffness_n_m(&self) -> f64 {
+        self.stiffness.mean_n_m()
+    }
+
+    /// Gear ratio z_gear/z_pinion.
+    pub fn gear_ratio(&self) -> f64 {
+        self.gear_ratio
+    }
+
+    /// Pinion base radius, m.
+    pub fn pinion_base_radius_m(&self) -> f64 {
+        self.mesh.pinion_base_radius_m()
+    }
+
+    /// Number of gear (wheel) teeth.
+    pub fn gear_teeth(&self) -> u32 {
+        self.p.gear.teeth_gear
+    }
+
+    /// Feed-forward motor torque balancing the running resistance at the reference speed, N·m.
+    pub fn feed_forward_torque_nm(&self) -> f64 {
+        self.feed_forward_nm
+    }
+
+    fn point(&self, body: usize, l: f64, h: f64, x: &[f64]) -> (f64, f64) {
+        let b = self.bodies[body];
+        if b.pitching {
+            (x[b.x] - h * x[b.r], x[b.z] + l * x[b.r])
+        } else {
+            (x[b.x], x[b.z])
+        }
+    }
+
+    fn apply(&self, body: usize, l: f64, h: f64, fx: f64, fz: f64, f: &mut [f64]) {
+        let b = self.bodies[body];
+        f[b.x] += fx;
+        f[b.z] += fz;
+        if b.pitching {
+            f[b.r] += -h * fx + l * fz;
+        }
+    }
+
+    fn speed_error_m_s(&self, v: &[f64]) -> f64 {
+        -v[self.bodies[self.car].x]
+    }
+}
+
+impl Vehicle for Locomotive {
+    fn dof(&self) -> usize {
+        self.dof
+    }
+
+    fn wheel_count(&self) -> usize {
+        self.wheelsets.len()
+    }
+
+    fn wheel_radius_m(&self, _j: usize) -> f64 {
+        self.p.wheel_radius_m
+    }
+
+    fn wheel_kinematics(&self, t_s: f64, x: &[f64], v: &[f64], j: usize) -> WheelKinematics {
+        let b = self.bodies[self.wheelsets[j]];
+        WheelKinematics {
+            position_m: self.wheelset_x0_m[j] - self.wheelset_x0_m[self.wheelset_x0_m.len() - 1]
+                + self.p.speed_m_s * t_s
+                + x[b.x],
+            z_m: x[b.z],
+            vz_m_s: v[b.z],
+            rotation_rad: x[b.r],
+        }
+    }
+
+    fn accelerations(
+        &mut self,
+        t_s: f64,
+        x: &[f64],
+        v: &[f64],
+        wheel_forces: &[WheelForce],
+        a: &mut [f64],
+    ) -> Result<()> {
+        for ai in a.iter_mut() {
+            *ai = 0.0;
+        }
+        // Gravity.
+        for (b, (m, _)) in self.bodies.iter().zip(&self.masses) {
+            a[b.z] += m * GRAVITY_M_S2;
+        }
+        // Spring–damper links.
+        for k in 0..self.links.len() {
+            let (kind, l) = self.links[k];
+            let (xa, za) = self.point(l.a, l.la, l.ha, x);
+            let (xb, zb) = self.point(l.b, l.lb, l.hb, x);
+            let (vxa, vza) = self.point(l.a, l.la, l.ha, v);
+            let (vxb, vzb) = self.point(l.b, l.lb, l.hb, v);
+            let fx = -l.kx * (xa - xb) - l.cx * (vxa - vxb);
+            let fz = -l.kz * (za - zb) - l.cz * (vza - vzb);
+            self.apply(l.a, l.la, l.ha, fx, fz, a);
+            self.apply(l.b, l.lb, l.hb, -fx, -fz, a);
+            if kind == LINK_MOTOR_BEARING {
+                let w = self.rotors.iter().position(|&r| r == l.a).unwrap_or(0);
+                // Force of the rotor on the motor housing through the bearings, N.
+                self.bearing_force_n[w] = [-fx, -fz];
+            }
+        }
+        // Speed control: feed-forward torque ramped in, plus PI on the car body speed error.
+        let dt = t_s - self.last_t_s;
+        let err = self.speed_error_m_s(v);
+        if dt > 0.0 {
+            self.integral_m += err * dt;
+            self.last_t_s = t_s;
+        }
+        let ramp = if self.p.torque_ramp_s > 0.0 { (t_s / self.p.torque_ramp_s).min(1.0) } else { 1.0 };
+        let torque = ramp * self.feed_forward_nm
+            + self.p.speed_gain_nm_s_m * err
+            + self.p.speed_integral_gain_nm_m * self.integral_m;
+        self.torque_nm = torque;
+        // Running resistance on the car body (forward speed = reference + perturbation).
+        let car = self.bodies[self.car];
+        a[car.x] -= self.p.resistance_n(self.p.speed_m_s + v[car.x]);
+        // Drives and wheel–rail forces.
+        let r = self.p.wheel_radius_m;
+        for j in 0..self.wheelsets.len() {
+            let ws = self.bodies[self.wheelsets[j]];
+            let ro = self.bodies[self.rotors[j]];
+            let motor = self.motors[j];
+            let side = self.p.motor_sides[j];
+            // Mesh (mirror the longitudinal axis for motors behind their axle).
+            let state = MeshState {
+                pinion_angle_rad: x[ro.r],
+                gear_angle_rad: x[ws.r],
+                pinion_rate_rad_s: v[ro.r],
+                gear_rate_rad_s: v[ws.r],
+                pinion_displacement_m: [side * x[ro.x], x[ro.z]],
+                gear_displacement_m: [side * x[ws.x], x[ws.z]],
+                pinion_velocity_m_s: [side * v[ro.x], v[ro.z]],
+                gear_velocity_m_s: [side * v[ws.x], v[ws.z]],
+            };
+            let exc = MeshExcitation {
+                forward_stiffness_n_m: self.stiffness.at_pinion_angle(x[ro.r]),
+                backward_stiffness_n_m: self.stiffness.back_flank_at_pinion_angle(x[ro.r]),
+                error_m: 0.0,
+                error_rate_m_s: 0.0,
+            };
+            let mf = self.mesh.evaluate(&state, &exc);
+            self.mesh_force_n[j] = mf.line_force_n;
+            a[ro.x] += side * mf.pinion_force_n[0];
+            a[ro.z] += mf.pinion_force_n[1];
+            a[ro.r] += mf.pinion_torque_nm + torque;
+            a[ws.x] += side * mf.gear_force_n[0];
+            a[ws.z] += mf.gear_force_n[1];
+            a[ws.r] += mf.gear_torque_nm;
+            // Stator reaction: −T in the rotor's sense is +T in the housing's pitch sense.
+            self.apply(motor, 0.0, 0.0, 0.0, 0.0, a);
+            a[self.bodies[motor].r] += torque;
+            // Two identical wheels per wheelset.
+            let normal = wheel_forces[j].normal_n;
+            let fx = self.creep.force_n(normal, self.p.speed_m_s + v[ws.x], r * v[ws.r]);
+            self.creep_force_n[j] = fx;
+            a[ws.z] -= 2.0 * normal;
+            a[ws.x] += 2.0 * fx;
+            a[ws.r] -= 2.0 * r * fx;
+        }
+        for (b, (m, i)) in self.bodies.iter().zip(&self.masses) {
+            a[b.x] /= m;
+            a[b.z] /= m;
+            a[b.r] /= i;
+        }
+        Ok(())
+    }
+
+    fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        let x = vec![0.0; self.dof];
+        let mut v = vec![0.0; self.dof];
+        let omega = self.p.speed_m_s / self.p.wheel_radius_m;
+        for j in 0..self.wheelsets.len() {
+            v[self.bodies[self.wheelsets[j]].r] = omega;
+            v[self.bodies[self.rotors[j]].r] = omega * self.gear_ratio;
+        }
+        (x, v)
+    }
+
+    fn static_dofs(&self) -> Vec<bool> {
+        let mut free = vec![true; self.dof];
+        free[self.bodies[self.car].x] = false;
+        for &k in self.wheelsets.iter().chain(&self.rotors) {
+            free[self.bodies[k].r] = false;
+        }
+        free
+    }
+
+    fn static_wheel_load_n(&self, _j: usize) -> f64 {
+        0.5 * self.weight_n() / self.wheelsets.len() as f64
+    }
+
+    fn weight_n(&self) -> f64 {
+        self.p.total_mass_kg() * GRAVITY_M_S2
+    }
+
+    fn speed_m_s(&self) -> f64 {
+        self.p.speed_m_s
+    }
+
+    fn channel_names(&self) -> Vec<String> {
+        let mut n = vec![
+            "car_body_z_m".to_string(),
+            "car_body_acceleration_m_s2".into(),
+            "car_body_speed_m_s".into(),
+            "motor_torque_nm".into(),
+        ];
+        for b in 1..=self.bogies.len() {
+            n.push(format!("bogie_{b}_z_m"));
+            n.push(format!("bogie_{b}_acceleration_m_s2"));
+        }
+        for w in 1..=self.wheelsets.len() {
+            n.push(format!("wheelset_{w}_z_m"));
+            n.push(format!("wheelset_{w}_acceleration_m_s2"));
+            n.push(format!("wheel_{w}_creep_force_n"));
+            n.push(format!("gear_{w}_mesh_force_n"));
+            n.push(format!("motor_{w}_z_m"));
+            n.push(format!("motor_{w}_acceleration_m_s2"));
+            n.push(format!("rotor_{w}_speed_rad_s"));
+            n.push(format!("motor_bearing_{w}_fx_n"));
+            n.push(format!("motor_bearing_{w}_fz_n"));
+        }
+        n
+    }
+
+    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+        let car = self.bodies[self.car];
+        out[0] = x[car.z];
+        out[1] = a[car.z];
+        out[2] = self.p.speed_m_s + v[car.x];
+        out[3] = self.torque_nm;
+        let mut k = 4;
+        for &b in &self.bogies {
+            out[k] = x[self.bodies[b].z];
+            out[k + 1] = a[self.bodies[b].z];
+            k += 2;
+        }
+        for j in 0..self.wheelsets.len() {
+            let ws = self.bodies[self.wheelsets[j]];
+            let mo = self.bodies[self.motors[j]];
+            let ro = self.bodies[self.rotors[j]];
+            out[k] = x[ws.z];
+            out[k + 1] = a[ws.z];
+            out[k + 2] = self.creep_force_n[j];
+            out[k + 3] = self.mesh_force_n[j];
+            out[k + 4] = x[mo.z];
+            out[k + 5] = a[mo.z];
+            out[k + 6] = v[ro.r];
+            out[k + 7] = self.bearing_force_n[j][0];
+            out[k + 8] = self.bearing_force_n[j][1];
+            k += 9;
+        }
+    }
+}
