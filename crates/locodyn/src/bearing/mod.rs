@@ -2,5 +2,9 @@
 //! and the roller–cage dynamics model of the traction motor bearing.
 
 pub mod geometry;
+pub mod kinematics;
+pub mod load_distribution;
+pub mod presets;
+pub mod rating;
 
 pub use geometry::BearingGeometry;
