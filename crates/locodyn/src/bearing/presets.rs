@@ -264,7 +264,9 @@ impl FromStr for ClearanceClass {
 /// Radial internal clearance of cylindrical roller bearings with cylindrical bore, unmounted,
 /// µm: rows (d over, d incl, [C2, CN, C3, C4, C5] as (min, max)). ISO 5753-1 values as carried in
 /// a public data set, bearing.md §3 **[S]**.
-const CLEARANCE_TABLE_UM: [(f64, f64, [(f64, f64); 5]); 5] = [
+type ClearanceRow = (f64, f64, [(f64, f64); 5]);
+
+const CLEARANCE_TABLE_UM: [ClearanceRow; 5] = [
     (
         50.0,
         65.0,

@@ -161,7 +161,11 @@ impl Iso16281 {
     pub fn new(g: &BearingGeometry, c_n: f64, opts: &Iso16281Options) -> Result<Self> {
         g.validate()?;
         if !(c_n.is_finite() && c_n > 0.0) {
-            return Err(Error::invalid("dynamic_rating_n", c_n, "C must be finite and > 0 N"));
+            return Err(Error::invalid(
+                "dynamic_rating_n",
+                c_n,
+                "C must be finite and > 0 N",
+            ));
         }
         if opts.laminae == 0 || opts.laminae > 1000 {
             return Err(Error::invalid(
@@ -322,7 +326,9 @@ impl Iso16281 {
     fn no_convergence(&self, target: f64) -> Error {
         Error::Numerical {
             time_s: 0.0,
-            what: format!("ISO/TS 16281 lamina equilibrium did not converge for F_r = {target} N per row"),
+            what: format!(
+                "ISO/TS 16281 lamina equilibrium did not converge for F_r = {target} N per row"
+            ),
             advice: "check the clearance, tilt and load".into(),
         }
     }
@@ -410,7 +416,10 @@ mod tests {
     use crate::life::lundberg_palmgren::{LundbergPalmgren, raceway_capacities_n};
 
     fn nu214(clearance_m: f64) -> BearingGeometry {
-        preset("NU214EG15").unwrap().geometry_with_clearance_m(clearance_m).unwrap()
+        preset("NU214EG15")
+            .unwrap()
+            .geometry_with_clearance_m(clearance_m)
+            .unwrap()
     }
 
     /// bearing.md §2/§5.3: the TS inner capacity from the catalogue C (119 kN) is 1.099 × the
@@ -437,9 +446,17 @@ mod tests {
         let (eq, q) = dist.solve_radial(20e3).unwrap();
         let expect = lp.life_mrev(&q);
         for ns in [1usize, 7, 30, 100] {
-            let opts = Iso16281Options { laminae: ns, profile: RollerProfile::Straight, ..Default::default() };
+            let opts = Iso16281Options {
+                laminae: ns,
+                profile: RollerProfile::Straight,
+                ..Default::default()
+            };
             let r = Iso16281::new(&g, c, &opts).unwrap().solve(20e3).unwrap();
-            assert!((r.l10r_mrev / expect - 1.0).abs() < 1e-8, "ns {ns}: {} vs {expect}", r.l10r_mrev);
+            assert!(
+                (r.l10r_mrev / expect - 1.0).abs() < 1e-8,
+                "ns {ns}: {} vs {expect}",
+                r.l10r_mrev
+            );
             assert!((r.displacement_m / eq.displacement_m() - 1.0).abs() < 1e-9);
             assert!((r.max_roller_load_n / eq.max_roller_load_n - 1.0).abs() < 1e-8);
         }
@@ -451,10 +468,20 @@ mod tests {
     #[test]
     fn reference_life_at_the_rating_is_order_one() {
         for name in ["NU214EG15", "NU2214EG15"] {
-            let g = preset(name).unwrap().geometry_with_clearance_m(0.0).unwrap();
+            let g = preset(name)
+                .unwrap()
+                .geometry_with_clearance_m(0.0)
+                .unwrap();
             let c = dynamic_radial_rating_n(&g).unwrap();
-            let r = Iso16281::new(&g, c, &Iso16281Options::default()).unwrap().solve(c).unwrap();
-            assert!(r.l10r_mrev > 1.0 / 3.0 && r.l10r_mrev < 3.0, "{name}: {}", r.l10r_mrev);
+            let r = Iso16281::new(&g, c, &Iso16281Options::default())
+                .unwrap()
+                .solve(c)
+                .unwrap();
+            assert!(
+                r.l10r_mrev > 1.0 / 3.0 && r.l10r_mrev < 3.0,
+                "{name}: {}",
+                r.l10r_mrev
+            );
             assert!((r.p_ref_n / c - r.l10r_mrev.powf(-0.3)).abs() < 1e-12);
             // No tilt, symmetric profile → no moment.
             assert!(r.moment_nm.abs() < 1e-9 * c);
@@ -469,8 +496,15 @@ mod tests {
         let g = nu214(0.02e-3);
         let c = dynamic_radial_rating_n(&g).unwrap();
         let life = |ns: usize| {
-            let o = Iso16281Options { laminae: ns, ..Default::default() };
-            Iso16281::new(&g, c, &o).unwrap().solve(15e3).unwrap().l10r_mrev
+            let o = Iso16281Options {
+                laminae: ns,
+                ..Default::default()
+            };
+            Iso16281::new(&g, c, &o)
+                .unwrap()
+                .solve(15e3)
+                .unwrap()
+                .l10r_mrev
         };
         let l: Vec<f64> = [20, 40, 80, 160, 320].iter().map(|&n| life(n)).collect();
         let diffs: Vec<f64> = l.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
@@ -487,10 +521,24 @@ mod tests {
     fn profile_tilt_and_clearance_shorten_life() {
         let g = nu214(0.0);
         let c = dynamic_radial_rating_n(&g).unwrap();
-        let run = |o: Iso16281Options, g: &BearingGeometry| Iso16281::new(g, c, &o).unwrap().solve(10e3).unwrap();
-        let straight = run(Iso16281Options { profile: RollerProfile::Straight, ..Default::default() }, &g);
+        let run = |o: Iso16281Options, g: &BearingGeometry| {
+            Iso16281::new(g, c, &o).unwrap().solve(10e3).unwrap()
+        };
+        let straight = run(
+            Iso16281Options {
+                profile: RollerProfile::Straight,
+                ..Default::default()
+            },
+            &g,
+        );
         let log = run(Iso16281Options::default(), &g);
-        let tilted = run(Iso16281Options { tilt_rad: 1e-3, ..Default::default() }, &g);
+        let tilted = run(
+            Iso16281Options {
+                tilt_rad: 1e-3,
+                ..Default::default()
+            },
+            &g,
+        );
         assert!(log.l10r_mrev < straight.l10r_mrev);
         assert!(tilted.l10r_mrev < log.l10r_mrev);
         assert!(tilted.moment_nm.abs() > 0.0);
@@ -514,12 +562,35 @@ mod tests {
         let v = p.drop_m(3.6e-3, 15e-3, 14.4e-3);
         assert!((v - 0.00035 * 15e-3 * (1.0f64 / 0.75).ln()).abs() < 1e-15);
         let g = nu214(0.0);
-        assert!(Iso16281::new(&g, 119e3, &Iso16281Options { laminae: 0, ..Default::default() }).is_err());
-        assert!(Iso16281::new(&g, 119e3, &Iso16281Options { tilt_rad: 0.1, ..Default::default() }).is_err());
+        assert!(
+            Iso16281::new(
+                &g,
+                119e3,
+                &Iso16281Options {
+                    laminae: 0,
+                    ..Default::default()
+                }
+            )
+            .is_err()
+        );
+        assert!(
+            Iso16281::new(
+                &g,
+                119e3,
+                &Iso16281Options {
+                    tilt_rad: 0.1,
+                    ..Default::default()
+                }
+            )
+            .is_err()
+        );
         let m = Iso16281::new(&g, 119e3, &Iso16281Options::default()).unwrap();
         assert!(m.solve(-1.0).is_err());
         assert_eq!(m.solve(0.0).unwrap().l10r_mrev, f64::INFINITY);
-        let e = Iso16281Options { edge_stress_factor: true, ..Default::default() };
+        let e = Iso16281Options {
+            edge_stress_factor: true,
+            ..Default::default()
+        };
         let with_fk = Iso16281::new(&g, 119e3, &e).unwrap().solve(30e3).unwrap();
         assert!(with_fk.l10r_mrev < m.solve(30e3).unwrap().l10r_mrev);
     }

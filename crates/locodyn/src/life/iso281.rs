@@ -357,7 +357,10 @@ impl Iso281Params {
         let kappa = match &self.lubrication {
             Some(l) => {
                 check_viscosity(l.viscosity_mm2_s)?;
-                Some(l.viscosity_mm2_s / reference_viscosity_mm2_s(speed_rpm, self.pitch_diameter_mm)?)
+                Some(
+                    l.viscosity_mm2_s
+                        / reference_viscosity_mm2_s(speed_rpm, self.pitch_diameter_mm)?,
+                )
             }
             None => None,
         };
@@ -506,7 +509,10 @@ mod tests {
             for (x, expected) in xs.iter().zip(row) {
                 let a = a_iso_roller(kappa, *x).unwrap();
                 // The table is printed to 3–4 significant digits.
-                assert!((a / expected - 1.0).abs() < 0.004, "κ {kappa} x {x}: {a} vs {expected}");
+                assert!(
+                    (a / expected - 1.0).abs() < 0.004,
+                    "κ {kappa} x {x}: {a} vs {expected}"
+                );
             }
         }
     }
@@ -518,7 +524,10 @@ mod tests {
             for x in [0.05, 0.3, 1.0, 1.5] {
                 let below = a_iso_roller(kb * (1.0 - 1e-9), x).unwrap();
                 let at = a_iso_roller(kb, x).unwrap();
-                assert!((below / at - 1.0).abs() < 5e-4, "κ {kb} x {x}: {below} vs {at}");
+                assert!(
+                    (below / at - 1.0).abs() < 5e-4,
+                    "κ {kb} x {x}: {below} vs {at}"
+                );
             }
         }
     }
@@ -534,7 +543,10 @@ mod tests {
         assert!(a_iso_roller(0.099, 1.0).is_err());
         assert!(a_iso_roller(f64::NAN, 1.0).is_err());
         assert!(a_iso_roller(1.0, -1.0).is_err());
-        assert_eq!(a_iso_roller(9.0, 0.7).unwrap(), a_iso_roller(4.0, 0.7).unwrap());
+        assert_eq!(
+            a_iso_roller(9.0, 0.7).unwrap(),
+            a_iso_roller(4.0, 0.7).unwrap()
+        );
         assert_eq!(a_iso_roller(4.0, 1e6).unwrap(), 50.0);
         // Monotone in x above κ = 0.1 (at 0.1 the rounded coefficients leave t = −6·10⁻⁵).
         for k in [0.11, 0.3, 0.7, 1.5, 4.0] {
@@ -549,7 +561,10 @@ mod tests {
         let ep = AisoCurve::with_ep_rule(0.5, 0.5).unwrap();
         assert_eq!(ep.at(0.5), a_iso_roller(1.0, 0.5).unwrap());
         assert_eq!(ep.at(10.0), 3.0);
-        assert_eq!(AisoCurve::with_ep_rule(0.5, 0.1).unwrap(), AisoCurve::new(0.5).unwrap());
+        assert_eq!(
+            AisoCurve::with_ep_rule(0.5, 0.1).unwrap(),
+            AisoCurve::new(0.5).unwrap()
+        );
     }
 
     /// ISO 281:2007 a_1 table (bearing.md §1.7). The Weibull form gives bearing.md's "formula
@@ -580,9 +595,21 @@ mod tests {
     #[test]
     fn rated_viscosity_examples() {
         let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol;
-        assert!(close(reference_viscosity_mm2_s(2000.0, 111.3).unwrap(), 9.54, 0.005));
-        assert!(close(reference_viscosity_mm2_s(500.0, 111.3).unwrap(), 24.5, 0.05));
-        assert!(close(reference_viscosity_mm2_s(4000.0, 98.5).unwrap(), 7.17, 0.005));
+        assert!(close(
+            reference_viscosity_mm2_s(2000.0, 111.3).unwrap(),
+            9.54,
+            0.005
+        ));
+        assert!(close(
+            reference_viscosity_mm2_s(500.0, 111.3).unwrap(),
+            24.5,
+            0.05
+        ));
+        assert!(close(
+            reference_viscosity_mm2_s(4000.0, 98.5).unwrap(),
+            7.17,
+            0.005
+        ));
         assert!(reference_viscosity_mm2_s(0.0, 98.5).is_err());
     }
 
@@ -600,7 +627,10 @@ mod tests {
         // Hand value: min(0.0432·98.5^0.55, 1)·(1 − 1.141/98.5^(1/3)).
         let hand = (0.0432 * 98.5f64.powf(0.55)) * (1.0 - 1.141 / 98.5f64.cbrt());
         assert!((e1 - hand).abs() < 1e-12);
-        assert_eq!(contamination_factor_grease(GreaseCondition::VerySevere, 1.0, 20.0), 0.0);
+        assert_eq!(
+            contamination_factor_grease(GreaseCondition::VerySevere, 1.0, 20.0),
+            0.0
+        );
         assert!(Contamination::Value(1.2).factor(1.0, d).is_err());
     }
 
@@ -637,12 +667,19 @@ mod tests {
         assert_eq!(m.damage_per_rev(0.0), 0.0);
         // Low speed: κ < 0.1 → error naming κ.
         let slow = Iso281Params {
-            lubrication: Some(Lubrication { viscosity_mm2_s: 2.0, ..params.lubrication.unwrap() }),
+            lubrication: Some(Lubrication {
+                viscosity_mm2_s: 2.0,
+                ..params.lubrication.unwrap()
+            }),
             ..params
         };
         assert!(slow.at_speed(10.0).is_err());
         // No lubrication data: a_ISO = 1.
-        let basic = Iso281Params { lubrication: None, reliability_percent: 90.0, ..params };
+        let basic = Iso281Params {
+            lubrication: None,
+            reliability_percent: 90.0,
+            ..params
+        };
         let b = basic.at_speed(2000.0).unwrap();
         assert_eq!(b.modified_life_mrev(p), basic_rating_life_mrev(119e3, p));
     }

@@ -103,9 +103,16 @@ impl LundbergPalmgren {
         rows: usize,
         rotating: RotatingRing,
     ) -> Result<Self> {
-        for (k, v) in [("inner_capacity_n", inner_capacity_n), ("outer_capacity_n", outer_capacity_n)] {
+        for (k, v) in [
+            ("inner_capacity_n", inner_capacity_n),
+            ("outer_capacity_n", outer_capacity_n),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(k, v, "raceway capacity must be finite and > 0 N"));
+                return Err(Error::invalid(
+                    k,
+                    v,
+                    "raceway capacity must be finite and > 0 N",
+                ));
             }
         }
         if roller_count == 0 || rows == 0 {
@@ -163,7 +170,10 @@ impl LundbergPalmgren {
         let (qei, qeo) = self.equivalent_loads_n(loads_n);
         let i = self.rows as f64;
         let ring = |qc: f64, qe: f64| (qc / qe).powf(4.0) * i.powf(-1.0 / WEIBULL_SLOPE);
-        (ring(self.inner_capacity_n, qei), ring(self.outer_capacity_n, qeo))
+        (
+            ring(self.inner_capacity_n, qei),
+            ring(self.outer_capacity_n, qeo),
+        )
     }
 
     /// Bearing rating life L_10 = [L_i^(−9/8) + L_o^(−9/8)]^(−8/9), Mrev (infinite when no
@@ -194,7 +204,8 @@ impl LundbergPalmgren {
             return 0.0;
         }
         let inv_z = 1.0 / self.roller_count as f64;
-        self.scale * ((s_rot * inv_z).powf(WEIBULL_SLOPE) + s_stat * inv_z).powf(1.0 / WEIBULL_SLOPE)
+        self.scale
+            * ((s_rot * inv_z).powf(WEIBULL_SLOPE) + s_stat * inv_z).powf(1.0 / WEIBULL_SLOPE)
     }
 }
 
@@ -206,7 +217,10 @@ mod tests {
     use crate::bearing::rating::dynamic_radial_rating_n;
 
     fn nu214(clearance_m: f64) -> BearingGeometry {
-        preset("NU214EG15").unwrap().geometry_with_clearance_m(clearance_m).unwrap()
+        preset("NU214EG15")
+            .unwrap()
+            .geometry_with_clearance_m(clearance_m)
+            .unwrap()
     }
 
     /// bearing.md §5.4: ring capacities of NU 214 EG15 with λ = 1: Q_ci = 21 106 N,
@@ -253,7 +267,10 @@ mod tests {
     #[test]
     fn life_is_one_million_revolutions_at_the_rating() {
         for name in ["NU214EG15", "NU2214EG15"] {
-            let g = preset(name).unwrap().geometry_with_clearance_m(0.0).unwrap();
+            let g = preset(name)
+                .unwrap()
+                .geometry_with_clearance_m(0.0)
+                .unwrap();
             let c = dynamic_radial_rating_n(&g).unwrap();
             let dist = StaticLoadDistribution::from_model(&g, StiffnessModel::Iso16281).unwrap();
             let (_, q) = dist.solve_radial(c).unwrap();
@@ -289,15 +306,24 @@ mod tests {
     #[test]
     fn rows_equal_one_long_row() {
         let g1 = nu214(0.0);
-        let g2 = BearingGeometry { rows: 2, ..g1.clone() };
+        let g2 = BearingGeometry {
+            rows: 2,
+            ..g1.clone()
+        };
         let glong = BearingGeometry {
             effective_length_m: 2.0 * g1.effective_length_m,
             roller_length_m: 2.0 * g1.roller_length_m,
             ..g1.clone()
         };
-        let q: Vec<f64> = (0..17).map(|j| (3000.0 - 400.0 * j as f64).max(0.0)).collect();
-        let l2 = LundbergPalmgren::new(&g2, 0.913, RotatingRing::Inner).unwrap().life_mrev(&q);
-        let ll = LundbergPalmgren::new(&glong, 0.913, RotatingRing::Inner).unwrap().life_mrev(&q);
+        let q: Vec<f64> = (0..17)
+            .map(|j| (3000.0 - 400.0 * j as f64).max(0.0))
+            .collect();
+        let l2 = LundbergPalmgren::new(&g2, 0.913, RotatingRing::Inner)
+            .unwrap()
+            .life_mrev(&q);
+        let ll = LundbergPalmgren::new(&glong, 0.913, RotatingRing::Inner)
+            .unwrap()
+            .life_mrev(&q);
         assert!((l2 / ll - 1.0).abs() < 1e-12);
     }
 }

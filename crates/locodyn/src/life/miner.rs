@@ -172,8 +172,10 @@ impl BearingDamage {
         distance_m: f64,
         dt_s: f64,
     ) {
-        self.lundberg_palmgren
-            .add_rate(revolutions, models.lundberg_palmgren.damage_per_rev(roller_loads_n));
+        self.lundberg_palmgren.add_rate(
+            revolutions,
+            models.lundberg_palmgren.damage_per_rev(roller_loads_n),
+        );
         self.lundberg_palmgren.add_travel(distance_m, dt_s);
         self.iso281
             .add_rate(revolutions, models.iso281.damage_per_rev(radial_load_n));
@@ -217,12 +219,22 @@ impl DutyCycle {
     /// bin (and their time reported by [`DutyCycle::time_above_range_s`]).
     pub fn uniform(max_load_n: f64, bins: usize) -> Result<Self> {
         if !(max_load_n.is_finite() && max_load_n > 0.0) {
-            return Err(Error::invalid("max_load_n", max_load_n, "must be finite and > 0 N"));
+            return Err(Error::invalid(
+                "max_load_n",
+                max_load_n,
+                "must be finite and > 0 N",
+            ));
         }
         if bins == 0 || bins > 100_000 {
-            return Err(Error::invalid("bins", bins, "number of load bins must be 1..=100000"));
+            return Err(Error::invalid(
+                "bins",
+                bins,
+                "number of load bins must be 1..=100000",
+            ));
         }
-        let edges = (0..=bins).map(|k| max_load_n * k as f64 / bins as f64).collect();
+        let edges = (0..=bins)
+            .map(|k| max_load_n * k as f64 / bins as f64)
+            .collect();
         Self::with_edges(edges)
     }
 
@@ -261,7 +273,9 @@ impl DutyCycle {
             n - 1
         } else {
             // Bins are few; a partition point search keeps this O(log n).
-            self.edges_n[1..].partition_point(|&e| e <= load_n).min(n - 1)
+            self.edges_n[1..]
+                .partition_point(|&e| e <= load_n)
+                .min(n - 1)
         };
         let revs = speed_rpm.abs() / 60.0 * dt_s;
         let lp = load_n.max(0.0).powf(ROLLER_LIFE_EXPONENT);
@@ -295,7 +309,11 @@ impl DutyCycle {
                     load_max_n: hi,
                     load_n: load,
                     time_fraction: if total > 0.0 { t / total } else { 0.0 },
-                    mean_speed_rpm: if t > 0.0 { self.revs[k] / t * 60.0 } else { 0.0 },
+                    mean_speed_rpm: if t > 0.0 {
+                        self.revs[k] / t * 60.0
+                    } else {
+                        0.0
+                    },
                     revolutions: self.revs[k],
                 }
             })
@@ -329,7 +347,10 @@ mod tests {
     use crate::life::lundberg_palmgren::{LAMBDA_DEFAULT, RotatingRing};
 
     fn setup(clearance_m: f64) -> (BearingGeometry, BearingLifeModels, StaticLoadDistribution) {
-        let g = preset("NU214EG15").unwrap().geometry_with_clearance_m(clearance_m).unwrap();
+        let g = preset("NU214EG15")
+            .unwrap()
+            .geometry_with_clearance_m(clearance_m)
+            .unwrap();
         let r = Ratings::from_geometry(&g).unwrap();
         let iso = Iso281Params {
             dynamic_rating_n: r.dynamic_n,
@@ -346,7 +367,14 @@ mod tests {
         .unwrap();
         let lp = LundbergPalmgren::new(&g, LAMBDA_DEFAULT, RotatingRing::Inner).unwrap();
         let dist = StaticLoadDistribution::from_model(&g, StiffnessModel::Iso16281).unwrap();
-        (g, BearingLifeModels { lundberg_palmgren: lp, iso281: iso }, dist)
+        (
+            g,
+            BearingLifeModels {
+                lundberg_palmgren: lp,
+                iso281: iso,
+            },
+            dist,
+        )
     }
 
     /// Run `steps` steps of dt at constant load and speed; 80 km/h vehicle speed for mileage.
@@ -385,12 +413,17 @@ mod tests {
         let (_, q) = dist.solve_radial(9e3).unwrap();
         let one = run(&m, &q, 9e3, 20_000);
         let two = run(&m, &q, 9e3, 40_000);
-        for (a, b) in [(one.lundberg_palmgren, two.lundberg_palmgren), (one.iso281, two.iso281)] {
+        for (a, b) in [
+            (one.lundberg_palmgren, two.lundberg_palmgren),
+            (one.iso281, two.iso281),
+        ] {
             assert!((b.damage() / a.damage() - 2.0).abs() < 1e-9);
             assert!((b.life_km() / a.life_km() - 1.0).abs() < 1e-9);
             assert!((b.mean_damage_ratio() / a.mean_damage_ratio() - 1.0).abs() < 1e-9);
             // L_m · D = distance.
-            assert!((a.life_km() * a.damage() - a.distance_m() * 1e-3).abs() < 1e-9 * a.distance_m());
+            assert!(
+                (a.life_km() * a.damage() - a.distance_m() * 1e-3).abs() < 1e-9 * a.distance_m()
+            );
         }
     }
 
