@@ -104,6 +104,17 @@ pub fn reference_viscosity_mm2_s(speed_rpm: f64, pitch_diameter_mm: f64) -> Resu
     })
 }
 
+/// Viscosity ratio κ = ν/ν_1, dimensionless, for the operating viscosity `viscosity_mm2_s` ν
+/// (mm²/s, > 0), speed `speed_rpm` (r/min, > 0) and pitch diameter `pitch_diameter_mm` (mm).
+pub fn viscosity_ratio(
+    viscosity_mm2_s: f64,
+    speed_rpm: f64,
+    pitch_diameter_mm: f64,
+) -> Result<f64> {
+    check_viscosity(viscosity_mm2_s)?;
+    Ok(viscosity_mm2_s / reference_viscosity_mm2_s(speed_rpm, pitch_diameter_mm)?)
+}
+
 /// Contamination level of the ISO 281 guide table (bearing.md §1.10, MESYS manual).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Cleanliness {
@@ -486,7 +497,9 @@ impl Iso281Life {
         if p_n <= 0.0 {
             return 0.0;
         }
-        let ratio = (p_n / self.dynamic_rating_n).powf(ROLLER_LIFE_EXPONENT);
+        // (P/C)^(10/3) = r³·r^(1/3).
+        let r = p_n / self.dynamic_rating_n;
+        let ratio = r * r * r * r.cbrt();
         ratio / (1e6 * self.a1 * self.a_iso(p_n))
     }
 }

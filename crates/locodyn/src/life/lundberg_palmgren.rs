@@ -5,7 +5,7 @@
 //!
 //! The per-step function [`LundbergPalmgren::damage_per_rev`] takes the slice of roller loads
 //! Q_j (N, all Z rollers, zero outside the load zone) that the dynamics model produces each
-//! step; it allocates nothing and calls `powf` twice.
+//! step; it allocates nothing and uses roots instead of `powf`.
 
 use crate::bearing::BearingGeometry;
 use crate::{Error, Result};
@@ -204,8 +204,10 @@ impl LundbergPalmgren {
             return 0.0;
         }
         let inv_z = 1.0 / self.roller_count as f64;
-        self.scale
-            * ((s_rot * inv_z).powf(WEIBULL_SLOPE) + s_stat * inv_z).powf(1.0 / WEIBULL_SLOPE)
+        // x^(9/8) = x·x^(1/8) and y^(8/9) = y/y^(1/9): roots are cheaper than powf.
+        let x = s_rot * inv_z;
+        let y = x * x.sqrt().sqrt().sqrt() + s_stat * inv_z;
+        self.scale * y / y.cbrt().cbrt()
     }
 }
 
@@ -262,8 +264,9 @@ mod tests {
     }
 
     /// VALIDATION.md "Bearing": L-P with λ = 0.913 gives L_10 = 1 Mrev at F_r = C (zero
-    /// clearance). λ = 0.913 is b_m·λν rounded; the exact calibration for this bearing is
-    /// λ_eff = 0.9165 (bearing.md §5.3), so (0.913/0.9165)^4 = 0.985 is expected: ±2 %.
+    /// clearance), C the ISO 281 rating from the geometry. λ = 0.913 is b_m·λν rounded, so
+    /// the match is not exact (measured 0.997 Mrev for both NTN rows; bearing.md §5.3 finds
+    /// λ_eff = 0.9165 against the catalogue C): ±2 %.
     #[test]
     fn life_is_one_million_revolutions_at_the_rating() {
         for name in ["NU214EG15", "NU2214EG15"] {
