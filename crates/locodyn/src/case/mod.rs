@@ -5,6 +5,7 @@
 //! Every key carries its unit in its name (`speed_kmh`, `flat_length_mm`); values are converted
 //! to SI once, when the model is built ([`crate::simulation::Simulation::from_case`]).
 
+mod locomotive_case;
 mod params;
 
 use serde::{Deserialize, Serialize};
@@ -80,8 +81,10 @@ impl Default for RunCase {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleCase {
-    /// Vehicle model: `single-wheel`.
+    /// Vehicle model: `locomotive` or `single-wheel`.
     pub model: VehicleModel,
+    /// Parameters of the locomotive model.
+    pub locomotive: LocomotiveCase,
     /// Parameters of the single-wheel model.
     pub single_wheel: SingleWheelCase,
 }
@@ -89,7 +92,8 @@ pub struct VehicleCase {
 impl Default for VehicleCase {
     fn default() -> Self {
         VehicleCase {
-            model: VehicleModel::SingleWheel,
+            model: VehicleModel::Locomotive,
+            locomotive: LocomotiveCase::default(),
             single_wheel: SingleWheelCase::default(),
         }
     }
@@ -99,9 +103,13 @@ impl Default for VehicleCase {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum VehicleModel {
+    /// The planar Co′Co′ locomotive with its traction drives.
+    Locomotive,
     /// Unsprung mass, primary suspension, sprung mass: one wheel on the rail.
     SingleWheel,
 }
+
+pub use locomotive_case::{GearCase, LocomotiveCase, TractionCase};
 
 /// Parameters of the single-wheel vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -453,6 +461,9 @@ impl Case {
     pub fn wheel_count(&self) -> usize {
         match self.vehicle.model {
             VehicleModel::SingleWheel => 1,
+            VehicleModel::Locomotive => {
+                self.vehicle.locomotive.wheelset_positions_m.iter().map(Vec::len).sum()
+            }
         }
     }
 
@@ -460,6 +471,7 @@ impl Case {
     pub fn wheel_radius_m(&self, _wheel: usize) -> f64 {
         match self.vehicle.model {
             VehicleModel::SingleWheel => self.vehicle.single_wheel.wheel_radius_m,
+            VehicleModel::Locomotive => self.vehicle.locomotive.wheel_radius_m,
         }
     }
 }

@@ -79,7 +79,68 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("run.time_step_s", "s", "Vehicle-track time step (Zhai explicit, stable for omega_max*dt < 2)", "paper §2.4: 5e-5 s", > 1e-7, <= 1e-3),
     p!("run.output_interval_s", "s", "Interval of the recorded time histories (a multiple of the time step)", "estimate: 10 kHz sampling", > 0.0, <= 1.0),
     p!("run.settle_time_s", "s", "Start-up time excluded from statistics and spectra", "estimate", >= 0.0, <= 3600.0),
-    p!("vehicle.model", "-", "Vehicle model: single-wheel", "-"),
+    p!("vehicle.model", "-", "Vehicle model: locomotive (planar Co'Co' with traction drives) or single-wheel", "-"),
+    p!("vehicle.locomotive.car_body_mass_kg", "kg", "Car body mass", "estimate: 150 t service mass (dynamics.md §3.1 [C]) minus bogies, wheelsets, motors", > 1000.0, <= 1e6),
+    p!("vehicle.locomotive.car_body_pitch_inertia_kg_m2", "kg*m^2", "Car body pitch inertia", "estimate (dynamics.md §3.4)", > 1.0, <= 1e9),
+    p!("vehicle.locomotive.car_body_cg_height_m", "m", "Height of the car body centre of gravity above the rail", "estimate", >= 0.0, <= 5.0),
+    p!("vehicle.locomotive.bogie_mass_kg", "kg", "Bogie frame mass", "estimate (dynamics.md §3.4)", > 10.0, <= 1e5),
+    p!("vehicle.locomotive.bogie_pitch_inertia_kg_m2", "kg*m^2", "Bogie frame pitch inertia", "estimate (dynamics.md §3.4)", > 1.0, <= 1e7),
+    p!("vehicle.locomotive.bogie_cg_height_m", "m", "Height of the bogie frame centre of gravity above the rail", "estimate", >= 0.0, <= 3.0),
+    p!("vehicle.locomotive.bogie_positions_m", "m", "Forward positions of the bogie centres from the car body centre (front first)", "estimate: half bogie spacing 5.65 m", >= -30.0, <= 30.0),
+    p!("vehicle.locomotive.wheelset_positions_m", "m", "Forward positions of the wheelsets from their bogie centre, one list per bogie", "HXD1C bogie axle spacing 2250 + 2000 mm (dynamics.md §3.1) [C]", >= -10.0, <= 10.0),
+    p!("vehicle.locomotive.wheelset_mass_kg", "kg", "Wheelset mass with gear wheel and axle boxes", "estimate (dynamics.md §3.4)", > 10.0, <= 2e4),
+    p!("vehicle.locomotive.wheelset_polar_inertia_kg_m2", "kg*m^2", "Wheelset polar inertia with gear wheel", "estimate (dynamics.md §3.4)", > 0.1, <= 1e4),
+    p!("vehicle.locomotive.wheel_radius_m", "m", "Wheel rolling radius", "HXD1C 1250 mm new wheel (dynamics.md §3.1) [C]", > 0.1, <= 1.0),
+    p!("vehicle.locomotive.motor_mass_kg", "kg", "Traction motor housing (stator + gear case) mass", "estimate (dynamics.md §3.4)", > 10.0, <= 2e4),
+    p!("vehicle.locomotive.motor_pitch_inertia_kg_m2", "kg*m^2", "Motor housing pitch inertia", "estimate (dynamics.md §3.4)", > 0.1, <= 1e5),
+    p!("vehicle.locomotive.motor_cg_offset_m", "m", "Horizontal distance from the axle to the motor centre of gravity", "estimate", >= 0.0, <= 3.0),
+    p!("vehicle.locomotive.motor_nose_offset_m", "m", "Horizontal distance from the axle to the motor nose (hanger rod)", "estimate", > 0.0, <= 3.0),
+    p!("vehicle.locomotive.motor_sides", "-", "Side of each motor: +1 ahead of its axle, -1 behind", "estimate: motors toward the bogie centre, mirrored bogies", >= -1.0, <= 1.0),
+    p!("vehicle.locomotive.pinion_elevation_deg", "deg", "Elevation of the pinion (rotor) axis above the axle, seen from the axle", "estimate", >= -60.0, <= 60.0),
+    p!("vehicle.locomotive.rotor_mass_kg", "kg", "Rotor mass", "estimate", > 1.0, <= 1e4),
+    p!("vehicle.locomotive.rotor_polar_inertia_kg_m2", "kg*m^2", "Rotor polar inertia", "estimate (dynamics.md §3.4: 15-30)", > 0.01, <= 1e3),
+    p!("vehicle.locomotive.secondary_vertical_stiffness_n_m", "N/m", "Secondary vertical stiffness per bogie", "estimate (dynamics.md §3.4)", > 1e3, <= 1e9),
+    p!("vehicle.locomotive.secondary_vertical_damping_ns_m", "N*s/m", "Secondary vertical damping per bogie", "estimate (dynamics.md §3.4)", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.secondary_height_m", "m", "Height of the secondary springs above the rail", "estimate", >= 0.0, <= 5.0),
+    p!("vehicle.locomotive.traction_rod_stiffness_n_m", "N/m", "Traction rod (body-bogie) stiffness per bogie", "estimate (dynamics.md §3.4)", > 1e3, <= 1e10),
+    p!("vehicle.locomotive.traction_rod_damping_ns_m", "N*s/m", "Traction rod damping per bogie", "estimate", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.traction_rod_height_m", "m", "Height of the (low-level) traction rods above the rail", "estimate", >= 0.0, <= 5.0),
+    p!("vehicle.locomotive.primary_vertical_stiffness_n_m", "N/m", "Primary vertical stiffness per wheelset (two axle boxes)", "estimate (dynamics.md §3.4)", > 1e3, <= 1e10),
+    p!("vehicle.locomotive.primary_vertical_damping_ns_m", "N*s/m", "Primary vertical damping per wheelset", "estimate (dynamics.md §3.4)", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.primary_longitudinal_stiffness_n_m", "N/m", "Axle-box pull rod stiffness per wheelset", "estimate", > 1e3, <= 1e10),
+    p!("vehicle.locomotive.primary_longitudinal_damping_ns_m", "N*s/m", "Axle-box pull rod damping per wheelset", "estimate", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.motor_hanger_stiffness_n_m", "N/m", "Motor hanger rod (nose suspension) stiffness", "estimate (dynamics.md §3.4)", > 1e3, <= 1e10),
+    p!("vehicle.locomotive.motor_hanger_damping_ns_m", "N*s/m", "Motor hanger rod damping", "estimate", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.motor_axle_bearing_stiffness_n_m", "N/m", "Motor suspension (motor-axle) bearing stiffness, both directions", "estimate (dynamics.md §3.4)", > 1e5, <= 1e11),
+    p!("vehicle.locomotive.motor_axle_bearing_damping_ns_m", "N*s/m", "Motor suspension bearing damping", "estimate", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.motor_bearing_stiffness_n_m", "N/m", "Radial stiffness of the two motor bearings together (linear placeholder model)", "estimate: two NU 2xx bearings near 10 kN (bearing.md §4)", > 1e5, <= 1e11),
+    p!("vehicle.locomotive.motor_bearing_damping_ns_m", "N*s/m", "Radial damping of the motor bearings", "estimate", >= 0.0, <= 1e8),
+    p!("vehicle.locomotive.gear.module_mm", "mm", "Gear module", "estimate: gear-case clearance of a 1.25 m wheel (dynamics.md §3.4)", > 1.0, <= 30.0),
+    p!("vehicle.locomotive.gear.teeth_pinion", "-", "Pinion teeth", "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)", >= 8.0, <= 200.0),
+    p!("vehicle.locomotive.gear.teeth_gear", "-", "Gear wheel teeth", "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)", >= 8.0, <= 400.0),
+    p!("vehicle.locomotive.gear.pressure_angle_deg", "deg", "Pressure angle", "dynamics.md §3.4", > 10.0, <= 35.0),
+    p!("vehicle.locomotive.gear.addendum_coefficient", "-", "Addendum coefficient h_a*", "ISO 53 profile A", > 0.5, <= 1.5),
+    p!("vehicle.locomotive.gear.clearance_coefficient", "-", "Tip clearance coefficient c*", "ISO 53 profile A", >= 0.1, <= 0.5),
+    p!("vehicle.locomotive.gear.face_width_mm", "mm", "Face width", "estimate within 120-150 mm (dynamics.md §3.4)", > 5.0, <= 500.0),
+    p!("vehicle.locomotive.gear.pinion_bore_radius_mm", "mm", "Pinion bore radius (motor shaft seat)", "estimate", > 5.0, <= 200.0),
+    p!("vehicle.locomotive.gear.gear_bore_radius_mm", "mm", "Gear bore radius (axle seat)", "estimate", > 5.0, <= 400.0),
+    p!("vehicle.locomotive.gear.youngs_modulus_pa", "Pa", "Young's modulus of the gears", "typical gear steel", > 1e10, <= 5e11),
+    p!("vehicle.locomotive.gear.poisson_ratio", "-", "Poisson ratio of the gears", "typical gear steel", > 0.0, <= 0.5),
+    p!("vehicle.locomotive.gear.half_backlash_mm", "mm", "Half backlash along the line of action", "estimate", >= 0.0, <= 2.0),
+    p!("vehicle.locomotive.gear.mesh_damping_ratio", "-", "Mesh damping ratio", "dynamics.md §4.4 [M]: 0.07-0.1 typical", >= 0.0, <= 1.0),
+    p!("vehicle.locomotive.traction.creep_law", "-", "Creep law: kalker-she, polach-dry, polach-wet", "dynamics.md §6"),
+    p!("vehicle.locomotive.traction.friction_coefficient", "-", "Friction coefficient of the Kalker + Shen-Hedrick-Elkins law", "estimate: locomotive adhesion level", > 0.0, <= 1.0),
+    p!("vehicle.locomotive.traction.rail_crown_radius_m", "m", "Rail head crown radius (contact ellipse)", "CN60 (dynamics.md §6.2) [M]", > 0.01, <= 10.0),
+    p!("vehicle.locomotive.traction.locomotive_resistance_a_n_kn", "N/kN", "Locomotive running resistance w = a + b v + c v^2: a", "[M] TB/T 1407 as commonly quoted; verify", >= 0.0, <= 20.0),
+    p!("vehicle.locomotive.traction.locomotive_resistance_b_n_kn_per_kmh", "N/kN/(km/h)", "Locomotive running resistance: b", "[M] TB/T 1407; verify", >= 0.0, <= 1.0),
+    p!("vehicle.locomotive.traction.locomotive_resistance_c_n_kn_per_kmh2", "N/kN/(km/h)^2", "Locomotive running resistance: c", "[M] TB/T 1407; verify", >= 0.0, <= 0.1),
+    p!("vehicle.locomotive.traction.trailing_mass_t", "t", "Mass of the hauled train", "estimate: a 5000 t heavy-haul train", >= 0.0, <= 1e5),
+    p!("vehicle.locomotive.traction.trailing_resistance_a_n_kn", "N/kN", "Wagon running resistance: a", "[M] TB/T 1407 loaded freight wagons; verify", >= 0.0, <= 20.0),
+    p!("vehicle.locomotive.traction.trailing_resistance_b_n_kn_per_kmh", "N/kN/(km/h)", "Wagon running resistance: b", "[M] TB/T 1407; verify", >= 0.0, <= 1.0),
+    p!("vehicle.locomotive.traction.trailing_resistance_c_n_kn_per_kmh2", "N/kN/(km/h)^2", "Wagon running resistance: c", "[M] TB/T 1407; verify", >= 0.0, <= 0.1),
+    p!("vehicle.locomotive.traction.speed_gain_nm_s_m", "N*m*s/m", "Speed controller proportional gain per motor", "estimate: about 1 s response", >= 0.0, <= 1e7),
+    p!("vehicle.locomotive.traction.speed_integral_gain_nm_m", "N*m/m", "Speed controller integral gain per motor", "estimate", >= 0.0, <= 1e7),
+    p!("vehicle.locomotive.traction.torque_ramp_s", "s", "Ramp-up time of the feed-forward torque at the start", "estimate", >= 0.0, <= 100.0),
     p!("vehicle.single_wheel.unsprung_mass_kg", "kg", "Unsprung mass on the rail", ISSUE2, > 0.0, <= 1e5),
     p!("vehicle.single_wheel.sprung_mass_kg", "kg", "Sprung mass on the primary suspension", ISSUE2, > 0.0, <= 1e6),
     p!("vehicle.single_wheel.primary_stiffness_n_m", "N/m", "Primary suspension stiffness", ISSUE2, > 0.0, <= 1e10),
@@ -148,7 +209,14 @@ pub const PARAMS: &[ParamDoc] = &[
 
 /// The documentation of `key` (array items as `defects[].x`).
 pub fn param_doc(key: &str) -> Option<&'static ParamDoc> {
-    PARAMS.iter().find(|p| p.key == key)
+    // Items of arrays of numbers (`bogie_positions_m[]`) share the array's entry.
+    let mut k = key;
+    loop {
+        if let Some(p) = PARAMS.iter().find(|p| p.key == k) {
+            return Some(p);
+        }
+        k = k.strip_suffix("[]")?;
+    }
 }
 
 fn range_text(p: &ParamDoc) -> String {

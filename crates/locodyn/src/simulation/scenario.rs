@@ -11,7 +11,9 @@ use crate::solver::SecondOrderModel;
 use crate::solver::zhai::State;
 use crate::track::BallastedTrack;
 use crate::track::irregularity::IrregularityProfile;
-use crate::vehicle::{SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics};
+use crate::vehicle::{
+    Locomotive, SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics,
+};
 use crate::{Error, Result};
 
 /// Inputs that come from outside the case text (read by the caller, e.g. from files).
@@ -165,6 +167,10 @@ impl Simulation {
                     start_position_m: START_POSITION_M,
                 }))
             }
+            VehicleModel::Locomotive => Box::new(Locomotive::new(
+                case.vehicle.locomotive.to_params(speed_m_s),
+                "vehicle.locomotive",
+            )?),
         };
         let track = BallastedTrack::new(case.track.to_params())?;
         let nw = vehicle.wheel_count();
@@ -195,7 +201,7 @@ impl Simulation {
         x[q0] = -system.track.uniform_mode_coordinate(lift);
         system.excitations = false;
         let free = system.static_dofs();
-        let static_iterations = static_equilibrium(&mut system, &mut x, &free)?;
+        let static_iterations = static_equilibrium(&mut system, &mut x, &v, &free)?;
         let mut a = vec![0.0; x.len()];
         system.accelerations(0.0, &x, &v, &mut a)?;
         let static_wheel_forces_n: Vec<f64> = system.contacts().iter().map(|c| c.force_n).collect();

@@ -6,21 +6,22 @@ use nalgebra::{DMatrix, DVector};
 use crate::solver::SecondOrderModel;
 use crate::{Error, Result};
 
-/// Solves `a(x, v = 0) = 0` for the DOFs marked in `free`, starting from `x`; the other DOFs
-/// keep their values. Returns the number of Newton iterations.
+/// Solves `a(x, v) = 0` for the DOFs marked in `free` at the nominal velocities `v` (zero, or
+/// the rolling speeds of wheels and rotors), starting from `x`; the other DOFs keep their
+/// values. Returns the number of Newton iterations.
 pub fn static_equilibrium<M: SecondOrderModel>(
     model: &mut M,
     x: &mut [f64],
+    v: &[f64],
     free: &[bool],
 ) -> Result<usize> {
     let n = x.len();
     let idx: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
     let m = idx.len();
-    let v = vec![0.0; n];
     let mut a = vec![0.0; n];
     let mut a_pert = vec![0.0; n];
     let norm = |a: &[f64]| idx.iter().map(|&i| a[i] * a[i]).sum::<f64>().sqrt();
-    model.accelerations(0.0, x, &v, &mut a)?;
+    model.accelerations(0.0, x, v, &mut a)?;
     let mut r0 = norm(&a);
     for iteration in 1..=50 {
         let mut jac = DMatrix::<f64>::zeros(m, m);
@@ -28,7 +29,7 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             let h = 1e-8 * x[j].abs().max(1e-3);
             let saved = x[j];
             x[j] = saved + h;
-            model.accelerations(0.0, x, &v, &mut a_pert)?;
+            model.accelerations(0.0, x, v, &mut a_pert)?;
             x[j] = saved;
             for (row, &i) in idx.iter().enumerate() {
                 jac[(row, col)] = (a_pert[i] - a[i]) / h;
@@ -49,7 +50,7 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             for (k, &i) in idx.iter().enumerate() {
                 x[i] = x0[k] + scale * dx[k];
             }
-            model.accelerations(0.0, x, &v, &mut a)?;
+            model.accelerations(0.0, x, v, &mut a)?;
             let r = norm(&a);
             if r < r0 || scale < 1e-4 {
                 r0 = r;
