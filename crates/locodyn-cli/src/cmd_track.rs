@@ -1,10 +1,580 @@
-//! `locodyn track` subcommands (being written).
+//! `locodyn track` subcommands: `irregularity` writes a random sample of a track irregularity
+//! spectrum with its Welch PSD against the target.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::builder::{PossibleValue, PossibleValuesParser};
+use clap::{Subcommand, ValueEnum};
+use serde_json::json;
+
+use locodyn::signal::{RunningStats, WelchOptions, decimate_min_max, welch};
+use locodyn::track::irregularity::{
+    FadeIn, FadeShape, IrregularityProfile, IrregularitySpectrum, SampleSettings,
+};
+
+use crate::exit::user_error;
+use crate::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Arguments of `locodyn track`.
 #[derive(Debug, clap::Args)]
-pub struct TrackArgs {}
+pub struct TrackArgs {
+    #[command(subcommand)]
+    command: TrackCommand,
+}
+
+#[derive(Debug, Subcommand)]
+enum TrackCommand {
+    /// Random vertical track irregularity: a sample of a published PSD (harmonic superposition
+    /// with random phases, evaluated by inverse FFT), its Welch PSD against the target, plots.
+    ///
+    /// Writes DIR/sample.csv (x_m, elevation_m; elevation positive DOWN, a dip), DIR/psd.csv,
+    /// DIR/sample.{svg,png}, DIR/psd.{svg,png} and DIR/summary.json. The directory is written
+    /// to a temporary directory beside it and renamed into place, so it is never half-written.
+    Irregularity(IrregularityArgs),
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum FadeShapeArg {
+    /// Linear ramp.
+    Linear,
+    /// Raised-cosine ramp (continuous slope).
+    Cosine,
+}
+
+fn spectrum_parser() -> PossibleValuesParser {
+    PossibleValuesParser::new(IrregularitySpectrum::ALL.iter().map(|s| {
+        PossibleValue::new(s.key()).help(format!("{} [{}]", s.description(), s.confidence().tag()))
+    }))
+}
+
+#[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
+struct IrregularityArgs {
+    /// Spectrum (vertical profile). Confidence tags: [C] confirmed in a public source, [M] from
+    /// memory of the literature (verify before relying on it).
+    #[arg(long, default_value = "fra-6", value_parser = spectrum_parser())]
+    spectrum: String,
+    /// Sample length from x = 0, m.
+    #[arg(long, default_value_t = 1000.0)]
+    length_m: f64,
+    /// Shortest wavelength of the band, m.
+    #[arg(long, default_value_t = 0.5)]
+    min_wavelength_m: f64,
+    /// Longest wavelength of the band, m.
+    #[arg(long, default_value_t = 50.0)]
+    max_wavelength_m: f64,
+    /// Grid spacing of the sample, m (at most min wavelength/4; min wavelength/10 recommended).
+    #[arg(long, default_value_t = 0.05)]
+    spacing_m: f64,
+    /// Seed of the ChaCha8 random phases (same seed, same sample).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Fade-in: length with zero irregularity at the start, m.
+    #[arg(long, default_value_t = 0.0)]
+    fade_zero_m: f64,
+    /// Fade-in: length of the ramp after the zero part, m.
+    #[arg(long, default_value_t = 0.0)]
+    fade_ramp_m: f64,
+    /// Fade-in ramp shape.
+    #[arg(long, value_enum, default_value = "cosine")]
+    fade_shape: FadeShapeArg,
+    /// Welch segment length, m [default: 4 × max wavelength, rounded up to a power-of-two number
+    /// of samples, at most the analysed sample].
+    #[arg(long)]
+    welch_segment_m: Option<f64>,
+    /// Output directory.
+    #[arg(long, default_value = "out/irregularity")]
+    out: PathBuf,
+    /// Print the summary as JSON on stdout instead of the text table.
+    #[arg(long)]
+    json: bool,
+}
 
 /// Runs `locodyn track`.
-pub fn run(_args: TrackArgs) -> anyhow::Result<()> {
-    Err(crate::exit::user_error("not yet available"))
+pub fn run(args: TrackArgs) -> Result<()> {
+    match args.command {
+        TrackCommand::Irregularity(a) => irregularity(a),
+    }
+}
+
+/// Library setting keys and the flags that set them (longest names first, so that replacing
+/// them in a message never hits a part of another name).
+const FLAGS: [(&str, &str); 6] = [
+    ("fade_in.zero_m", "--fade-zero-m"),
+    ("fade_in.ramp_m", "--fade-ramp-m"),
+    ("min_wavelength_m", "--min-wavelength-m"),
+    ("max_wavelength_m", "--max-wavelength-m"),
+    ("spacing_m", "--spacing-m"),
+    ("length_m", "--length-m"),
+];
+
+/// Re-words a library input error in terms of the command-line flags (exit status 2).
+fn flag_error(err: locodyn::Error) -> anyhow::Error {
+    match err {
+        locodyn::Error::InvalidInput { key, value, reason } => {
+            let rename = |text: &str| {
+                FLAGS
+                    .iter()
+                    .fold(text.to_string(), |t, (k, f)| t.replace(k, f))
+            };
+            user_error(format!(
+                "invalid value for `{}` = {value}: {}",
+                rename(&key),
+                rename(&reason)
+            ))
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
+/// The Welch segment in samples: a power of two ≥ 4·λ_max/Δx by default, at most `n`.
+fn welch_segment(args: &IrregularityArgs, n: usize) -> Result<usize> {
+    let largest = 1usize << (usize::BITS - 1 - n.leading_zeros());
+    match args.welch_segment_m {
+        None => {
+            let want = (4.0 * args.max_wavelength_m / args.spacing_m).ceil() as usize;
+            Ok(want.next_power_of_two().min(largest).max(2))
+        }
+        Some(seg) => {
+            let samples = (seg / args.spacing_m).round();
+            let max_m = tidy(n as f64 * args.spacing_m);
+            if !(seg.is_finite() && samples >= 8.0 && samples <= n as f64) {
+                return Err(user_error(format!(
+                    "invalid value for `--welch-segment-m` = {seg}: must be at least 8 samples \
+                     ({} m) and at most the analysed sample ({max_m} m)",
+                    tidy(8.0 * args.spacing_m)
+                )));
+            }
+            Ok(samples as usize)
+        }
+    }
+}
+
+/// Rounds a grid position for printing (0.15 rather than 0.15000000000000002).
+fn tidy(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
+fn irregularity(args: IrregularityArgs) -> Result<()> {
+    let spectrum =
+        IrregularitySpectrum::from_key("--spectrum", &args.spectrum).map_err(flag_error)?;
+    let fade_in = FadeIn {
+        zero_m: args.fade_zero_m,
+        ramp_m: args.fade_ramp_m,
+        shape: match args.fade_shape {
+            FadeShapeArg::Linear => FadeShape::Linear,
+            FadeShapeArg::Cosine => FadeShape::Cosine,
+        },
+    };
+    let settings = SampleSettings {
+        length_m: args.length_m,
+        min_wavelength_m: args.min_wavelength_m,
+        max_wavelength_m: args.max_wavelength_m,
+        spacing_m: Some(args.spacing_m),
+        fade_in,
+        seed: args.seed,
+    };
+    let profile = IrregularityProfile::from_spectrum(spectrum, &settings).map_err(flag_error)?;
+    let info = *profile.info().expect("a generated profile has its info");
+    let dx = args.spacing_m;
+    let z = profile.elevations();
+
+    // Statistics and PSD of the stationary part, after the fade-in.
+    let first = ((fade_in.end_m() / dx) - 1e-9).ceil().max(0.0) as usize;
+    let analysed = &z[first.min(z.len())..];
+    let stats = RunningStats::from_slice(analysed);
+    let nperseg = welch_segment(&args, analysed.len())?;
+    let psd = welch(analysed, 1.0 / dx, &WelchOptions::new(nperseg)).map_err(flag_error)?;
+    let (band_lo, band_hi) = psd.confidence_factors(0.95).map_err(flag_error)?;
+    let (f_min, f_max) = (1.0 / args.max_wavelength_m, 1.0 / args.min_wavelength_m);
+    let tau = std::f64::consts::TAU;
+
+    let summary = json!({
+        "locodyn_version": locodyn::VERSION,
+        "spectrum": spectrum.key(),
+        "description": spectrum.description(),
+        "confidence": spectrum.confidence().tag(),
+        "sign_convention": "elevation positive downward (a dip)",
+        "length_m": args.length_m,
+        "spacing_m": dx,
+        "points": z.len(),
+        "min_wavelength_m": args.min_wavelength_m,
+        "max_wavelength_m": args.max_wavelength_m,
+        "omega_min_rad_per_m": info.omega_min_rad_per_m,
+        "omega_max_rad_per_m": info.omega_max_rad_per_m,
+        "seed": args.seed,
+        "generator": "harmonic superposition A_k = sqrt(2 S dOmega), ChaCha8 phases, inverse FFT",
+        "lines": info.lines,
+        "line_spacing_rad_per_m": info.line_spacing_rad_per_m,
+        "period_m": info.period_m,
+        "fade_in": {
+            "zero_m": fade_in.zero_m,
+            "ramp_m": fade_in.ramp_m,
+            "shape": format!("{:?}", fade_in.shape).to_lowercase(),
+        },
+        "analysed_from_m": tidy(first as f64 * dx),
+        "target_variance_m2": info.target_variance_m2,
+        "target_rms_m": info.target_rms_m(),
+        "sample_rms_m": stats.rms(),
+        "sample_std_m": stats.std(),
+        "sample_mean_m": stats.mean(),
+        "sample_min_m": stats.min(),
+        "sample_max_m": stats.max(),
+        "rms_ratio": stats.rms() / info.target_rms_m(),
+        "welch": {
+            "segment_m": nperseg as f64 * dx,
+            "segment_samples": nperseg,
+            "overlap": 0.5,
+            "window": "hann",
+            "segments": psd.segments,
+            "degrees_of_freedom": psd.degrees_of_freedom,
+            "resolution_cycles_per_m": psd.resolution(),
+        },
+    });
+
+    write_dir_atomically(&args.out, |dir| {
+        // sample.csv
+        let mut w = csv::Writer::from_path(dir.join("sample.csv"))?;
+        w.write_record(["x_m", "elevation_m"])?;
+        for (i, v) in z.iter().enumerate() {
+            w.write_record([format!("{}", tidy(i as f64 * dx)), format!("{v:e}")])?;
+        }
+        w.flush()?;
+
+        // psd.csv (bins above DC)
+        let mut w = csv::Writer::from_path(dir.join("psd.csv"))?;
+        w.write_record([
+            "spatial_frequency_cycles_per_m",
+            "wavenumber_rad_per_m",
+            "sample_psd_m2_per_rad_per_m",
+            "target_psd_m2_per_rad_per_m",
+            "target_lower_95_m2_per_rad_per_m",
+            "target_upper_95_m2_per_rad_per_m",
+            "in_band",
+        ])?;
+        let mut plot_f = Vec::new();
+        let mut plot_sample = Vec::new();
+        let (mut band_f, mut band_target, mut band_low, mut band_high) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (&f, &d) in psd.frequency.iter().zip(&psd.density).skip(1) {
+            let omega = tau * f;
+            let sample = d / tau; // m²/(cycle/m) → m²/(rad/m)
+            let target = spectrum.psd(omega);
+            let in_band = f >= f_min && f <= f_max;
+            w.write_record([
+                format!("{f:e}"),
+                format!("{omega:e}"),
+                format!("{sample:e}"),
+                format!("{target:e}"),
+                format!("{:e}", band_lo * target),
+                format!("{:e}", band_hi * target),
+                (in_band as u8).to_string(),
+            ])?;
+            // Plot in mm²/(rad/m), the unit of most published figures; the sample's leakage
+            // floor far beyond the band is left out so it does not squash the axis.
+            if f >= 0.5 * f_min && f <= 1.1 * f_max {
+                plot_f.push(f);
+                plot_sample.push(sample * 1e6);
+            }
+            if in_band {
+                band_f.push(f);
+                band_target.push(target * 1e6);
+                band_low.push(band_lo * target * 1e6);
+                band_high.push(band_hi * target * 1e6);
+            }
+        }
+        w.flush()?;
+        // Keep the plotted sample above a floor well below the smallest target in the band.
+        let floor = 1e-3 * band_target.iter().cloned().fold(f64::INFINITY, f64::min);
+        for v in plot_sample.iter_mut() {
+            if *v < floor {
+                *v = f64::NAN;
+            }
+        }
+
+        // plots
+        let x: Vec<f64> = (0..z.len()).map(|i| i as f64 * dx).collect();
+        let z_mm: Vec<f64> = z.iter().map(|v| v * 1e3).collect();
+        let (px, pz) = decimate_min_max(&x, &z_mm, 8000)?;
+        let title = format!("{} — seed {}", spectrum.description(), args.seed);
+        line_plot(
+            &dir.join("sample"),
+            &PlotSpec {
+                title: &title,
+                x_label: "track position x, m",
+                y_label: "elevation (positive down), mm",
+                x_scale: Scale::Linear,
+                y_scale: Scale::Linear,
+                markers: &[],
+            },
+            &[Series {
+                label: "sample",
+                x: &px,
+                y: &pz,
+            }],
+        )?;
+        let label_lo = format!("λ = {} m", args.max_wavelength_m);
+        let label_hi = format!("λ = {} m", args.min_wavelength_m);
+        line_plot(
+            &dir.join("psd"),
+            &PlotSpec {
+                title: &format!("Welch PSD vs target — {}", spectrum.key()),
+                x_label: "spatial frequency, 1/m",
+                y_label: "PSD, mm²/(rad/m)",
+                x_scale: Scale::Log,
+                y_scale: Scale::Log,
+                markers: &[(f_min, &label_lo), (f_max, &label_hi)],
+            },
+            &[
+                Series {
+                    label: "sample (Welch)",
+                    x: &plot_f,
+                    y: &plot_sample,
+                },
+                Series {
+                    label: "target",
+                    x: &band_f,
+                    y: &band_target,
+                },
+                Series {
+                    label: "target, 95 % band (lower)",
+                    x: &band_f,
+                    y: &band_low,
+                },
+                Series {
+                    label: "target, 95 % band (upper)",
+                    x: &band_f,
+                    y: &band_high,
+                },
+            ],
+        )?;
+
+        fs::write(
+            dir.join("summary.json"),
+            serde_json::to_string_pretty(&summary)? + "\n",
+        )?;
+        Ok(())
+    })?;
+
+    if args.json {
+        let mut out = summary;
+        out["out_dir"] = json!(args.out.display().to_string());
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        let mm = 1e3;
+        println!(
+            "spectrum   {} — {} [{}]",
+            spectrum.key(),
+            spectrum.description(),
+            spectrum.confidence().tag()
+        );
+        println!(
+            "band       {} … {} m ({:.4} … {:.4} rad/m), {} lines, seed {}",
+            args.min_wavelength_m,
+            args.max_wavelength_m,
+            info.omega_min_rad_per_m,
+            info.omega_max_rad_per_m,
+            info.lines,
+            args.seed
+        );
+        println!(
+            "sample     {} m at {} m ({} points), elevation positive down",
+            args.length_m,
+            dx,
+            z.len()
+        );
+        if first > 0 {
+            println!(
+                "fade-in    zero {} m, ramp {} m; statistics from x = {} m",
+                fade_in.zero_m,
+                fade_in.ramp_m,
+                tidy(first as f64 * dx)
+            );
+        }
+        println!(
+            "RMS        sample {:.4} mm, target √∫S dΩ {:.4} mm (ratio {:.4})",
+            stats.rms() * mm,
+            info.target_rms_m() * mm,
+            stats.rms() / info.target_rms_m()
+        );
+        println!(
+            "range      {:.3} … {:.3} mm",
+            stats.min() * mm,
+            stats.max() * mm
+        );
+        println!(
+            "Welch      {} m segments × {}, {:.0} degrees of freedom",
+            tidy(nperseg as f64 * dx),
+            psd.segments,
+            psd.degrees_of_freedom
+        );
+        println!(
+            "written    {}/{{sample.csv, psd.csv, sample.svg|png, psd.svg|png, summary.json}}",
+            args.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Writes a whole output directory atomically: `fill` writes into a fresh temporary directory
+/// beside `out`, which is then renamed to `out` (an existing `out` is moved aside first and
+/// removed after). On any error the temporary directory is removed and `out` is untouched.
+fn write_dir_atomically(out: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let name = out
+        .file_name()
+        .ok_or_else(|| {
+            user_error(format!(
+                "invalid value for `--out` = {}: must name a directory",
+                out.display()
+            ))
+        })?
+        .to_string_lossy()
+        .into_owned();
+    if out.exists() && !out.is_dir() {
+        return Err(user_error(format!(
+            "invalid value for `--out` = {}: exists and is not a directory",
+            out.display()
+        )));
+    }
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    fs::create_dir_all(&parent).with_context(|| format!("creating {}", parent.display()))?;
+    let stamp = format!(
+        "{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0)
+    );
+    let tmp = parent.join(format!(".{name}.tmp-{stamp}"));
+    fs::create_dir(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    if let Err(e) = fill(&tmp) {
+        let _ = fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    if out.exists() {
+        let old = parent.join(format!(".{name}.old-{stamp}"));
+        fs::rename(out, &old).with_context(|| format!("moving aside {}", out.display()))?;
+        if let Err(e) = fs::rename(&tmp, out) {
+            let _ = fs::rename(&old, out);
+            let _ = fs::remove_dir_all(&tmp);
+            return Err(e).with_context(|| format!("renaming into {}", out.display()));
+        }
+        let _ = fs::remove_dir_all(&old);
+    } else if let Err(e) = fs::rename(&tmp, out) {
+        let _ = fs::remove_dir_all(&tmp);
+        return Err(e).with_context(|| format!("renaming into {}", out.display()));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_cleans_up() {
+        let root = tempfile::tempdir().unwrap();
+        let out = root.path().join("irr");
+        write_dir_atomically(&out, |d| Ok(fs::write(d.join("a.txt"), "1")?)).unwrap();
+        assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
+        // A failing fill leaves the old directory as it was and no temporary behind.
+        let err = write_dir_atomically(&out, |d| {
+            fs::write(d.join("b.txt"), "2")?;
+            anyhow::bail!("boom")
+        });
+        assert!(err.is_err());
+        assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
+        assert!(!out.join("b.txt").exists());
+        // A successful fill replaces the whole directory.
+        write_dir_atomically(&out, |d| Ok(fs::write(d.join("c.txt"), "3")?)).unwrap();
+        assert!(!out.join("a.txt").exists() && out.join("c.txt").exists());
+        let leftovers = fs::read_dir(root.path()).unwrap().count();
+        assert_eq!(leftovers, 1);
+    }
+
+    fn args(out: PathBuf) -> IrregularityArgs {
+        IrregularityArgs {
+            spectrum: "german-low".into(),
+            length_m: 400.0,
+            min_wavelength_m: 1.0,
+            max_wavelength_m: 40.0,
+            spacing_m: 0.1,
+            seed: 7,
+            fade_zero_m: 20.0,
+            fade_ramp_m: 20.0,
+            fade_shape: FadeShapeArg::Linear,
+            welch_segment_m: None,
+            out,
+            json: true,
+        }
+    }
+
+    /// End to end: every file is written, the sample starts at zero (fade-in), and the RMS after
+    /// the fade matches √∫S dΩ within a few per cent (VALIDATION.md "Irregularity").
+    #[test]
+    fn irregularity_writes_everything() {
+        let root = tempfile::tempdir().unwrap();
+        let out = root.path().join("irr");
+        irregularity(args(out.clone())).unwrap();
+        for f in [
+            "sample.csv",
+            "psd.csv",
+            "sample.svg",
+            "sample.png",
+            "psd.svg",
+            "psd.png",
+            "summary.json",
+        ] {
+            assert!(out.join(f).exists(), "{f}");
+        }
+        let sample = fs::read_to_string(out.join("sample.csv")).unwrap();
+        let mut lines = sample.lines();
+        assert_eq!(lines.next(), Some("x_m,elevation_m"));
+        assert_eq!(lines.next(), Some("0,0e0"));
+        assert_eq!(sample.lines().count(), 1 + 4001);
+        let summary: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let ratio = summary["rms_ratio"].as_f64().unwrap();
+        assert!((ratio - 1.0).abs() < 0.05, "{ratio}");
+        assert_eq!(summary["analysed_from_m"].as_f64(), Some(40.0));
+        let psd = fs::read_to_string(out.join("psd.csv")).unwrap();
+        assert!(psd.starts_with("spatial_frequency_cycles_per_m,"));
+    }
+
+    /// Bad input exits 2 and names the flag; nothing is written.
+    #[test]
+    fn bad_input_names_the_flag() {
+        let root = tempfile::tempdir().unwrap();
+        let out = root.path().join("irr");
+        let mut a = args(out.clone());
+        a.spacing_m = 0.5;
+        let e = irregularity(a).unwrap_err();
+        assert_eq!(crate::exit::code_for(&e), 2);
+        assert!(e.to_string().contains("--spacing-m"), "{e}");
+        let mut a = args(out.clone());
+        a.spectrum = "fra-0".into();
+        let e = irregularity(a).unwrap_err();
+        assert!(e.to_string().contains("--spectrum"), "{e}");
+        assert!(!out.exists());
+        assert_eq!(fs::read_dir(root.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn library_keys_become_flags() {
+        let e = flag_error(locodyn::Error::invalid(
+            "spacing_m",
+            0.2,
+            "must be ≤ min_wavelength_m/4 = 0.125 m",
+        ));
+        let msg = e.to_string();
+        assert!(msg.contains("`--spacing-m` = 0.2"), "{msg}");
+        assert!(msg.contains("--min-wavelength-m/4"), "{msg}");
+        assert_eq!(crate::exit::code_for(&e), 2);
+    }
 }

@@ -181,8 +181,9 @@ impl AmplitudeSpectrum {
             .map_err(|e| Error::invalid("signal", n, e.to_string()))?;
         let single = 1.0 / self.window_sum;
         for (k, (a, c)) in amplitude.iter_mut().zip(&self.output).enumerate() {
-            let edge = k == 0 || (n % 2 == 0 && k == n / 2);
-            *a = c.norm() * if edge { single } else { 2.0 * single };
+            let edge = k == 0 || (n.is_multiple_of(2) && k == n / 2);
+            // √(re² + im²): hypot's overflow guard is not needed here and costs 5×.
+            *a = c.norm_sqr().sqrt() * if edge { single } else { 2.0 * single };
         }
         Ok(())
     }
@@ -233,13 +234,16 @@ pub fn find_peak_near(
     target: f64,
     tolerance: f64,
 ) -> Option<Peak> {
-    if frequency.len() != values.len() || !target.is_finite() || !(tolerance >= 0.0) {
+    if frequency.len() != values.len()
+        || !target.is_finite()
+        || tolerance.is_nan()
+        || tolerance < 0.0
+    {
         return None;
     }
     let mut best: Option<usize> = None;
     for (i, (&f, &v)) in frequency.iter().zip(values).enumerate() {
-        if (f - target).abs() <= tolerance && v.is_finite() && best.is_none_or(|b| v > values[b])
-        {
+        if (f - target).abs() <= tolerance && v.is_finite() && best.is_none_or(|b| v > values[b]) {
             best = Some(i);
         }
     }
@@ -377,7 +381,7 @@ mod tests {
                 .iter()
                 .enumerate()
                 .map(|(k, a)| {
-                    if k == 0 || (n % 2 == 0 && k == last) {
+                    if k == 0 || (n.is_multiple_of(2) && k == last) {
                         a * a
                     } else {
                         a * a / 2.0
@@ -396,14 +400,14 @@ mod tests {
         let (n, fs) = (4096, 1000.0);
         let df = fs / n as f64;
         let f = 100.5 * df;
-        let s = amplitude_spectrum(&sine(n, fs, f, 1.0, 0.0), fs, SpectrumOptions::default())
-            .unwrap();
+        let s =
+            amplitude_spectrum(&sine(n, fs, f, 1.0, 0.0), fs, SpectrumOptions::default()).unwrap();
         let p = s.peak_near(f, 1.5 * df).unwrap();
         let loss_db = 20.0 * p.value.log10();
         assert!((loss_db + 1.42).abs() < 0.01, "{loss_db} dB");
         let f2 = 100.3 * df;
-        let s = amplitude_spectrum(&sine(n, fs, f2, 1.0, 0.0), fs, SpectrumOptions::default())
-            .unwrap();
+        let s =
+            amplitude_spectrum(&sine(n, fs, f2, 1.0, 0.0), fs, SpectrumOptions::default()).unwrap();
         let p = s.peak_near(f2, 1.5 * df).unwrap();
         assert!((p.interpolated_frequency - f2).abs() < 0.1 * df);
     }

@@ -168,7 +168,7 @@ pub fn normal_quantile(p: f64) -> f64 {
 /// `ν·(1 − 2/(9ν) + z_p·√(2/(9ν)))³`; within about 1 % for ν ≥ 10 in the 2.5–97.5 % range.
 /// NaN for invalid arguments.
 pub fn chi_square_quantile(dof: f64, p: f64) -> f64 {
-    if !(dof > 0.0) {
+    if dof.is_nan() || dof <= 0.0 {
         return f64::NAN;
     }
     let c = 2.0 / (9.0 * dof);
@@ -215,7 +215,9 @@ mod tests {
 
     #[test]
     fn merge_equals_single_pass() {
-        let x: Vec<f64> = (0..500).map(|i| ((i * 37) % 101) as f64 * 0.3 - 7.0).collect();
+        let x: Vec<f64> = (0..500)
+            .map(|i| ((i * 37) % 101) as f64 * 0.3 - 7.0)
+            .collect();
         let whole = RunningStats::from_slice(&x);
         let mut a = RunningStats::from_slice(&x[..123]);
         a.merge(&RunningStats::from_slice(&x[123..]));

@@ -276,7 +276,7 @@ impl Welch {
         let last = self.bins() - 1;
         let base = self.scale / segments as f64;
         for (k, d) in density.iter_mut().enumerate() {
-            let edge = k == 0 || (nperseg % 2 == 0 && k == last);
+            let edge = k == 0 || (nperseg.is_multiple_of(2) && k == last);
             *d *= if edge { base } else { 2.0 * base };
         }
         Ok(segments)

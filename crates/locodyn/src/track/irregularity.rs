@@ -257,14 +257,14 @@ impl ChineseFit {
     /// The coefficients of the fit.
     pub fn coefficients(self) -> ChineseCoefficients {
         match self {
-            ChineseFit::Cars1999Left => cn(1.1029, -1.4709, 0.5941, 0.8480, 3.8016, -0.2500, 0.0112),
+            ChineseFit::Cars1999Left => {
+                cn(1.1029, -1.4709, 0.5941, 0.8480, 3.8016, -0.2500, 0.0112)
+            }
             ChineseFit::Cars1999Right => {
                 cn(0.8581, -1.4607, 0.5848, 0.0407, 2.8428, -0.1989, 0.0094)
             }
             ChineseFit::Cwr60Left => cn(0.1270, -2.1531, 1.5503, 4.9835, 1.3891, -0.0327, 0.0018),
-            ChineseFit::Cwr60Right => {
-                cn(0.3326, -1.3757, 0.5497, 2.4907, 0.4057, 0.0858, -0.0014)
-            }
+            ChineseFit::Cwr60Right => cn(0.3326, -1.3757, 0.5497, 2.4907, 0.4057, 0.0858, -0.0014),
             ChineseFit::Cwr60Centreline => cn(
                 0.07419, -0.70793, 1.01944, 20.94917, -3.28779, 0.30976, -0.00584,
             ),
@@ -358,7 +358,11 @@ impl IrregularitySpectrum {
             .find(|s| s.key() == value)
             .ok_or_else(|| {
                 let names: Vec<&str> = Self::ALL.iter().map(|s| s.key()).collect();
-                Error::invalid(key_name, value, format!("must be one of {}", names.join(", ")))
+                Error::invalid(
+                    key_name,
+                    value,
+                    format!("must be one of {}", names.join(", ")),
+                )
             })
     }
 
@@ -661,8 +665,7 @@ impl SampleSettings {
             self.min_wavelength_m,
             "must be finite and > 0 m (typically 0.5–1 m)",
         )?;
-        if !(self.max_wavelength_m.is_finite() && self.max_wavelength_m > self.min_wavelength_m)
-        {
+        if !(self.max_wavelength_m.is_finite() && self.max_wavelength_m > self.min_wavelength_m) {
             return Err(Error::invalid(
                 "max_wavelength_m",
                 self.max_wavelength_m,
@@ -843,7 +846,10 @@ impl IrregularityProfile {
 
     /// A random sample of `spectrum` on `[0, length_m]` (see the module documentation for the
     /// method, normalisation and seed use). Errors name the [`SampleSettings`] field.
-    pub fn from_spectrum(spectrum: IrregularitySpectrum, settings: &SampleSettings) -> Result<Self> {
+    pub fn from_spectrum(
+        spectrum: IrregularitySpectrum,
+        settings: &SampleSettings,
+    ) -> Result<Self> {
         let h = harmonics(spectrum, settings)?;
         let m = h.period_points;
         let fft = RealFftPlanner::<f64>::new().plan_fft_inverse(m);
@@ -918,7 +924,10 @@ impl IrregularityProfile {
             }
         } else {
             let x: Vec<f64> = points.iter().map(|p| p.0).collect();
-            let min_gap = x.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+            let min_gap = x
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(f64::INFINITY, f64::min);
             let h = min_gap.max(span / (4 * n) as f64);
             let buckets = (span / h).ceil() as usize + 1;
             let mut bucket = Vec::with_capacity(buckets);
@@ -978,8 +987,24 @@ impl IrregularityProfile {
     /// Held at the end value outside the stored range.
     #[inline]
     pub fn elevation_at(&self, x_m: f64) -> f64 {
-        if matches!(self.lookup, Lookup::Flat) {
-            return 0.0;
+        let z = &self.z;
+        match &self.lookup {
+            Lookup::Flat => return 0.0,
+            Lookup::Uniform { x0, inv_dx, .. } => {
+                // Fast path of generated samples: one multiply, one truncation, one lerp.
+                let t = (x_m - x0) * inv_dx;
+                let last = z.len() - 1;
+                if t <= 0.0 {
+                    return z[0];
+                }
+                if t >= last as f64 {
+                    return z[last];
+                }
+                let i = t as usize;
+                let (a, b) = (z[i], z[i + 1]);
+                return a + (t - i as f64) * (b - a);
+            }
+            Lookup::Table { .. } => {}
         }
         if x_m <= self.start_m() {
             return self.z[0];
@@ -1064,8 +1089,9 @@ impl IrregularityProfile {
         }
         let start = self.start_m();
         for i in 0..self.z.len() {
-            let s = self.position(i) - start;
-            self.z[i] *= fade.factor(s);
+            let f = fade.factor(self.position(i) - start);
+            // Exactly +0 in the zero part (no −0 from negative samples).
+            self.z[i] = if f == 0.0 { 0.0 } else { self.z[i] * f };
         }
     }
 
@@ -1113,7 +1139,8 @@ mod tests {
         let (lo, hi) = (TAU / 50.0, TAU / 0.5);
         let row = FraClass::Class6.row();
         let oc = row.omega_c_rad_per_m;
-        let prim = |w: f64| 1e-4 * FRA_K * row.a_v_cm2_rad_per_m * (-1.0 / w - (w / oc).atan() / oc);
+        let prim =
+            |w: f64| 1e-4 * FRA_K * row.a_v_cm2_rad_per_m * (-1.0 / w - (w / oc).atan() / oc);
         let exact = prim(hi) - prim(lo);
         let got = FRA6.variance_in_band(lo, hi);
         assert!((got - exact).abs() < 1e-10 * exact, "{got} vs {exact}");
@@ -1144,7 +1171,10 @@ mod tests {
         assert!(fra6 < mm2_m && mm2_m < fra5);
         // FRA classes: rougher (lower) class, larger PSD everywhere.
         for w in [0.1, 1.0, 10.0] {
-            let s: Vec<f64> = IrregularitySpectrum::ALL[..6].iter().map(|s| s.psd(w)).collect();
+            let s: Vec<f64> = IrregularitySpectrum::ALL[..6]
+                .iter()
+                .map(|s| s.psd(w))
+                .collect();
             assert!(s.windows(2).all(|p| p[0] > p[1]));
         }
     }
@@ -1152,12 +1182,18 @@ mod tests {
     #[test]
     fn keys_round_trip_and_unknown_key_lists_names() {
         for s in IrregularitySpectrum::ALL {
-            assert_eq!(IrregularitySpectrum::from_key("spectrum", s.key()).unwrap(), s);
+            assert_eq!(
+                IrregularitySpectrum::from_key("spectrum", s.key()).unwrap(),
+                s
+            );
         }
         let e = IrregularitySpectrum::from_key("track.irregularity.spectrum", "fra-7")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("track.irregularity.spectrum") && e.contains("german-high"), "{e}");
+        assert!(
+            e.contains("track.irregularity.spectrum") && e.contains("german-high"),
+            "{e}"
+        );
     }
 
     /// The CWR 60 centreline fit has a denominator root at f ≈ 0.024 /m (λ ≈ 42 m) and is
@@ -1192,7 +1228,10 @@ mod tests {
         let rms = h.info.target_rms_m();
         for j in [0_usize, 1, 17, 1234, 3999, 4000] {
             let x = j as f64 * h.dx;
-            assert!((p.elevation_at(x) - direct(x)).abs() < 1e-9 * rms, "j = {j}");
+            assert!(
+                (p.elevation_at(x) - direct(x)).abs() < 1e-9 * rms,
+                "j = {j}"
+            );
         }
         let mut err2 = 0.0;
         let n = 2000;
@@ -1216,8 +1255,8 @@ mod tests {
         ] {
             for seed in [1, 2, 3] {
                 let length = if seed == 3 { 2999.97 } else { 3000.0 };
-                let p = IrregularityProfile::from_spectrum(spectrum, &settings(length, seed))
-                    .unwrap();
+                let p =
+                    IrregularityProfile::from_spectrum(spectrum, &settings(length, seed)).unwrap();
                 let z = p.elevations();
                 let var = z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64;
                 let target = p.info().unwrap().target_variance_m2;
@@ -1262,8 +1301,18 @@ mod tests {
         let a = IrregularityProfile::from_spectrum(GERMAN_LOW, &settings(500.0, 9)).unwrap();
         let b = IrregularityProfile::from_spectrum(GERMAN_LOW, &settings(500.0, 9)).unwrap();
         let c = IrregularityProfile::from_spectrum(GERMAN_LOW, &settings(500.0, 10)).unwrap();
-        assert!(a.elevations().iter().zip(b.elevations()).all(|(x, y)| x.to_bits() == y.to_bits()));
-        assert!(a.elevations().iter().zip(c.elevations()).any(|(x, y)| x != y));
+        assert!(
+            a.elevations()
+                .iter()
+                .zip(b.elevations())
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+        assert!(
+            a.elevations()
+                .iter()
+                .zip(c.elevations())
+                .any(|(x, y)| x != y)
+        );
         assert_eq!(a.len(), 10_001);
         assert!((a.end_m() - 500.0).abs() < 1e-9);
     }
@@ -1298,7 +1347,8 @@ mod tests {
 
     #[test]
     fn settings_are_validated_with_keys() {
-        let cases: [(fn(&mut SampleSettings), &str); 6] = [
+        type Change = fn(&mut SampleSettings);
+        let cases: [(Change, &str); 6] = [
             (|s| s.length_m = -1.0, "length_m"),
             (|s| s.min_wavelength_m = f64::NAN, "min_wavelength_m"),
             (|s| s.max_wavelength_m = 0.3, "max_wavelength_m"),
@@ -1332,7 +1382,13 @@ mod tests {
                 other => panic!("{other:?}"),
             }
         }
-        let pts = [(1.0, 0.0), (1.1, 1e-3), (3.0, -1e-3), (3.05, 0.0), (10.0, 2e-3)];
+        let pts = [
+            (1.0, 0.0),
+            (1.1, 1e-3),
+            (3.0, -1e-3),
+            (3.05, 0.0),
+            (10.0, 2e-3),
+        ];
         let p = IrregularityProfile::from_points(key, &pts).unwrap();
         assert_eq!(p.spacing_m(), None);
         assert_eq!(p.elevation_at(0.0), 0.0);
