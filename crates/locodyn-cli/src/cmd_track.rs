@@ -182,7 +182,7 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
     let z = profile.elevations();
 
     // Statistics and PSD of the stationary part, after the fade-in.
-    let first = ((fade_in.end_m() / dx) - 1e-9).ceil().max(0.0) as usize;
+    let first = ((fade_in.end_m() / dx) * (1.0 - 1e-12)).ceil().max(0.0) as usize;
     let analysed = &z[first.min(z.len())..];
     let stats = RunningStats::from_slice(analysed);
     let nperseg = welch_segment(&args, analysed.len())?;

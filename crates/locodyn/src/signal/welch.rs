@@ -201,7 +201,7 @@ impl Welch {
 
     /// Equivalent degrees of freedom of an average of `segments` overlapping windowed
     /// periodograms, ν = 2K / (1 + 2·Σ_{m=1}^{K−1} (1 − m/K)·ρ(m)²) with
-    /// ρ(m) = Σ w[t]·w[t + m·step] / Σ w² (Percival & Walden 1993, eq. 292b).
+    /// `ρ(m) = Σ w[t]·w[t + m·step] / Σ w²` (Percival & Walden 1993, eq. 292b).
     pub fn degrees_of_freedom(&self, segments: usize) -> f64 {
         if segments == 0 {
             return 0.0;

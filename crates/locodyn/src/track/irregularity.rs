@@ -49,11 +49,11 @@ use crate::{Error, Result};
 /// How far a coefficient set could be checked (the tags of dynamics.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Confidence {
-    /// [C]: confirmed in one public source.
+    /// \[C\]: confirmed in one public source.
     Confirmed,
-    /// [C2]: confirmed in two or more independent public sources.
+    /// \[C2\]: confirmed in two or more independent public sources.
     ConfirmedTwice,
-    /// [M]: from memory of the literature, not re-checked; verify before relying on it.
+    /// \[M\]: from memory of the literature, not re-checked; verify before relying on it.
     Memory,
 }
 
@@ -92,11 +92,11 @@ pub struct FraRow {
 }
 
 /// The FRA table, classes 1 … 6 (dynamics.md §5.1).
-/// - Class 6 (A_v = 0.0339, Ω_c = 0.8245, k = 0.25): **[C]**, a public class-6 generator uses
+/// - Class 6 (A_v = 0.0339, Ω_c = 0.8245, k = 0.25): **\[C\]**, a public class-6 generator uses
 ///   exactly these over 0.5–50 m.
-/// - Class 5 A_v = 0.2095: **[C]**, the STEM/ROSE default (which writes Ω_c = 0.8242; the table
-///   value 0.8245 is kept here). Class 5 A_a and Ω_s are [M].
-/// - Classes 1–4: **[M]**, from memory of the literature; verify before relying on them.
+/// - Class 5 A_v = 0.2095: **\[C\]**, the STEM/ROSE default (which writes Ω_c = 0.8242; the table
+///   value 0.8245 is kept here). Class 5 A_a and Ω_s are \[M\].
+/// - Classes 1–4: **\[M\]**, from memory of the literature; verify before relying on them.
 pub const FRA_TABLE: [FraRow; 6] = [
     FraRow {
         class: 1,
@@ -151,17 +151,17 @@ pub const FRA_TABLE: [FraRow; 6] = [
 /// US FRA track class.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FraClass {
-    /// Class 1 (worst; [M]).
+    /// Class 1 (worst; \[M\]).
     Class1,
-    /// Class 2 ([M]).
+    /// Class 2 (\[M\]).
     Class2,
-    /// Class 3 ([M]).
+    /// Class 3 (\[M\]).
     Class3,
-    /// Class 4 ([M]).
+    /// Class 4 (\[M\]).
     Class4,
-    /// Class 5 (A_v [C]).
+    /// Class 5 (A_v \[C\]).
     Class5,
-    /// Class 6 (best; [C]).
+    /// Class 6 (best; \[C\]).
     Class6,
 }
 
@@ -186,13 +186,13 @@ pub enum GermanLevel {
     HighInterference,
 }
 
-/// Ω_c of the German spectra, rad/m ([C], dynamics.md §5.2).
+/// Ω_c of the German spectra, rad/m (\[C\], dynamics.md §5.2).
 pub const GERMAN_OMEGA_C: f64 = 0.8246;
-/// Ω_r of the German spectra, rad/m ([C], dynamics.md §5.2).
+/// Ω_r of the German spectra, rad/m (\[C\], dynamics.md §5.2).
 pub const GERMAN_OMEGA_R: f64 = 0.0206;
 
 impl GermanLevel {
-    /// Vertical coefficient A_v, m·rad ([C], dynamics.md §5.2).
+    /// Vertical coefficient A_v, m·rad (\[C\], dynamics.md §5.2).
     pub fn a_v(self) -> f64 {
         match self {
             GermanLevel::LowInterference => 4.032e-7,
@@ -237,18 +237,18 @@ const fn cn(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64, g: f64) -> ChineseCo
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ChineseFit {
     /// China Academy of Railway Sciences 1999 trunk-line fit, left rail vertical.
-    /// **[M]: coefficients from memory, verify before use.** ≈ 20 mm²·m at f = 0.1 /m.
+    /// **\[M\]: coefficients from memory, verify before use.** ≈ 20 mm²·m at f = 0.1 /m.
     Cars1999Left,
-    /// CARS 1999 trunk-line fit, right rail vertical. **[M]**.
+    /// CARS 1999 trunk-line fit, right rail vertical. **\[M\]**.
     Cars1999Right,
     /// Chinese main lines, continuously welded 60 kg/m rail (Journal of Chang'an University,
-    /// transport.chd.edu.cn article 200203006, Table 1), left rail vertical. [C].
+    /// transport.chd.edu.cn article 200203006, Table 1), left rail vertical. \[C\].
     Cwr60Left,
-    /// As [`Cwr60Left`](Self::Cwr60Left), right rail vertical. [C]. The denominator has a root
+    /// As [`Cwr60Left`](Self::Cwr60Left), right rail vertical. \[C\]. The denominator has a root
     /// at f ≈ 0.0151 /m (λ ≈ 66 m): negative beyond it and growing without bound towards it, so
     /// keep λ_max well below 66 m.
     Cwr60Right,
-    /// As [`Cwr60Left`](Self::Cwr60Left), centreline vertical (Table 2). [C]. The denominator
+    /// As [`Cwr60Left`](Self::Cwr60Left), centreline vertical (Table 2). \[C\]. The denominator
     /// has a root at f ≈ 0.0240 /m (λ ≈ 42 m): keep λ_max well below 42 m.
     Cwr60Centreline,
 }
@@ -299,10 +299,10 @@ impl ChineseFit {
 pub enum IrregularitySpectrum {
     /// US FRA vertical profile `S = k·A_v·Ω_c²/[Ω²(Ω² + Ω_c²)]`, k = [`FRA_K`]. The source is in
     /// cm²/(rad/m) with A_v in cm²·rad/m; converted ×10⁻⁴ to m²/(rad/m). Usually stated as valid
-    /// for wavelengths of about 1.5–300 m [M].
+    /// for wavelengths of about 1.5–300 m \[M\].
     FraVertical(FraClass),
     /// German high-speed vertical `S = A_v·Ω_c²/[(Ω² + Ω_r²)(Ω² + Ω_c²)]`, m²/(rad/m) as
-    /// published ([C]).
+    /// published (\[C\]).
     GermanVertical(GermanLevel),
     /// Chinese trunk-line vertical fit `S(f)` in mm²/(cycle/m), converted to m²/(rad/m) by
     /// `S(Ω) = 10⁻⁶·S(f = Ω/2π)/(2π)` (since `S(Ω)dΩ = S(f)df`, `dΩ = 2π df`).
@@ -758,7 +758,8 @@ fn harmonics(spectrum: IrregularitySpectrum, s: &SampleSettings) -> Result<Harmo
     s.validate()?;
     spectrum.check_band(s.min_wavelength_m, s.max_wavelength_m)?;
     let dx = s.spacing();
-    let intervals = ((s.length_m / dx) - 1e-9).ceil().max(1.0) as usize;
+    // Relative guard: 1000 m / 0.05 m is 20000.000000000004 in floating point, still 20000.
+    let intervals = ((s.length_m / dx) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
     let m = intervals.max((s.max_wavelength_m / dx).ceil() as usize);
     let period = m as f64 * dx;
     let d_omega = TAU / period;
