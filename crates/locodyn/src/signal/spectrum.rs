@@ -181,8 +181,9 @@ impl AmplitudeSpectrum {
             .map_err(|e| Error::invalid("signal", n, e.to_string()))?;
         let single = 1.0 / self.window_sum;
         for (k, (a, c)) in amplitude.iter_mut().zip(&self.output).enumerate() {
-            let edge = k == 0 || (n % 2 == 0 && k == n / 2);
-            *a = c.norm() * if edge { single } else { 2.0 * single };
+            let edge = k == 0 || (n.is_multiple_of(2) && k == n / 2);
+            // √(re² + im²): hypot's overflow guard is not needed here and costs 5×.
+            *a = c.norm_sqr().sqrt() * if edge { single } else { 2.0 * single };
         }
         Ok(())
     }
@@ -233,7 +234,11 @@ pub fn find_peak_near(
     target: f64,
     tolerance: f64,
 ) -> Option<Peak> {
-    if frequency.len() != values.len() || !target.is_finite() || !(tolerance >= 0.0) {
+    if frequency.len() != values.len()
+        || !target.is_finite()
+        || tolerance.is_nan()
+        || tolerance < 0.0
+    {
         return None;
     }
     let mut best: Option<usize> = None;
@@ -376,7 +381,7 @@ mod tests {
                 .iter()
                 .enumerate()
                 .map(|(k, a)| {
-                    if k == 0 || (n % 2 == 0 && k == last) {
+                    if k == 0 || (n.is_multiple_of(2) && k == last) {
                         a * a
                     } else {
                         a * a / 2.0

@@ -10,7 +10,9 @@ use crate::contact::{HertzContact, WheelDefect, WheelProfile};
 use crate::solver::SecondOrderModel;
 use crate::solver::zhai::State;
 use crate::track::BallastedTrack;
-use crate::track::irregularity::IrregularityProfile;
+use crate::track::irregularity::{
+    FadeIn, FadeShape, IrregularityProfile, IrregularitySpectrum, SampleSettings,
+};
 use crate::vehicle::{
     Locomotive, SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics,
 };
@@ -190,7 +192,21 @@ impl Simulation {
             };
             hertz.push(HertzContact { g_m_n23: g });
         }
-        let irregularity = build_irregularity(case, inputs, speed_m_s)?;
+        let span_m = (0..nw)
+            .map(|j| vehicle.wheel_kinematics(0.0, &vec![0.0; vehicle.dof()], &vec![0.0; vehicle.dof()], j).position_m)
+            .fold(0.0_f64, f64::max);
+        if span_m + 20.0 > track.length_m() {
+            return Err(Error::invalid(
+                "track.sleeper_count",
+                case.track.sleeper_count,
+                format!(
+                    "the periodic track ({:.1} m) must exceed the wheel span ({span_m:.1} m) by 20 m: allowed ≥ {}",
+                    track.length_m(),
+                    (((span_m + 20.0) / case.track.sleeper_spacing_m) / 2.0).ceil() as usize * 2
+                ),
+            ));
+        }
+        let irregularity = build_irregularity(case, inputs, speed_m_s, span_m)?;
         let mut system = System::new(vehicle, track, wheels, hertz, irregularity);
 
         // Static equilibrium without excitations, starting with the wheels pressed into a rail
@@ -260,27 +276,44 @@ impl Simulation {
 fn build_irregularity(
     case: &Case,
     inputs: &ExternalInputs,
-    _speed_m_s: f64,
+    speed_m_s: f64,
+    span_m: f64,
 ) -> Result<Option<IrregularityProfile>> {
-    match case.irregularity.kind {
-        IrregularityKind::None => Ok(None),
+    let irr = &case.irregularity;
+    // The wheels stand on a smooth rail at the start (the static equilibrium has no
+    // irregularity), then the profile fades in over `fade_in_m`.
+    let fade = FadeIn { zero_m: span_m + 1.0, ramp_m: irr.fade_in_m.max(1.0), shape: FadeShape::Cosine };
+    let end_m = span_m + speed_m_s * case.run.duration_s + 1.0;
+    let mut profile = match irr.kind {
+        IrregularityKind::None => return Ok(None),
         IrregularityKind::Measured => {
             let points = inputs.measured_profile.as_ref().ok_or_else(|| {
-                Error::invalid(
-                    "irregularity.file",
-                    &case.irregularity.file,
-                    "the measured profile was not read",
-                )
+                Error::invalid("irregularity.file", &irr.file, "the measured profile was not read")
             })?;
-            Ok(Some(IrregularityProfile::from_points(
-                points,
-                "irregularity.file",
-            )?))
+            let p = IrregularityProfile::from_points("irregularity.file", points)?;
+            p.ensure_covers("irregularity.file", 0.0, end_m)?;
+            p
         }
-        IrregularityKind::Spectrum => Err(Error::invalid(
-            "irregularity.kind",
-            "spectrum",
-            "not available yet",
-        )),
-    }
+        IrregularityKind::Spectrum => {
+            let spectrum = IrregularitySpectrum::from_key("irregularity.spectrum", &irr.spectrum)?;
+            let settings = SampleSettings {
+                length_m: end_m.max(irr.max_wavelength_m) + 1.0,
+                min_wavelength_m: irr.min_wavelength_m,
+                max_wavelength_m: irr.max_wavelength_m,
+                spacing_m: None,
+                fade_in: FadeIn::NONE,
+                seed: irr.seed,
+            };
+            IrregularityProfile::from_spectrum(spectrum, &settings).map_err(|e| match e {
+                Error::InvalidInput { key, value, reason } => Error::InvalidInput {
+                    key: format!("irregularity.{key}"),
+                    value,
+                    reason,
+                },
+                other => other,
+            })?
+        }
+    };
+    profile.apply_fade_in(&fade);
+    Ok(Some(profile))
 }
