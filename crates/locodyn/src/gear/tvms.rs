@@ -209,6 +209,7 @@ pub struct MeshStiffness {
     inv_step: f64,
     samples_per_pitch: usize,
     base_pitch_m: f64,
+    inv_base_pitch: f64,
     path_length_m: f64,
     path_start_m: f64,
     pinion_base_radius_m: f64,
@@ -280,6 +281,7 @@ impl MeshStiffness {
             inv_step: 1.0 / step,
             samples_per_pitch: n,
             base_pitch_m: p_b,
+            inv_base_pitch: 1.0 / p_b,
             path_length_m: len,
             path_start_m: pair.path_start_m,
             pinion_base_radius_m: wheel.base_radius_m,
@@ -318,7 +320,10 @@ impl MeshStiffness {
     /// p_b), N/m.
     #[inline]
     pub fn at_phase(&self, u_m: f64) -> f64 {
-        self.sum_in_cycle(u_m.rem_euclid(self.base_pitch_m), self.path_length_m)
+        self.sum_in_cycle(
+            wrap(u_m, self.base_pitch_m, self.inv_base_pitch),
+            self.path_length_m,
+        )
     }
 
     /// Front-flank (traction) mesh stiffness at pinion rotation `theta_rad`, N/m.
@@ -340,13 +345,21 @@ impl MeshStiffness {
     /// Front-flank mesh phase u ∈ [0, p_b) of pinion rotation `theta_rad`, m.
     #[inline]
     pub fn phase_of_pinion_angle(&self, theta_rad: f64) -> f64 {
-        (self.pinion_base_radius_m * theta_rad).rem_euclid(self.base_pitch_m)
+        wrap(
+            self.pinion_base_radius_m * theta_rad,
+            self.base_pitch_m,
+            self.inv_base_pitch,
+        )
     }
 
     /// Back-flank mesh phase u_b ∈ [0, p_b) of pinion rotation `theta_rad`, m.
     #[inline]
     pub fn back_phase_of_pinion_angle(&self, theta_rad: f64) -> f64 {
-        (self.back_offset_m - self.pinion_base_radius_m * theta_rad).rem_euclid(self.base_pitch_m)
+        wrap(
+            self.back_offset_m - self.pinion_base_radius_m * theta_rad,
+            self.base_pitch_m,
+            self.inv_base_pitch,
+        )
     }
 
     /// Single-pair stiffness at `x_m` from the start of the path of contact (0 outside it), N/m.
@@ -365,7 +378,7 @@ impl MeshStiffness {
     /// count are set to 0.
     #[inline]
     pub fn pairs_at_phase(&self, u_m: f64, out: &mut [f64; MAX_PAIRS]) -> usize {
-        let u = u_m.rem_euclid(self.base_pitch_m);
+        let u = wrap(u_m, self.base_pitch_m, self.inv_base_pitch);
         let mut count = 0;
         for (j, slot) in out.iter_mut().enumerate() {
             let x = u + j as f64 * self.base_pitch_m;
@@ -382,7 +395,7 @@ impl MeshStiffness {
     /// Number of pairs in contact at mesh phase `u_m`.
     #[inline]
     pub fn pairs_in_contact(&self, u_m: f64) -> usize {
-        let u = u_m.rem_euclid(self.base_pitch_m);
+        let u = wrap(u_m, self.base_pitch_m, self.inv_base_pitch);
         if u > self.path_length_m {
             0
         } else {
@@ -510,6 +523,20 @@ impl MeshStiffness {
             k += self.lerp(i0 + j * self.samples_per_pitch, f);
         }
         k
+    }
+}
+
+/// x modulo `period` in [0, period). Cheaper than `rem_euclid` (whose exact fmod slows down as
+/// x/period grows over a long run); the absolute error is a few ulp of x.
+#[inline]
+fn wrap(x: f64, period: f64, inv_period: f64) -> f64 {
+    let u = x - (x * inv_period).floor() * period;
+    if u < 0.0 {
+        u + period
+    } else if u >= period {
+        u - period
+    } else {
+        u
     }
 }
 
@@ -736,7 +763,7 @@ impl LoadedMeshTable {
     #[inline]
     pub fn at_pinion_angle(&self, theta_rad: f64) -> (f64, f64) {
         let period = self.base_pitch_m * self.cycles as f64;
-        let t = (self.pinion_base_radius_m * theta_rad).rem_euclid(period) * self.inv_step;
+        let t = wrap(self.pinion_base_radius_m * theta_rad, period, 1.0 / period) * self.inv_step;
         let n = self.stiffness_n_m.len();
         let i = (t as usize).min(n - 1);
         let f = t - i as f64;
