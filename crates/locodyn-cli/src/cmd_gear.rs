@@ -56,12 +56,14 @@ struct TvmsArgs {
     /// Face width b, mm [estimate within 120–150 mm].
     #[arg(long, default_value_t = 140.0)]
     face_width_mm: f64,
-    /// Pinion bore RADIUS r_int1 (motor shaft seat), mm [estimate].
-    #[arg(long, default_value_t = 50.0)]
-    bore_pinion_mm: f64,
-    /// Gear bore RADIUS r_int2 (axle seat), mm [estimate].
-    #[arg(long, default_value_t = 115.0)]
-    bore_gear_mm: f64,
+    /// Pinion bore RADIUS r_int1 (motor shaft seat), mm. Default: 50 mm [estimate], or a third
+    /// of the root radius when 50 mm exceeds 0.8 × the root radius (a smaller pinion).
+    #[arg(long)]
+    bore_pinion_mm: Option<f64>,
+    /// Gear bore RADIUS r_int2 (axle seat), mm. Default: 115 mm [estimate], or a third of the
+    /// root radius when 115 mm exceeds 0.8 × the root radius (a smaller gear).
+    #[arg(long)]
+    bore_gear_mm: Option<f64>,
     /// Young's modulus of both wheels, GPa (typical gear steel).
     #[arg(long, default_value_t = 206.0)]
     youngs_modulus_gpa: f64,
@@ -170,6 +172,39 @@ fn check(flag: &str, v: f64, lo: f64, hi: f64, unit: &str, open_lo: bool) -> Res
     }
 }
 
+/// Pinion bore radius estimate, mm (HXD1C-class: about 100 mm motor shaft end) [estimate].
+const BORE_PINION_ESTIMATE_MM: f64 = 50.0;
+/// Gear bore radius estimate, mm (HXD1C-class: about 230 mm axle gear seat) [estimate].
+const BORE_GEAR_ESTIMATE_MM: f64 = 115.0;
+
+fn root_radius_mm(a: &TvmsArgs, z: u32, x: f64) -> f64 {
+    a.module_mm * (z as f64 / 2.0 - a.addendum_coeff - a.clearance_coeff + x)
+}
+
+/// Bore radii in mm: as given, else the estimate if it leaves a rim (≤ 0.8 r_f), else r_f / 3
+/// (h_f = 3, a solid blank on a shaft of about a third of the root diameter) [estimate].
+fn bores_mm(a: &TvmsArgs) -> (f64, f64) {
+    let pick = |given: Option<f64>, estimate: f64, root: f64| {
+        given.unwrap_or(if estimate <= 0.8 * root {
+            estimate
+        } else {
+            root / 3.0
+        })
+    };
+    (
+        pick(
+            a.bore_pinion_mm,
+            BORE_PINION_ESTIMATE_MM,
+            root_radius_mm(a, a.teeth_pinion, a.shift_pinion),
+        ),
+        pick(
+            a.bore_gear_mm,
+            BORE_GEAR_ESTIMATE_MM,
+            root_radius_mm(a, a.teeth_gear, a.shift_gear),
+        ),
+    )
+}
+
 fn validate(a: &TvmsArgs) -> Result<()> {
     check("--module-mm", a.module_mm, 0.1, 100.0, "mm", false)?;
     for (flag, z) in [
@@ -207,16 +242,12 @@ fn validate(a: &TvmsArgs) -> Result<()> {
         false,
     )?;
     check("--face-width-mm", a.face_width_mm, 0.1, 2000.0, "mm", false)?;
+    let (bore_p, bore_g) = bores_mm(a);
     for (flag, bore, z, x) in [
-        (
-            "--bore-pinion-mm",
-            a.bore_pinion_mm,
-            a.teeth_pinion,
-            a.shift_pinion,
-        ),
-        ("--bore-gear-mm", a.bore_gear_mm, a.teeth_gear, a.shift_gear),
+        ("--bore-pinion-mm", bore_p, a.teeth_pinion, a.shift_pinion),
+        ("--bore-gear-mm", bore_g, a.teeth_gear, a.shift_gear),
     ] {
-        let root = a.module_mm * (z as f64 / 2.0 - a.addendum_coeff - a.clearance_coeff + x);
+        let root = root_radius_mm(a, z, x);
         if !(bore.is_finite() && bore > 0.0 && bore < root) {
             return Err(user_error(format!(
                 "invalid {flag} = {bore}: the bore radius must be in (0, {root:.3}) mm, \
@@ -309,6 +340,7 @@ fn validate(a: &TvmsArgs) -> Result<()> {
 
 fn tvms(a: TvmsArgs) -> Result<()> {
     validate(&a)?;
+    let (bore_p, bore_g) = bores_mm(&a);
     let params = GearPairParams {
         module_m: a.module_mm * 1e-3,
         teeth_pinion: a.teeth_pinion,
@@ -317,8 +349,8 @@ fn tvms(a: TvmsArgs) -> Result<()> {
         addendum_coeff: a.addendum_coeff,
         clearance_coeff: a.clearance_coeff,
         face_width_m: a.face_width_mm * 1e-3,
-        bore_radius_pinion_m: a.bore_pinion_mm * 1e-3,
-        bore_radius_gear_m: a.bore_gear_mm * 1e-3,
+        bore_radius_pinion_m: bore_p * 1e-3,
+        bore_radius_gear_m: bore_g * 1e-3,
         youngs_modulus_pa: a.youngs_modulus_gpa * 1e9,
         poisson_ratio: a.poisson_ratio,
         profile_shift_pinion: a.shift_pinion,
@@ -432,8 +464,8 @@ fn tvms(a: TvmsArgs) -> Result<()> {
             "addendum_coeff": a.addendum_coeff,
             "clearance_coeff": a.clearance_coeff,
             "face_width_mm": a.face_width_mm,
-            "bore_radius_pinion_mm": a.bore_pinion_mm,
-            "bore_radius_gear_mm": a.bore_gear_mm,
+            "bore_radius_pinion_mm": bore_p,
+            "bore_radius_gear_mm": bore_g,
             "youngs_modulus_gpa": a.youngs_modulus_gpa,
             "poisson_ratio": a.poisson_ratio,
             "profile_shift_pinion": a.shift_pinion,
@@ -451,6 +483,8 @@ fn tvms(a: TvmsArgs) -> Result<()> {
             "estimates": "module, face width and bore radii of the defaults are estimates (dynamics.md §3.4)",
         },
         "contact_ratio": pair.contact_ratio,
+        "pairs_in_contact": [pair.contact_ratio.floor(), pair.contact_ratio.ceil()],
+        // Share of each mesh cycle with ceil(ε) pairs: the double-pair share ε − 1 for 1 < ε < 2.
         "double_pair_share": (pair.contact_ratio - pair.contact_ratio.floor()),
         "stiffness_n_m": {
             "min": mesh.min_n_m(),
@@ -550,6 +584,14 @@ fn tvms(a: TvmsArgs) -> Result<()> {
         println!(
             "gear pair {}/{}, m = {} mm, α0 = {}°, b = {} mm (defaults: HXD1C-class estimates)",
             pair.pinion.teeth, pair.gear.teeth, a.module_mm, a.pressure_angle_deg, a.face_width_mm
+        );
+        println!(
+            "  bore radii                pinion {bore_p:.3} mm, gear {bore_g:.3} mm{}",
+            if a.bore_pinion_mm.is_none() || a.bore_gear_mm.is_none() {
+                " (defaulted, estimates)"
+            } else {
+                ""
+            }
         );
         println!("  contact ratio ε           {:.4}", pair.contact_ratio);
         println!(

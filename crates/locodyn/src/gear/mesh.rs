@@ -534,6 +534,12 @@ mod tests {
         let want = eps * p.operating_pressure_angle_rad.sin();
         assert!((f.forward_compression_m - want).abs() < 1e-15);
         assert!((f.backward_compression_m - want).abs() < 1e-15);
+        // Level pinion ahead of the gear (γ = 0): n_f = (−sin α_w, cos α_w), the projection
+        // (Z_p − Z_g) cos α − (X_p − X_g) sin α of the paper's transmission error (Guo 2021 eq. 15).
+        let level = GearMesh::new(&p, 0.0, 0.0, 0.0).unwrap();
+        let (sa, ca) = p.operating_pressure_angle_rad.sin_cos();
+        let n = level.forward_normal();
+        assert!((n[0] + sa).abs() < 1e-15 && (n[1] - ca).abs() < 1e-15);
         // Unit normals, symmetric about the centre line.
         for n in [mesh.forward_normal(), mesh.backward_normal()] {
             assert!((n[0].hypot(n[1]) - 1.0).abs() < 1e-15);

@@ -7,7 +7,10 @@
 //! (α₃ = α₂ − √((r_f/r_b)² − 1)) when it lies above; the fillet-foundation (gear body) compliance
 //! of Sainsot, Velex & Duverger (2004, J. Mech. Des. 126:748) with its polynomial fit
 //! (dynamics.md §4.3). Per pair: the Hertzian stiffness k_h = πEL/(4(1 − ν²)) in series with both
-//! teeth. The mesh stiffness is the sum over the pairs in contact (dynamics.md §4.4).
+//! teeth. The mesh stiffness is the sum over the pairs in contact (dynamics.md §4.4). Each pair
+//! carries its own fillet-foundation term (the usual choice; the coupling of adjacent loaded
+//! teeth through the rim, e.g. Xie et al. 2018, is not modelled, which makes the double-pair
+//! stiffness slightly high).
 //!
 //! Integration rule: Gauss–Legendre ([`GaussLegendre`]) over the profile parameter α ∈ [−α₁, α₂]
 //! (or [−α₁, α₃]); the integrands are analytic there, the default 32 points converge to ~1e−12
@@ -340,6 +343,18 @@ impl MeshStiffness {
     #[inline]
     pub fn back_flank_at_pinion_angle(&self, theta_rad: f64) -> f64 {
         self.at_phase(self.back_phase_of_pinion_angle(theta_rad))
+    }
+
+    /// Both flank stiffnesses at pinion rotation `theta_rad` as the input of
+    /// [`super::mesh::GearMesh::evaluate`], with no error excitation.
+    #[inline]
+    pub fn excitation_at_pinion_angle(&self, theta_rad: f64) -> super::mesh::MeshExcitation {
+        super::mesh::MeshExcitation {
+            forward_stiffness_n_m: self.at_pinion_angle(theta_rad),
+            backward_stiffness_n_m: self.back_flank_at_pinion_angle(theta_rad),
+            error_m: 0.0,
+            error_rate_m_s: 0.0,
+        }
     }
 
     /// Front-flank mesh phase u ∈ [0, p_b) of pinion rotation `theta_rad`, m.
