@@ -8,8 +8,8 @@
 //! converted once, in [`case`].
 //!
 //! Sign conventions of the planar model: `x` forward (direction of travel), `z` **downward**
-//! (Zhai's convention, so gravity is `+z`), pitch positive nose-down (right-hand about `y`
-//! pointing to the right of the direction of travel).
+//! (Zhai's convention, so gravity is `+z`), pitch positive nose-down: a
+//! positive pitch turns +x towards +z. Wheels roll in the same sense when running forward.
 
 pub mod bearing;
 pub mod case;

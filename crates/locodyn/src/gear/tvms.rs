@@ -7,7 +7,10 @@
 //! (α₃ = α₂ − √((r_f/r_b)² − 1)) when it lies above; the fillet-foundation (gear body) compliance
 //! of Sainsot, Velex & Duverger (2004, J. Mech. Des. 126:748) with its polynomial fit
 //! (dynamics.md §4.3). Per pair: the Hertzian stiffness k_h = πEL/(4(1 − ν²)) in series with both
-//! teeth. The mesh stiffness is the sum over the pairs in contact (dynamics.md §4.4).
+//! teeth. The mesh stiffness is the sum over the pairs in contact (dynamics.md §4.4). Each pair
+//! carries its own fillet-foundation term (the usual choice; the coupling of adjacent loaded
+//! teeth through the rim, e.g. Xie et al. 2018, is not modelled, which makes the double-pair
+//! stiffness slightly high).
 //!
 //! Integration rule: Gauss–Legendre ([`GaussLegendre`]) over the profile parameter α ∈ [−α₁, α₂]
 //! (or [−α₁, α₃]); the integrands are analytic there, the default 32 points converge to ~1e−12
@@ -209,6 +212,7 @@ pub struct MeshStiffness {
     inv_step: f64,
     samples_per_pitch: usize,
     base_pitch_m: f64,
+    inv_base_pitch: f64,
     path_length_m: f64,
     path_start_m: f64,
     pinion_base_radius_m: f64,
@@ -280,6 +284,7 @@ impl MeshStiffness {
             inv_step: 1.0 / step,
             samples_per_pitch: n,
             base_pitch_m: p_b,
+            inv_base_pitch: 1.0 / p_b,
             path_length_m: len,
             path_start_m: pair.path_start_m,
             pinion_base_radius_m: wheel.base_radius_m,
@@ -318,7 +323,10 @@ impl MeshStiffness {
     /// p_b), N/m.
     #[inline]
     pub fn at_phase(&self, u_m: f64) -> f64 {
-        self.sum_in_cycle(u_m.rem_euclid(self.base_pitch_m), self.path_length_m)
+        self.sum_in_cycle(
+            wrap(u_m, self.base_pitch_m, self.inv_base_pitch),
+            self.path_length_m,
+        )
     }
 
     /// Front-flank (traction) mesh stiffness at pinion rotation `theta_rad`, N/m.
@@ -337,16 +345,36 @@ impl MeshStiffness {
         self.at_phase(self.back_phase_of_pinion_angle(theta_rad))
     }
 
+    /// Both flank stiffnesses at pinion rotation `theta_rad` as the input of
+    /// [`super::mesh::GearMesh::evaluate`], with no error excitation.
+    #[inline]
+    pub fn excitation_at_pinion_angle(&self, theta_rad: f64) -> super::mesh::MeshExcitation {
+        super::mesh::MeshExcitation {
+            forward_stiffness_n_m: self.at_pinion_angle(theta_rad),
+            backward_stiffness_n_m: self.back_flank_at_pinion_angle(theta_rad),
+            error_m: 0.0,
+            error_rate_m_s: 0.0,
+        }
+    }
+
     /// Front-flank mesh phase u ∈ [0, p_b) of pinion rotation `theta_rad`, m.
     #[inline]
     pub fn phase_of_pinion_angle(&self, theta_rad: f64) -> f64 {
-        (self.pinion_base_radius_m * theta_rad).rem_euclid(self.base_pitch_m)
+        wrap(
+            self.pinion_base_radius_m * theta_rad,
+            self.base_pitch_m,
+            self.inv_base_pitch,
+        )
     }
 
     /// Back-flank mesh phase u_b ∈ [0, p_b) of pinion rotation `theta_rad`, m.
     #[inline]
     pub fn back_phase_of_pinion_angle(&self, theta_rad: f64) -> f64 {
-        (self.back_offset_m - self.pinion_base_radius_m * theta_rad).rem_euclid(self.base_pitch_m)
+        wrap(
+            self.back_offset_m - self.pinion_base_radius_m * theta_rad,
+            self.base_pitch_m,
+            self.inv_base_pitch,
+        )
     }
 
     /// Single-pair stiffness at `x_m` from the start of the path of contact (0 outside it), N/m.
@@ -365,7 +393,7 @@ impl MeshStiffness {
     /// count are set to 0.
     #[inline]
     pub fn pairs_at_phase(&self, u_m: f64, out: &mut [f64; MAX_PAIRS]) -> usize {
-        let u = u_m.rem_euclid(self.base_pitch_m);
+        let u = wrap(u_m, self.base_pitch_m, self.inv_base_pitch);
         let mut count = 0;
         for (j, slot) in out.iter_mut().enumerate() {
             let x = u + j as f64 * self.base_pitch_m;
@@ -382,7 +410,7 @@ impl MeshStiffness {
     /// Number of pairs in contact at mesh phase `u_m`.
     #[inline]
     pub fn pairs_in_contact(&self, u_m: f64) -> usize {
-        let u = u_m.rem_euclid(self.base_pitch_m);
+        let u = wrap(u_m, self.base_pitch_m, self.inv_base_pitch);
         if u > self.path_length_m {
             0
         } else {
@@ -510,6 +538,20 @@ impl MeshStiffness {
             k += self.lerp(i0 + j * self.samples_per_pitch, f);
         }
         k
+    }
+}
+
+/// x modulo `period` in [0, period). Cheaper than `rem_euclid` (whose exact fmod slows down as
+/// x/period grows over a long run); the absolute error is a few ulp of x.
+#[inline]
+fn wrap(x: f64, period: f64, inv_period: f64) -> f64 {
+    let u = x - (x * inv_period).floor() * period;
+    if u < 0.0 {
+        u + period
+    } else if u >= period {
+        u - period
+    } else {
+        u
     }
 }
 
@@ -736,7 +778,7 @@ impl LoadedMeshTable {
     #[inline]
     pub fn at_pinion_angle(&self, theta_rad: f64) -> (f64, f64) {
         let period = self.base_pitch_m * self.cycles as f64;
-        let t = (self.pinion_base_radius_m * theta_rad).rem_euclid(period) * self.inv_step;
+        let t = wrap(self.pinion_base_radius_m * theta_rad, period, 1.0 / period) * self.inv_step;
         let n = self.stiffness_n_m.len();
         let i = (t as usize).min(n - 1);
         let f = t - i as f64;
