@@ -81,9 +81,13 @@ fn short_run_writes_results() {
     for key in ["locodyn_version", "case", "speed_kmh", "duration_s", "distance_m", "wheel_rotation_hz", "wheels", "performance"] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");
     }
-    let w = &summary["wheels"][0]["force_n"];
+    // The reference locomotive: 6 wheelsets, two wheels each, carry its 150 t.
+    let wheels = summary["wheels"].as_array().unwrap();
+    assert_eq!(wheels.len(), 6);
+    let total: f64 = wheels.iter().map(|w| w["force_n"]["static"].as_f64().unwrap()).sum();
+    assert!((2.0 * total / (150_000.0 * 9.80665) - 1.0).abs() < 1e-6, "static sum {total}");
+    let w = &wheels[0]["force_n"];
     let static_n = w["static"].as_f64().unwrap();
-    assert!((static_n / (12500.0 * 9.80665) - 1.0).abs() < 1e-6, "static {static_n}");
     assert!(w["max"].as_f64().unwrap() > static_n && w["min"].as_f64().unwrap() < static_n);
     assert!(summary["performance"]["vehicle_steps"].as_u64().unwrap() == 16000);
     // The resolved case reproduces the run's case.

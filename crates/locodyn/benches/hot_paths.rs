@@ -9,8 +9,14 @@ use locodyn::simulation::{ExternalInputs, Simulation};
 use locodyn::solver::zhai::Zhai;
 use locodyn::track::{BallastedTrack, TrackParams};
 
+fn single_wheel_case() -> Case {
+    let mut c = Case::default();
+    c.vehicle.model = locodyn::case::VehicleModel::SingleWheel;
+    c
+}
+
 fn vehicle_track_step(c: &mut Criterion) {
-    let case = Case::default();
+    let case = single_wheel_case();
     let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
     let mut zhai = Zhai::new(sim.state.x.len());
     let dt = case.run.time_step_s;

@@ -1,13 +1,20 @@
 //! Track, contact and wheel-flat checks of VALIDATION.md against closed forms.
 
-use locodyn::case::{Case, DefectCase, DefectKind};
+use locodyn::case::{Case, DefectCase, DefectKind, VehicleModel};
 use locodyn::simulation::{ExternalInputs, Simulation};
 use locodyn::solver::SecondOrderModel;
 use locodyn::solver::zhai::{State, Zhai};
 use locodyn::track::{BallastedTrack, TrackParams};
 
-fn healthy_case() -> Case {
+/// The single-wheel flat-impact case of issue 2 (the locomotive is the default vehicle).
+fn single_wheel_case() -> Case {
     let mut c = Case::default();
+    c.vehicle.model = VehicleModel::SingleWheel;
+    c
+}
+
+fn healthy_case() -> Case {
+    let mut c = single_wheel_case();
     c.defects.clear();
     c
 }
@@ -139,7 +146,7 @@ fn pinned_pinned_resonance() {
 }
 
 fn flat_case(length_mm: f64, speed_kmh: f64) -> Case {
-    let mut c = Case::default();
+    let mut c = single_wheel_case();
     c.run.speed_kmh = speed_kmh;
     c.run.duration_s = 0.6;
     c.run.settle_time_s = 0.0;

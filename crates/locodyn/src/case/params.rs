@@ -140,7 +140,7 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.traction.trailing_resistance_c_n_kn_per_kmh2", "N/kN/(km/h)^2", "Wagon running resistance: c", "[M] TB/T 1407; verify", >= 0.0, <= 0.1),
     p!("vehicle.locomotive.traction.speed_gain_nm_s_m", "N*m*s/m", "Speed controller proportional gain per motor", "estimate: about 1 s response", >= 0.0, <= 1e7),
     p!("vehicle.locomotive.traction.speed_integral_gain_nm_m", "N*m/m", "Speed controller integral gain per motor", "estimate", >= 0.0, <= 1e7),
-    p!("vehicle.locomotive.traction.torque_ramp_s", "s", "Ramp-up time of the feed-forward torque at the start", "estimate", >= 0.0, <= 100.0),
+    p!("vehicle.locomotive.traction.torque_ramp_s", "s", "Ramp-up time of the feed-forward torque; 0 = start in steady traction (torque in the static solve)", "-", >= 0.0, <= 100.0),
     p!("vehicle.single_wheel.unsprung_mass_kg", "kg", "Unsprung mass on the rail", ISSUE2, > 0.0, <= 1e5),
     p!("vehicle.single_wheel.sprung_mass_kg", "kg", "Sprung mass on the primary suspension", ISSUE2, > 0.0, <= 1e6),
     p!("vehicle.single_wheel.primary_stiffness_n_m", "N/m", "Primary suspension stiffness", ISSUE2, > 0.0, <= 1e10),
@@ -314,7 +314,7 @@ mod tests {
         }
         for p in PARAMS {
             assert!(
-                keys.iter().any(|k| k == p.key),
+                keys.iter().any(|k| k.trim_end_matches("[]") == p.key || k == p.key),
                 "documented key {} not in the case",
                 p.key
             );

@@ -131,7 +131,8 @@ pub struct LocomotiveParams {
     pub speed_gain_nm_s_m: f64,
     /// Integral gain of the speed controller, N·m per m per motor (estimate).
     pub speed_integral_gain_nm_m: f64,
-    /// Time over which the feed-forward torque ramps up from zero at the start, s (estimate).
+    /// Time over which the feed-forward torque ramps up from zero at the start, s; 0 starts in
+    /// steady traction (the static solve includes the torque).
     pub torque_ramp_s: f64,
 }
 
@@ -183,7 +184,7 @@ impl Default for LocomotiveParams {
             speed_m_s: 80.0 / 3.6,
             speed_gain_nm_s_m: 3000.0,
             speed_integral_gain_nm_m: 1500.0,
-            torque_ramp_s: 0.2,
+            torque_ramp_s: 0.0,
         }
     }
 }
@@ -578,13 +579,36 @@ impl Vehicle for Locomotive {
         Ok(())
     }
 
+    /// Steady running: wheels turn with the creepage that carries the running resistance, the
+    /// pinions lead the gears by the backlash plus the mesh deflection under the feed-forward
+    /// torque. The static solve then finds the rotor angles (mesh torque balance) and every
+    /// translation and pitch, so the run starts in steady traction, not with a torque step.
     fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
-        let x = vec![0.0; self.dof];
+        let mut x = vec![0.0; self.dof];
         let mut v = vec![0.0; self.dof];
-        let omega = self.p.speed_m_s / self.p.wheel_radius_m;
+        let speed = self.p.speed_m_s;
+        let nw = self.wheelsets.len() as f64;
+        let wheel_force = self.p.resistance_n(speed) / (2.0 * nw);
+        let normal = self.static_wheel_load_n(0);
+        // Creepage of the steady creep force by bisection on the creep law (monotone below
+        // the adhesion limit; capped at 5 % if the load exceeds it).
+        let (mut lo, mut hi) = (0.0_f64, 0.05_f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.creep.force_n(normal, speed, speed * (1.0 + mid)) < wheel_force {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let omega = speed * (1.0 + 0.5 * (lo + hi)) / self.p.wheel_radius_m;
+        let rb1 = self.mesh.pinion_base_radius_m();
+        let lead = self.mesh.half_backlash_m()
+            + self.feed_forward_nm / rb1 / self.stiffness.mean_n_m();
         for j in 0..self.wheelsets.len() {
             v[self.bodies[self.wheelsets[j]].r] = omega;
             v[self.bodies[self.rotors[j]].r] = omega * self.gear_ratio;
+            x[self.bodies[self.rotors[j]].r] = lead / rb1;
         }
         (x, v)
     }
@@ -592,7 +616,7 @@ impl Vehicle for Locomotive {
     fn static_dofs(&self) -> Vec<bool> {
         let mut free = vec![true; self.dof];
         free[self.bodies[self.car].x] = false;
-        for &k in self.wheelsets.iter().chain(&self.rotors) {
+        for &k in &self.wheelsets {
             free[self.bodies[k].r] = false;
         }
         free
