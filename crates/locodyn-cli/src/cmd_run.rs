@@ -153,6 +153,15 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
         force["static"] = json!(f);
         wheels.push(json!({"id": format!("{}", j + 1), "force_n": force}));
     }
+    let gears: Vec<serde_json::Value> = out
+        .channel_names
+        .iter()
+        .zip(&out.stats)
+        .filter_map(|(n, s)| {
+            let id = n.strip_prefix("gear_")?.strip_suffix("_mesh_force_n")?;
+            Some(json!({"id": id, "mesh_force_n": stats_json(s)}))
+        })
+        .collect();
     json!({
         "locodyn_version": locodyn::VERSION,
         "case": case.name,
@@ -162,9 +171,9 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
         "statistics_from_s": case.run.settle_time_s,
         "distance_m": out.distance_m,
         "wheel_rotation_hz": out.wheel_rotation_hz,
-        "mesh_frequency_hz": serde_json::Value::Null,
+        "mesh_frequency_hz": out.mesh_frequency_hz,
         "wheels": wheels,
-        "gears": [],
+        "gears": gears,
         "bearings": [],
         "channels": out.channel_names.iter().zip(&out.stats).map(|(n, s)| {
             let mut v = stats_json(s);
@@ -177,6 +186,16 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
             "vehicle_steps": out.performance.steps,
         },
     })
+}
+
+/// Channels that get figures (the paper's Figures 5–9 set; every channel is in the CSV files):
+/// everything of wheel, wheelset, gear, motor and bearing 1, bogie 1, the car body, the
+/// single-wheel sprung mass, and the motor torque.
+fn plotted(name: &str) -> bool {
+    (name.contains("_1_") && !name.contains("excitation"))
+        || name.starts_with("car_body_acc")
+        || name.starts_with("sprung_mass")
+        || name == "motor_torque_nm"
 }
 
 /// Human-readable label and unit of a channel name like `wheel_1_rail_force_n`.
@@ -231,9 +250,15 @@ fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
     // Plots: a time history and a spectrum per channel.
     std::fs::create_dir_all(dir.path("plots"))?;
     let fw = out.wheel_rotation_hz;
-    let markers = [(fw, "fw"), (2.0 * fw, "2fw"), (3.0 * fw, "3fw")];
+    let mut markers = vec![(fw, "fw"), (2.0 * fw, "2fw"), (3.0 * fw, "3fw")];
+    if let Some(fm) = out.mesh_frequency_hz {
+        markers.push((fm, "fm"));
+    }
     let mut figures = Vec::new();
     for (i, name) in out.channel_names.iter().enumerate() {
+        if !plotted(name) {
+            continue;
+        }
         let (what, unit) = label(name);
         let (t, y) = decimate_min_max(&out.time_s, &out.data[i], 4000)?;
         let stem = dir.path(&format!("plots/{name}_time"));

@@ -102,7 +102,7 @@ pub fn write_columns(path: &Path, header: &[String], columns: &[&[f64]]) -> Resu
     for i in 0..rows {
         record.clear();
         for c in columns {
-            record.push(c.get(i).map(|v| format!("{v:e}")).unwrap_or_default());
+            record.push(c.get(i).map(|v| format!("{v:.7e}")).unwrap_or_default());
         }
         w.write_record(&record)?;
     }

@@ -255,12 +255,22 @@ fn flat_impact_versus_speed() {
     }
     let p0 = 12500.0 * 9.80665;
     for (i, (a, b)) in table.iter().enumerate() {
-        assert!(b.1 > a.1 && b.0 < a.0, "at {} km/h the 60 mm flat is harsher", speeds[i]);
+        assert!(
+            b.1 > a.1 && b.0 < a.0,
+            "at {} km/h the 60 mm flat is harsher",
+            speeds[i]
+        );
         assert!(a.1 > p0 && a.0 < p0);
     }
     for w in table.windows(2) {
-        assert!(w[1].0.1 > w[0].0.1 && w[1].1.1 > w[0].1.1, "peaks rise with speed");
-        assert!(w[1].0.0 < w[0].0.0 || w[1].0.0 == 0.0, "minima fall with speed");
+        assert!(
+            w[1].0.1 > w[0].0.1 && w[1].1.1 > w[0].1.1,
+            "peaks rise with speed"
+        );
+        assert!(
+            w[1].0.0 < w[0].0.0 || w[1].0.0 == 0.0,
+            "minima fall with speed"
+        );
     }
     let last = table[table.len() - 1];
     assert_eq!(last.1.0, 0.0, "the 60 mm flat loses contact at 140 km/h");

@@ -71,7 +71,7 @@ impl Default for RunCase {
             duration_s: 10.0,
             speed_kmh: 80.0,
             time_step_s: 5e-5,
-            output_interval_s: 1e-4,
+            output_interval_s: 2e-4,
             settle_time_s: 0.5,
         }
     }
@@ -461,9 +461,13 @@ impl Case {
     pub fn wheel_count(&self) -> usize {
         match self.vehicle.model {
             VehicleModel::SingleWheel => 1,
-            VehicleModel::Locomotive => {
-                self.vehicle.locomotive.wheelset_positions_m.iter().map(Vec::len).sum()
-            }
+            VehicleModel::Locomotive => self
+                .vehicle
+                .locomotive
+                .wheelset_positions_m
+                .iter()
+                .map(Vec::len)
+                .sum(),
         }
     }
 

@@ -77,9 +77,14 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("run.duration_s", "s", "Simulated duration", "paper Figures 5-9 show 10 s windows (estimate)", > 0.0, <= 3600.0),
     p!("run.speed_kmh", "km/h", "Forward speed", "paper §3: 80 km/h", > 0.0, <= 400.0),
     p!("run.time_step_s", "s", "Vehicle-track time step (Zhai explicit, stable for omega_max*dt < 2)", "paper §2.4: 5e-5 s", > 1e-7, <= 1e-3),
-    p!("run.output_interval_s", "s", "Interval of the recorded time histories (a multiple of the time step)", "estimate: 10 kHz sampling", > 0.0, <= 1.0),
+    p!("run.output_interval_s", "s", "Interval of the recorded time histories (a multiple of the time step)", "estimate: 5 kHz sampling, above 3 f_m", > 0.0, <= 1.0),
     p!("run.settle_time_s", "s", "Start-up time excluded from statistics and spectra", "estimate", >= 0.0, <= 3600.0),
-    p!("vehicle.model", "-", "Vehicle model: locomotive (planar Co'Co' with traction drives) or single-wheel", "-"),
+    p!(
+        "vehicle.model",
+        "-",
+        "Vehicle model: locomotive (planar Co'Co' with traction drives) or single-wheel",
+        "-"
+    ),
     p!("vehicle.locomotive.car_body_mass_kg", "kg", "Car body mass", "estimate: 150 t service mass (dynamics.md §3.1 [C]) minus bogies, wheelsets, motors", > 1000.0, <= 1e6),
     p!("vehicle.locomotive.car_body_pitch_inertia_kg_m2", "kg*m^2", "Car body pitch inertia", "estimate (dynamics.md §3.4)", > 1.0, <= 1e9),
     p!("vehicle.locomotive.car_body_cg_height_m", "m", "Height of the car body centre of gravity above the rail", "estimate", >= 0.0, <= 5.0),
@@ -128,7 +133,12 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.gear.poisson_ratio", "-", "Poisson ratio of the gears", "typical gear steel", > 0.0, <= 0.5),
     p!("vehicle.locomotive.gear.half_backlash_mm", "mm", "Half backlash along the line of action", "estimate", >= 0.0, <= 2.0),
     p!("vehicle.locomotive.gear.mesh_damping_ratio", "-", "Mesh damping ratio", "dynamics.md §4.4 [M]: 0.07-0.1 typical", >= 0.0, <= 1.0),
-    p!("vehicle.locomotive.traction.creep_law", "-", "Creep law: kalker-she, polach-dry, polach-wet", "dynamics.md §6"),
+    p!(
+        "vehicle.locomotive.traction.creep_law",
+        "-",
+        "Creep law: kalker-she, polach-dry, polach-wet",
+        "dynamics.md §6"
+    ),
     p!("vehicle.locomotive.traction.friction_coefficient", "-", "Friction coefficient of the Kalker + Shen-Hedrick-Elkins law", "estimate: locomotive adhesion level", > 0.0, <= 1.0),
     p!("vehicle.locomotive.traction.rail_crown_radius_m", "m", "Rail head crown radius (contact ellipse)", "CN60 (dynamics.md §6.2) [M]", > 0.01, <= 10.0),
     p!("vehicle.locomotive.traction.locomotive_resistance_a_n_kn", "N/kN", "Locomotive running resistance w = a + b v + c v^2: a", "[M] TB/T 1407 as commonly quoted; verify", >= 0.0, <= 20.0),
@@ -314,7 +324,8 @@ mod tests {
         }
         for p in PARAMS {
             assert!(
-                keys.iter().any(|k| k.trim_end_matches("[]") == p.key || k == p.key),
+                keys.iter()
+                    .any(|k| k.trim_end_matches("[]") == p.key || k == p.key),
                 "documented key {} not in the case",
                 p.key
             );

@@ -82,7 +82,13 @@ impl CreepModel {
         // Axle.cs; dynamics.md §6.2 [C]).
         let c11 = 0.32955 * ratio * ratio + 0.48538 * ratio + 3.4992;
         let shear_pa = p.youngs_modulus_pa / (2.0 * (1.0 + p.poisson_ratio));
-        CreepModel { p, k_ab, k_a, c11, shear_pa }
+        CreepModel {
+            p,
+            k_ab,
+            k_a,
+            c11,
+            shear_pa,
+        }
     }
 
     /// Kalker's linear creep coefficient f11 = G·a·b·C11 at normal force `normal_n`, N.
@@ -106,7 +112,11 @@ impl CreepModel {
                 let linear = self.shear_pa * self.k_ab * n23 * self.c11 * creepage.abs();
                 let limit = self.p.friction * normal_n;
                 let beta = linear / limit;
-                let sat = if beta <= 3.0 { limit * (beta - beta * beta / 3.0 + beta.powi(3) / 27.0) } else { limit };
+                let sat = if beta <= 3.0 {
+                    limit * (beta - beta * beta / 3.0 + beta.powi(3) / 27.0)
+                } else {
+                    limit
+                };
                 sat
             }
             CreepLaw::PolachDry | CreepLaw::PolachWet => {
@@ -120,7 +130,8 @@ impl CreepModel {
                 let a = self.k_a * normal_n.cbrt();
                 let ab = self.k_ab * n23;
                 let c = 0.375 * self.shear_pa / a * self.c11;
-                let eps = 2.0 / 3.0 * c * std::f64::consts::PI * a * ab / (normal_n * mu) * creepage.abs();
+                let eps = 2.0 / 3.0 * c * std::f64::consts::PI * a * ab / (normal_n * mu)
+                    * creepage.abs();
                 2.0 * normal_n * mu / std::f64::consts::PI
                     * (k_a * eps / (1.0 + (k_a * eps).powi(2)) + (k_s * eps).atan())
             }
@@ -157,15 +168,26 @@ mod tests {
     /// friction at large slip (dry 0.55 → 0.4·0.55), and wet below dry.
     #[test]
     fn polach_falling_friction() {
-        let dry = CreepModel::new(CreepParams { law: CreepLaw::PolachDry, ..CreepParams::default() });
-        let wet = CreepModel::new(CreepParams { law: CreepLaw::PolachWet, ..CreepParams::default() });
+        let dry = CreepModel::new(CreepParams {
+            law: CreepLaw::PolachDry,
+            ..CreepParams::default()
+        });
+        let wet = CreepModel::new(CreepParams {
+            law: CreepLaw::PolachWet,
+            ..CreepParams::default()
+        });
         let n = 122.6e3;
         let v = 22.0;
         let at = |m: &CreepModel, s: f64| m.force_n(n, v, v * (1.0 + s)) / n;
-        let peak = (1..400).map(|i| at(&dry, i as f64 * 1e-4)).fold(0.0, f64::max);
+        let peak = (1..400)
+            .map(|i| at(&dry, i as f64 * 1e-4))
+            .fold(0.0, f64::max);
         assert!(peak > 0.3 && peak < 0.55, "dry adhesion peak {peak}");
         assert!(at(&dry, 0.5) < peak, "falling friction at large slip");
-        assert!(at(&dry, 5.0) < 0.3, "tends towards μ∞ = A·μ0 = 0.22 at large slip");
+        assert!(
+            at(&dry, 5.0) < 0.3,
+            "tends towards μ∞ = A·μ0 = 0.22 at large slip"
+        );
         assert!(at(&wet, 0.01) < at(&dry, 0.01), "wet below dry");
     }
 }

@@ -61,6 +61,8 @@ pub struct RunOutput {
     pub distance_m: f64,
     /// Wheel rotation frequency f_w = v/(2πR) of wheel 1, Hz.
     pub wheel_rotation_hz: f64,
+    /// Gear mesh frequency f_m = z_gear·f_w, Hz, for vehicles with gears.
+    pub mesh_frequency_hz: Option<f64>,
     /// Work and speed of the run.
     pub performance: RunStats,
 }
@@ -102,6 +104,9 @@ impl Vehicle for Box<dyn Vehicle> {
     }
     fn speed_m_s(&self) -> f64 {
         (**self).speed_m_s()
+    }
+    fn mesh_frequency_hz(&self) -> Option<f64> {
+        (**self).mesh_frequency_hz()
     }
     fn channel_names(&self) -> Vec<String> {
         (**self).channel_names()
@@ -175,6 +180,22 @@ impl Simulation {
             )?),
         };
         let track = BallastedTrack::new(case.track.to_params())?;
+        // Zhai's method is stable for ω·Δt < 2 (dynamics.md §1.2); keep a margin for damping.
+        let omega_dt =
+            2.0 * std::f64::consts::PI * track.max_rail_frequency_hz() * case.run.time_step_s;
+        if omega_dt > 1.8 {
+            let limit = 1.8 / (2.0 * std::f64::consts::PI * track.max_rail_frequency_hz());
+            return Err(Error::invalid(
+                "run.time_step_s",
+                case.run.time_step_s,
+                format!(
+                    "the rail modes reach {:.0} Hz (track.rail_min_wavelength_m = {} m) and Zhai's \
+                     method needs ω·Δt < 2: allowed ≤ {limit:.2e} s, or a longer shortest wavelength",
+                    track.max_rail_frequency_hz(),
+                    case.track.rail_min_wavelength_m
+                ),
+            ));
+        }
         let nw = vehicle.wheel_count();
         let mut wheels = Vec::with_capacity(nw);
         let mut hertz = Vec::with_capacity(nw);
@@ -193,7 +214,11 @@ impl Simulation {
             hertz.push(HertzContact { g_m_n23: g });
         }
         let span_m = (0..nw)
-            .map(|j| vehicle.wheel_kinematics(0.0, &vec![0.0; vehicle.dof()], &vec![0.0; vehicle.dof()], j).position_m)
+            .map(|j| {
+                vehicle
+                    .wheel_kinematics(0.0, &vec![0.0; vehicle.dof()], &vec![0.0; vehicle.dof()], j)
+                    .position_m
+            })
             .fold(0.0_f64, f64::max);
         if span_m + 20.0 > track.length_m() {
             return Err(Error::invalid(
@@ -268,6 +293,7 @@ impl Simulation {
             distance_m: speed_m_s * self.case.run.duration_s,
             wheel_rotation_hz: speed_m_s
                 / (2.0 * std::f64::consts::PI * self.system.vehicle.wheel_radius_m(0)),
+            mesh_frequency_hz: self.system.vehicle.mesh_frequency_hz(),
             performance,
         })
     }
@@ -282,13 +308,21 @@ fn build_irregularity(
     let irr = &case.irregularity;
     // The wheels stand on a smooth rail at the start (the static equilibrium has no
     // irregularity), then the profile fades in over `fade_in_m`.
-    let fade = FadeIn { zero_m: span_m + 1.0, ramp_m: irr.fade_in_m.max(1.0), shape: FadeShape::Cosine };
+    let fade = FadeIn {
+        zero_m: span_m + 1.0,
+        ramp_m: irr.fade_in_m.max(1.0),
+        shape: FadeShape::Cosine,
+    };
     let end_m = span_m + speed_m_s * case.run.duration_s + 1.0;
     let mut profile = match irr.kind {
         IrregularityKind::None => return Ok(None),
         IrregularityKind::Measured => {
             let points = inputs.measured_profile.as_ref().ok_or_else(|| {
-                Error::invalid("irregularity.file", &irr.file, "the measured profile was not read")
+                Error::invalid(
+                    "irregularity.file",
+                    &irr.file,
+                    "the measured profile was not read",
+                )
             })?;
             let p = IrregularityProfile::from_points("irregularity.file", points)?;
             p.ensure_covers("irregularity.file", 0.0, end_m)?;

@@ -209,7 +209,8 @@ impl LocomotiveParams {
         let davis = |c: &[f64; 3]| c[0] + c[1] * v + c[2] * v * v;
         let w_loco_kn = self.total_mass_kg() * GRAVITY_M_S2 / 1e3;
         let w_train_kn = self.trailing_mass_kg * GRAVITY_M_S2 / 1e3;
-        davis(&self.locomotive_resistance_n_kn) * w_loco_kn + davis(&self.trailing_resistance_n_kn) * w_train_kn
+        davis(&self.locomotive_resistance_n_kn) * w_loco_kn
+            + davis(&self.trailing_resistance_n_kn) * w_train_kn
     }
 }
 
@@ -272,7 +273,9 @@ pub struct Locomotive {
 
 impl std::fmt::Debug for Locomotive {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Locomotive").field("wheelsets", &self.wheelsets.len()).finish()
+        f.debug_struct("Locomotive")
+            .field("wheelsets", &self.wheelsets.len())
+            .finish()
     }
 }
 
@@ -284,7 +287,10 @@ impl Locomotive {
             return Err(Error::invalid(
                 format!("{key}.wheelset_positions_m"),
                 format!("{:?}", p.wheelset_positions_m),
-                format!("allowed: one non-empty list per bogie ({} bogies)", p.bogie_positions_m.len()),
+                format!(
+                    "allowed: one non-empty list per bogie ({} bogies)",
+                    p.bogie_positions_m.len()
+                ),
             ));
         }
         if p.motor_sides.len() != nw || p.motor_sides.iter().any(|s| *s != 1.0 && *s != -1.0) {
@@ -299,44 +305,132 @@ impl Locomotive {
         let rb1 = pair.pinion.base_radius_m;
         let rb2 = pair.gear.base_radius_m;
         let centre_distance = pair.centre_distance_m;
-        let m_e = equivalent_mass(p.rotor_polar_inertia_kg_m2, p.wheelset_polar_inertia_kg_m2, rb1, rb2)?;
+        let m_e = equivalent_mass(
+            p.rotor_polar_inertia_kg_m2,
+            p.wheelset_polar_inertia_kg_m2,
+            rb1,
+            rb2,
+        )?;
         let c_m = mesh_damping(p.gear_mesh_damping_ratio, stiffness.mean_n_m(), m_e)?;
 
         let mut bodies = Vec::new();
         let mut masses = Vec::new();
         let mut add = |m: f64, i: f64, pitching: bool, bodies: &mut Vec<Body>| {
             let k = bodies.len();
-            bodies.push(Body { x: 3 * k, z: 3 * k + 1, r: 3 * k + 2, pitching });
+            bodies.push(Body {
+                x: 3 * k,
+                z: 3 * k + 1,
+                r: 3 * k + 2,
+                pitching,
+            });
             masses.push((m, i));
             k
         };
-        let car = add(p.car_body_mass_kg, p.car_body_pitch_inertia_kg_m2, true, &mut bodies);
+        let car = add(
+            p.car_body_mass_kg,
+            p.car_body_pitch_inertia_kg_m2,
+            true,
+            &mut bodies,
+        );
         let bogies: Vec<usize> = p
             .bogie_positions_m
             .iter()
-            .map(|_| add(p.bogie_mass_kg, p.bogie_pitch_inertia_kg_m2, true, &mut bodies))
+            .map(|_| {
+                add(
+                    p.bogie_mass_kg,
+                    p.bogie_pitch_inertia_kg_m2,
+                    true,
+                    &mut bodies,
+                )
+            })
             .collect();
-        let wheelsets: Vec<usize> =
-            (0..nw).map(|_| add(p.wheelset_mass_kg, p.wheelset_polar_inertia_kg_m2, false, &mut bodies)).collect();
-        let motors: Vec<usize> =
-            (0..nw).map(|_| add(p.motor_mass_kg, p.motor_pitch_inertia_kg_m2, true, &mut bodies)).collect();
-        let rotors: Vec<usize> =
-            (0..nw).map(|_| add(p.rotor_mass_kg, p.rotor_polar_inertia_kg_m2, false, &mut bodies)).collect();
+        let wheelsets: Vec<usize> = (0..nw)
+            .map(|_| {
+                add(
+                    p.wheelset_mass_kg,
+                    p.wheelset_polar_inertia_kg_m2,
+                    false,
+                    &mut bodies,
+                )
+            })
+            .collect();
+        let motors: Vec<usize> = (0..nw)
+            .map(|_| {
+                add(
+                    p.motor_mass_kg,
+                    p.motor_pitch_inertia_kg_m2,
+                    true,
+                    &mut bodies,
+                )
+            })
+            .collect();
+        let rotors: Vec<usize> = (0..nw)
+            .map(|_| {
+                add(
+                    p.rotor_mass_kg,
+                    p.rotor_polar_inertia_kg_m2,
+                    false,
+                    &mut bodies,
+                )
+            })
+            .collect();
 
         // Nominal geometry: (forward position from the car body CG, height above rail).
         let r = p.wheel_radius_m;
         let mut links = Vec::new();
-        let link = |a, la, ha, b, lb, hb, kx, cx, kz, cz| Link { a, la, ha, b, lb, hb, kx, cx, kz, cz };
+        let link = |a, la, ha, b, lb, hb, kx, cx, kz, cz| Link {
+            a,
+            la,
+            ha,
+            b,
+            lb,
+            hb,
+            kx,
+            cx,
+            kz,
+            cz,
+        };
         let mut wheelset_x0_m = Vec::with_capacity(nw);
         let mut w = 0;
-        for (bi, (&xb, list)) in p.bogie_positions_m.iter().zip(&p.wheelset_positions_m).enumerate() {
+        for (bi, (&xb, list)) in p
+            .bogie_positions_m
+            .iter()
+            .zip(&p.wheelset_positions_m)
+            .enumerate()
+        {
             let bogie = bogies[bi];
             let hc = p.car_body_cg_height_m;
             let hb = p.bogie_cg_height_m;
-            links.push((0, link(car, xb, hc - p.secondary_height_m, bogie, 0.0, hb - p.secondary_height_m,
-                0.0, 0.0, p.secondary_vertical_stiffness_n_m, p.secondary_vertical_damping_ns_m)));
-            links.push((1, link(car, xb, hc - p.traction_rod_height_m, bogie, 0.0, hb - p.traction_rod_height_m,
-                p.traction_rod_stiffness_n_m, p.traction_rod_damping_ns_m, 0.0, 0.0)));
+            links.push((
+                0,
+                link(
+                    car,
+                    xb,
+                    hc - p.secondary_height_m,
+                    bogie,
+                    0.0,
+                    hb - p.secondary_height_m,
+                    0.0,
+                    0.0,
+                    p.secondary_vertical_stiffness_n_m,
+                    p.secondary_vertical_damping_ns_m,
+                ),
+            ));
+            links.push((
+                1,
+                link(
+                    car,
+                    xb,
+                    hc - p.traction_rod_height_m,
+                    bogie,
+                    0.0,
+                    hb - p.traction_rod_height_m,
+                    p.traction_rod_stiffness_n_m,
+                    p.traction_rod_damping_ns_m,
+                    0.0,
+                    0.0,
+                ),
+            ));
             for &aw in list {
                 let xw = xb + aw;
                 wheelset_x0_m.push(xw);
@@ -344,9 +438,21 @@ impl Locomotive {
                 let motor = motors[w];
                 let rotor = rotors[w];
                 let side = p.motor_sides[w];
-                links.push((2, link(bogie, aw, hb - r, ws, 0.0, 0.0,
-                    p.primary_longitudinal_stiffness_n_m, p.primary_longitudinal_damping_ns_m,
-                    p.primary_vertical_stiffness_n_m, p.primary_vertical_damping_ns_m)));
+                links.push((
+                    2,
+                    link(
+                        bogie,
+                        aw,
+                        hb - r,
+                        ws,
+                        0.0,
+                        0.0,
+                        p.primary_longitudinal_stiffness_n_m,
+                        p.primary_longitudinal_damping_ns_m,
+                        p.primary_vertical_stiffness_n_m,
+                        p.primary_vertical_damping_ns_m,
+                    ),
+                ));
                 // Motor CG at axle height, offset to its side; pinion axis at the centre distance.
                 let (xm, hm) = (xw + side * p.motor_cg_offset_m, r);
                 let (xp, hp) = (
@@ -354,14 +460,51 @@ impl Locomotive {
                     r + centre_distance * p.pinion_elevation_rad.sin(),
                 );
                 let xn = xw + side * p.motor_nose_offset_m;
-                links.push((3, link(motor, xw - xm, hm - r, ws, 0.0, 0.0,
-                    p.motor_axle_bearing_stiffness_n_m, p.motor_axle_bearing_damping_ns_m,
-                    p.motor_axle_bearing_stiffness_n_m, p.motor_axle_bearing_damping_ns_m)));
-                links.push((4, link(motor, xn - xm, 0.0, bogie, xn - xb, hb - hm,
-                    0.0, 0.0, p.motor_hanger_stiffness_n_m, p.motor_hanger_damping_ns_m)));
-                links.push((LINK_MOTOR_BEARING, link(rotor, 0.0, 0.0, motor, xp - xm, hm - hp,
-                    p.motor_bearing_stiffness_n_m, p.motor_bearing_damping_ns_m,
-                    p.motor_bearing_stiffness_n_m, p.motor_bearing_damping_ns_m)));
+                links.push((
+                    3,
+                    link(
+                        motor,
+                        xw - xm,
+                        hm - r,
+                        ws,
+                        0.0,
+                        0.0,
+                        p.motor_axle_bearing_stiffness_n_m,
+                        p.motor_axle_bearing_damping_ns_m,
+                        p.motor_axle_bearing_stiffness_n_m,
+                        p.motor_axle_bearing_damping_ns_m,
+                    ),
+                ));
+                links.push((
+                    4,
+                    link(
+                        motor,
+                        xn - xm,
+                        0.0,
+                        bogie,
+                        xn - xb,
+                        hb - hm,
+                        0.0,
+                        0.0,
+                        p.motor_hanger_stiffness_n_m,
+                        p.motor_hanger_damping_ns_m,
+                    ),
+                ));
+                links.push((
+                    LINK_MOTOR_BEARING,
+                    link(
+                        rotor,
+                        0.0,
+                        0.0,
+                        motor,
+                        xp - xm,
+                        hm - hp,
+                        p.motor_bearing_stiffness_n_m,
+                        p.motor_bearing_damping_ns_m,
+                        p.motor_bearing_stiffness_n_m,
+                        p.motor_bearing_damping_ns_m,
+                    ),
+                ));
                 w += 1;
             }
         }
@@ -374,8 +517,12 @@ impl Locomotive {
         }
         let mesh = GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?;
         let gear_ratio = rb2 / rb1;
-        let creep = CreepModel::new(CreepParams { wheel_radius_m: p.wheel_radius_m, ..p.creep });
-        let feed_forward_nm = p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
+        let creep = CreepModel::new(CreepParams {
+            wheel_radius_m: p.wheel_radius_m,
+            ..p.creep
+        });
+        let feed_forward_nm =
+            p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
         let dof = 3 * bodies.len();
         Ok(Locomotive {
             bodies,
@@ -520,7 +667,11 @@ impl Vehicle for Locomotive {
             self.integral_m += err * dt;
             self.last_t_s = t_s;
         }
-        let ramp = if self.p.torque_ramp_s > 0.0 { (t_s / self.p.torque_ramp_s).min(1.0) } else { 1.0 };
+        let ramp = if self.p.torque_ramp_s > 0.0 {
+            (t_s / self.p.torque_ramp_s).min(1.0)
+        } else {
+            1.0
+        };
         let torque = ramp * self.feed_forward_nm
             + self.p.speed_gain_nm_s_m * err
             + self.p.speed_integral_gain_nm_m * self.integral_m;
@@ -565,7 +716,9 @@ impl Vehicle for Locomotive {
             a[self.bodies[motor].r] += torque;
             // Two identical wheels per wheelset.
             let normal = wheel_forces[j].normal_n;
-            let fx = self.creep.force_n(normal, self.p.speed_m_s + v[ws.x], r * v[ws.r]);
+            let fx = self
+                .creep
+                .force_n(normal, self.p.speed_m_s + v[ws.x], r * v[ws.r]);
             self.creep_force_n[j] = fx;
             a[ws.z] -= 2.0 * normal;
             a[ws.x] += 2.0 * fx;
@@ -603,8 +756,8 @@ impl Vehicle for Locomotive {
         }
         let omega = speed * (1.0 + 0.5 * (lo + hi)) / self.p.wheel_radius_m;
         let rb1 = self.mesh.pinion_base_radius_m();
-        let lead = self.mesh.half_backlash_m()
-            + self.feed_forward_nm / rb1 / self.stiffness.mean_n_m();
+        let lead =
+            self.mesh.half_backlash_m() + self.feed_forward_nm / rb1 / self.stiffness.mean_n_m();
         for j in 0..self.wheelsets.len() {
             v[self.bodies[self.wheelsets[j]].r] = omega;
             v[self.bodies[self.rotors[j]].r] = omega * self.gear_ratio;
@@ -632,6 +785,11 @@ impl Vehicle for Locomotive {
 
     fn speed_m_s(&self) -> f64 {
         self.p.speed_m_s
+    }
+
+    fn mesh_frequency_hz(&self) -> Option<f64> {
+        let fw = self.p.speed_m_s / (2.0 * std::f64::consts::PI * self.p.wheel_radius_m);
+        Some(self.p.gear.teeth_gear as f64 * fw)
     }
 
     fn channel_names(&self) -> Vec<String> {

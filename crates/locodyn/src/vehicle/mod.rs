@@ -71,6 +71,11 @@ pub trait Vehicle {
     /// Forward speed, m/s.
     fn speed_m_s(&self) -> f64;
 
+    /// Gear mesh frequency f_m = z_gear·f_w at the reference speed, Hz, if the vehicle has gears.
+    fn mesh_frequency_hz(&self) -> Option<f64> {
+        None
+    }
+
     /// Names (with unit suffix) of the vehicle's own output channels.
     fn channel_names(&self) -> Vec<String>;
 

@@ -1,0 +1,219 @@
+//! Whole-system checks of the locomotive (VALIDATION.md "Whole system", issue 3).
+
+use locodyn::case::Case;
+use locodyn::constants::GRAVITY_M_S2;
+use locodyn::signal::{SpectrumOptions, Window, amplitude_spectrum};
+use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
+
+fn run(case: &Case) -> RunOutput {
+    Simulation::from_case(case, &ExternalInputs::default())
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap()
+}
+
+fn short(mut c: Case, duration_s: f64) -> Case {
+    c.run.duration_s = duration_s;
+    c.run.settle_time_s = 0.3;
+    c
+}
+
+fn healthy() -> Case {
+    let mut c = Case::default();
+    c.defects.clear();
+    c
+}
+
+fn channel<'a>(out: &'a RunOutput, name: &str) -> usize {
+    out.channel_names
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("no channel {name}"))
+}
+
+fn rms(out: &RunOutput, name: &str) -> f64 {
+    out.stats[channel(out, name)].rms()
+}
+
+fn mean(out: &RunOutput, name: &str) -> f64 {
+    out.stats[channel(out, name)].mean()
+}
+
+/// The sum of the static wheel–rail forces equals the locomotive's weight (two wheels per
+/// wheelset) within 0.1 % (VALIDATION.md "Whole system"; Newton's first law).
+#[test]
+fn static_wheel_loads_carry_the_weight() {
+    let case = Case::default();
+    let sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+    let total: f64 = 2.0 * sim.static_wheel_forces_n.iter().sum::<f64>();
+    let p = case.vehicle.locomotive.to_params(case.run.speed_kmh / 3.6);
+    let weight = p.total_mass_kg() * GRAVITY_M_S2;
+    assert!(
+        (total / weight - 1.0).abs() < 1e-3,
+        "{total} N vs weight {weight} N"
+    );
+    assert!(
+        (p.total_mass_kg() - 150_000.0).abs() < 1.0,
+        "HXD1C 150 t (25 t axle load) preset"
+    );
+}
+
+/// Steady running on a smooth rail: the mean mesh force times the pinion base radius balances
+/// the motor torque (within 1 %), and the creep forces of all wheels balance the running
+/// resistance of locomotive and train (within 2 %): the torque path of MODEL.md §2–4.
+#[test]
+fn torque_and_creep_balance_in_steady_running() {
+    let case = short(healthy(), 2.0);
+    let out = run(&case);
+    let p = case.vehicle.locomotive.to_params(case.run.speed_kmh / 3.6);
+    let loco = locodyn::vehicle::Locomotive::new(p.clone(), "vehicle.locomotive").unwrap();
+    let torque = mean(&out, "motor_torque_nm");
+    let rb1 = loco.pinion_base_radius_m();
+    let mut creep_sum = 0.0;
+    for w in 1..=6 {
+        let mesh = mean(&out, &format!("gear_{w}_mesh_force_n"));
+        assert!(
+            (mesh * rb1 / torque - 1.0).abs() < 0.01,
+            "gear {w}: {mesh} N·{rb1} m vs {torque} N·m"
+        );
+        creep_sum += 2.0 * mean(&out, &format!("wheel_{w}_creep_force_n"));
+    }
+    let resistance = p.resistance_n(p.speed_m_s);
+    assert!(
+        (creep_sum / resistance - 1.0).abs() < 0.02,
+        "creep {creep_sum} N vs resistance {resistance} N"
+    );
+    let speed = mean(&out, "car_body_speed_m_s");
+    assert!(
+        (speed - p.speed_m_s).abs() < 0.01,
+        "speed held: {speed} m/s"
+    );
+}
+
+fn spectrum(out: &RunOutput, name: &str, dt: f64) -> locodyn::signal::Spectrum {
+    let i = channel(out, name);
+    amplitude_spectrum(
+        &out.data[i],
+        1.0 / dt,
+        SpectrumOptions {
+            window: Window::Hann,
+            remove_mean: true,
+        },
+    )
+    .unwrap()
+}
+
+/// f_w = v/(2πR) and f_m = z_gear·f_w appear as spectral lines at the computed values within the
+/// spectral resolution (VALIDATION.md "Frequencies"; paper: 5.7 Hz and 680.5 Hz at 80 km/h).
+#[test]
+fn wheel_and_mesh_frequencies_in_spectra() {
+    let case = short(Case::default(), 3.0);
+    let out = run(&case);
+    let fw = out.wheel_rotation_hz;
+    let fm = out.mesh_frequency_hz.unwrap();
+    assert!(
+        (fw - 5.659).abs() < 1e-3 && (fm - 679.1).abs() < 0.1,
+        "fw {fw} fm {fm}"
+    );
+    let s = spectrum(&out, "wheel_1_rail_force_n", case.run.output_interval_s);
+    let df = s.resolution();
+    for h in 1..=3 {
+        let p = s.peak_near(h as f64 * fw, 1.5 * df).unwrap();
+        assert!(
+            p.local_maximum,
+            "wheel force line at {h}·fw = {} Hz",
+            h as f64 * fw
+        );
+        assert!((p.interpolated_frequency - h as f64 * fw).abs() <= df);
+    }
+    let m = spectrum(&out, "gear_1_mesh_force_n", case.run.output_interval_s);
+    let p = m.peak_near(fm, 1.5 * df).unwrap();
+    assert!(
+        p.local_maximum && (p.interpolated_frequency - fm).abs() <= df,
+        "mesh line {p:?}"
+    );
+    let floor =
+        m.amplitude.iter().filter(|a| a.is_finite()).sum::<f64>() / m.amplitude.len() as f64;
+    assert!(
+        p.value > 20.0 * floor,
+        "the mesh line stands out: {} vs mean {floor}",
+        p.value
+    );
+}
+
+/// Healthy versus a 30 mm rounded flat at 80 km/h (MODEL.md §8; paper: wheel–rail force RMS
+/// +6.45 kN, mesh force RMS +0.26 kN, wheelset and motor respond at f_w and harmonics, car
+/// body hardly changes).
+#[test]
+fn healthy_versus_flat_at_80kmh() {
+    let h = run(&short(healthy(), 3.0));
+    let f = run(&short(Case::default(), 3.0));
+    let d = |n: &str| (rms(&f, n) - rms(&h, n), rms(&h, n));
+    let (dw, _) = d("wheel_1_rail_force_n");
+    let (dm, _) = d("gear_1_mesh_force_n");
+    let (dws, ws0) = d("wheelset_1_acceleration_m_s2");
+    let (dmo, mo0) = d("motor_1_acceleration_m_s2");
+    let (dc, c0) = d("car_body_acceleration_m_s2");
+    eprintln!(
+        "ΔRMS wheel {dw:.1} N, mesh {dm:.1} N, wheelset acc {dws:.3}/{ws0:.3}, motor acc {dmo:.3}/{mo0:.3}, car body acc {dc:.5}/{c0:.5}"
+    );
+    assert!(
+        dw > 0.0 && dm > 0.0,
+        "the flat raises the wheel–rail and mesh force RMS"
+    );
+    assert!(
+        dws / ws0 > 0.2 && dmo / mo0 > 0.05,
+        "wheelset and motor respond"
+    );
+    assert!(
+        dc.abs() < 1e-3 * dws && dc.abs() < 1e-3,
+        "the car body is isolated by the suspensions: {dc} vs {dws} m/s²"
+    );
+    let _ = c0;
+    // The wheelset acceleration spectrum of the flat case has lines at f_w and harmonics.
+    let s = spectrum(
+        &f,
+        "wheelset_1_acceleration_m_s2",
+        f.time_s[1] - f.time_s[0],
+    );
+    let fw = f.wheel_rotation_hz;
+    let m = spectrum(&f, "motor_1_acceleration_m_s2", f.time_s[1] - f.time_s[0]);
+    for k in [3.0, 5.0, 10.0, 20.0] {
+        let p = s.peak_near(k * fw, 1.5 * s.resolution()).unwrap();
+        assert!(p.local_maximum, "wheelset acceleration line at {k}·fw");
+        let p = m.peak_near(k * fw, 1.5 * m.resolution()).unwrap();
+        assert!(p.local_maximum, "motor acceleration line at {k}·fw");
+    }
+}
+
+/// The mesh-force RMS converges in the vehicle time step and in the rail modes (issue 3).
+#[test]
+fn mesh_force_rms_converges() {
+    let base = short(Case::default(), 1.5);
+    let value = |c: &Case| rms(&run(c), "gear_1_mesh_force_n");
+    let r0 = value(&base);
+    let mut fine_dt = base.clone();
+    fine_dt.run.time_step_s = 2.5e-5;
+    fine_dt.run.output_interval_s = 2.5e-4;
+    let r_dt = value(&fine_dt);
+    let mut finest_dt = base.clone();
+    finest_dt.run.time_step_s = 1.25e-5;
+    finest_dt.run.output_interval_s = 2.5e-4;
+    let r_fdt = value(&finest_dt);
+    // Modes down to one sleeper bay (7 kHz) need the finer step (Zhai: ω·Δt < 2).
+    let mut modes = fine_dt.clone();
+    modes.track.rail_min_wavelength_m = 0.545;
+    let r_modes = value(&modes);
+    eprintln!(
+        "mesh RMS: dt 5e-5 {r0:.1}, 2.5e-5 {r_dt:.1}, 1.25e-5 {r_fdt:.1}; modes λmin 0.545 m {r_modes:.1}"
+    );
+    assert!((r_dt / r0 - 1.0).abs() < 0.01, "time step: {r0} vs {r_dt}");
+    assert!(
+        (r_dt - r_fdt).abs() < (r0 - r_fdt).abs(),
+        "the error falls with the step"
+    );
+    assert!(
+        (r_modes / r_dt - 1.0).abs() < 0.01,
+        "rail modes: {r_dt} vs {r_modes}"
+    );
+}
