@@ -24,7 +24,7 @@ fn healthy() -> Case {
     c
 }
 
-fn channel<'a>(out: &'a RunOutput, name: &str) -> usize {
+fn channel(out: &RunOutput, name: &str) -> usize {
     out.channel_names
         .iter()
         .position(|n| n == name)

@@ -374,12 +374,12 @@ impl Case {
         let value = toml::Value::try_from(self)
             .map_err(|e| Error::Parse(format!("case cannot be represented: {e}")))?;
         params::check_ranges(&value)?;
-        if !(self
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-            && !self.name.is_empty())
-        {
+        let name_ok = !self.name.is_empty()
+            && self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+        if !name_ok {
             return Err(Error::invalid(
                 "name",
                 &self.name,

@@ -112,12 +112,11 @@ impl CreepModel {
                 let linear = self.shear_pa * self.k_ab * n23 * self.c11 * creepage.abs();
                 let limit = self.p.friction * normal_n;
                 let beta = linear / limit;
-                let sat = if beta <= 3.0 {
+                if beta <= 3.0 {
                     limit * (beta - beta * beta / 3.0 + beta.powi(3) / 27.0)
                 } else {
                     limit
-                };
-                sat
+                }
             }
             CreepLaw::PolachDry | CreepLaw::PolachWet => {
                 let (k_a, k_s, mu0, a_ratio, b_s_m) = if self.p.law == CreepLaw::PolachDry {

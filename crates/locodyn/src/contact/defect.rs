@@ -102,7 +102,7 @@ impl WheelProfile {
                     (length_m / (2.0 * radius_m)).asin()
                 }
                 WheelDefect::Polygon { amplitude_m, .. } => {
-                    if !(amplitude_m.abs() < 0.01 * radius_m) {
+                    if amplitude_m.abs() >= 0.01 * radius_m || amplitude_m.is_nan() {
                         return Err(Error::invalid(
                             format!("{key}[{i}].amplitude_mm"),
                             amplitude_m * 1e3,

@@ -124,7 +124,7 @@ impl Recorder {
 
 impl Observer for Recorder {
     fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]) {
-        if step % self.every == 0 && t_s + 1e-12 >= self.start_s {
+        if step.is_multiple_of(self.every) && t_s + 1e-12 >= self.start_s {
             self.time_s.push(t_s);
             for (d, &x) in self.data.iter_mut().zip(channels) {
                 d.push(x);

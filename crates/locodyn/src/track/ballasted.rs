@@ -125,7 +125,7 @@ impl TrackParams {
     /// Checks the parameters; `prefix` is the key path of the track table in the case.
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let n = self.sleeper_count;
-        if !(8..=8192).contains(&n) || n % 2 != 0 {
+        if !(8..=8192).contains(&n) || !n.is_multiple_of(2) {
             return Err(Error::invalid(
                 format!("{prefix}.sleeper_count"),
                 n,
