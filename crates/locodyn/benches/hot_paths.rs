@@ -12,6 +12,7 @@ use locodyn::track::{BallastedTrack, TrackParams};
 fn single_wheel_case() -> Case {
     let mut c = Case::default();
     c.vehicle.model = locodyn::case::VehicleModel::SingleWheel;
+    c.irregularity.kind = locodyn::case::IrregularityKind::None;
     c
 }
 

@@ -107,7 +107,9 @@ fn spectrum(out: &RunOutput, name: &str, dt: f64) -> locodyn::signal::Spectrum {
 /// spectral resolution (VALIDATION.md "Frequencies"; paper: 5.7 Hz and 680.5 Hz at 80 km/h).
 #[test]
 fn wheel_and_mesh_frequencies_in_spectra() {
-    let case = short(Case::default(), 3.0);
+    // A smooth rail, so the flat's lines are not hidden in the irregularity's broadband content.
+    let mut case = short(Case::default(), 3.0);
+    case.irregularity.kind = locodyn::case::IrregularityKind::None;
     let out = run(&case);
     let fw = out.wheel_rotation_hz;
     let fm = out.mesh_frequency_hz.unwrap();

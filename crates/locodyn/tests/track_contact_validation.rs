@@ -1,6 +1,6 @@
 //! Track, contact and wheel-flat checks of VALIDATION.md against closed forms.
 
-use locodyn::case::{Case, DefectCase, DefectKind, VehicleModel};
+use locodyn::case::{Case, DefectCase, DefectKind, IrregularityKind, VehicleModel};
 use locodyn::simulation::{ExternalInputs, Simulation};
 use locodyn::solver::SecondOrderModel;
 use locodyn::solver::zhai::{State, Zhai};
@@ -10,6 +10,7 @@ use locodyn::track::{BallastedTrack, TrackParams};
 fn single_wheel_case() -> Case {
     let mut c = Case::default();
     c.vehicle.model = VehicleModel::SingleWheel;
+    c.irregularity.kind = IrregularityKind::None; // the flat alone
     c
 }
 

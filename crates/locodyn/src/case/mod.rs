@@ -273,7 +273,7 @@ pub struct IrregularityCase {
 impl Default for IrregularityCase {
     fn default() -> Self {
         IrregularityCase {
-            kind: IrregularityKind::None,
+            kind: IrregularityKind::Spectrum,
             spectrum: "fra-6".into(),
             min_wavelength_m: 1.0,
             max_wavelength_m: 50.0,

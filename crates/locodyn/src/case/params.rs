@@ -184,13 +184,13 @@ pub const PARAMS: &[ParamDoc] = &[
         "irregularity.kind",
         "-",
         "Track irregularity: none, spectrum (random sample of a PSD) or measured (CSV file)",
-        "-"
+        "the paper runs on a measured irregularity; an FRA class-6 sample stands in (estimate)"
     ),
     p!(
         "irregularity.spectrum",
         "-",
-        "PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk",
-        "dynamics.md §5"
+        "PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk, chinese-trunk-right, chinese-cwr60-left, chinese-cwr60-right",
+        "FRA class 6 (dynamics.md §5.1 [C])"
     ),
     p!("irregularity.min_wavelength_m", "m", "Shortest wavelength of the random sample", "dynamics.md §5.4: 0.5-50 m or 1-50 m common", > 0.01, <= 1000.0),
     p!("irregularity.max_wavelength_m", "m", "Longest wavelength of the random sample", "dynamics.md §5.4", > 0.01, <= 1000.0),
