@@ -138,7 +138,7 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
 }
 
 fn stats_json(s: &locodyn::simulation::ChannelStats) -> serde_json::Value {
-    json!({"mean": s.mean(), "rms": s.rms(), "max": s.max, "min": s.min})
+    json!({"mean": s.mean(), "rms": s.rms(), "std": s.std(), "max": s.max, "min": s.min})
 }
 
 /// The summary.json document (DESIGN.md schema).
