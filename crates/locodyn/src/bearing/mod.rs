@@ -1,6 +1,8 @@
 //! Rolling bearings: geometry, ratings (ISO 281, ISO 76), kinematics, static load distribution,
 //! and the roller–cage dynamics model of the traction motor bearing.
 
+pub mod dynamics;
 pub mod geometry;
+pub mod traction;
 
 pub use geometry::BearingGeometry;

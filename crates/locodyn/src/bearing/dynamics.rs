@@ -1,0 +1,1422 @@
+//! Roller–cage dynamics of the traction-motor cylindrical roller bearing (MODEL.md §5).
+//!
+//! # Frame and sign conventions
+//! The bearing plane is the library's x–z plane: x forward, z **downward**. The azimuth σ of a
+//! roller is measured from +x towards +z: σ = 0 is the front of the bearing, σ = π/2 the bottom,
+//! σ = π the rear, σ = 3π/2 the top. At azimuth σ the contact normal (outwards from the bearing
+//! axis) is n = (cos σ, sin σ) and the tangent is t = (−sin σ, cos σ). Every angular speed of
+//! this module (inner ring ω_i, outer ring ω_o, roller orbit σ̇_j, roller spin ω_rj, cage σ̇_c) is
+//! positive in the sense of increasing σ (+x turning towards +z — the sense of a wheel rolling
+//! forwards). A pinion driving a forward-rolling wheel turns the other way, so a traction rotor
+//! usually has ω_i < 0 here; the model is symmetric and works with either sign.
+//!
+//! # Model (per roller j, all rollers of a row identical; `rows` rows move together)
+//! * Radial approach δ_j = X cos σ_j + Z sin σ_j − e/2, (X, Z) the inner-ring displacement
+//!   relative to the outer ring, e the diametral clearance; elastic load Q_j = K_e δ_j^(10/9) for
+//!   δ_j > 0 (K_e: inner and outer contact in series).
+//! * Radial balance of the roller (no radial roller DOF): N_o − N_i = F_b with the body force
+//!   F_b = m σ̇_j² R_m + m g·n (centrifugal and the radial part of gravity). For F_b ≥ 0,
+//!   N_i = Q_j and N_o = Q_j + F_b (the paper's form); for F_b < 0 the roller rests on the inner
+//!   ring, N_o = Q_j and N_i = Q_j − F_b.
+//! * Slip velocities, race surface minus roller surface along t:
+//!   ΔV_i = ω_i R_i + V·t − σ̇_j R_m + ω_rj R_r and ΔV_o' = ω_o R_o − σ̇_j R_m − ω_rj R_r, with V the
+//!   inner-ring translation velocity. With θ̇ = σ̇_j − ω_rj (the spin relative to the orbiting
+//!   roller, positive in the usual rolling sense) these are MODEL.md §5's ΔV_i = (ω_i − σ̇)R_i −
+//!   θ̇R_r and ΔV_o = −ΔV_o' = (σ̇ − ω_o)R_o − θ̇R_r. Pure rolling (both zero) gives σ̇ =
+//!   (ω_i R_i + ω_o R_o)/(2R_m), i.e. ω_i(1 − γ)/2 for a fixed outer ring (bearing.md §4.4).
+//! * Traction on the roller along t: F_i = μ(ΔV_i) N_i, F_o = μ(ΔV_o') N_o ([`TractionCurve`]); the
+//!   rings get the reactions −F_i t, −F_o t.
+//! * Pocket contact: u_j = R_m(σ_j − σ_c − 2πj/Z) is the roller's tangential offset in its pocket,
+//!   c_p the circumferential pocket clearance (total play). Beyond ±c_p/2 the pocket pushes back
+//!   with N_c = K_c(|u| − c_p/2) + C_c d|u|/dt (≥ 0, paper's linear spring–damper), force
+//!   −sgn(u)N_c t on the roller and the reaction on the cage. The roller surface slides radially
+//!   on the pocket wall at R_r(ω_rj − σ̇_c); the pocket friction μ_c N_c gives the roller a spin
+//!   torque −R_r μ_c N_c ρ and the cage the opposite torque (ρ a regularised sign of that speed).
+//! * Drag (needed for a bounded, skidding unloaded bearing — without it an unloaded roller set
+//!   would keep rolling on the outer ring for ever): viscous force −c_r R_m(σ̇_j − ω_o) on each
+//!   roller's orbit and torque −c_cd(σ̇_c − ω_o) on the cage, relative to the outer ring (housing,
+//!   lubricant at rest); the outer ring receives the reactions.
+//! * Equations:
+//!   m R_m σ̈_j = F_i + F_o + P_j + m g·t + F_drag,j;
+//!   I_r ω̇_rj = R_r(F_o − F_i) − R_r μ_c N_c,j ρ_j;
+//!   I_c σ̈_c = Σ_j rows·(−P_j R_m + R_r μ_c N_c,j ρ_j) − c_cd(σ̇_c − ω_o),
+//!   with P_j the pocket force on the roller. Total angular momentum of rollers and cage changes
+//!   only by the ring torques, gravity and drag (tested).
+//! * Forces on the rings: inner Σ rows·(−N_i n − F_i t), outer Σ rows·(N_o n − F_o t − F_drag t);
+//!   torques about the bearing axis: inner −Σ rows·F_i R_i, outer −Σ rows·(F_o R_o + F_drag R_m)
+//!   + c_cd(σ̇_c − ω_o). The inner-ring torque is the bearing friction torque on the rotor.
+//!
+//! Not modelled: the mass of rollers and cage in the ring forces other than through the contacts
+//! (they belong to the coupled model's bodies), radial roller and cage DOFs, roller skew, EHL
+//! rolling resistance and film damping, the housing's acceleration acting on the rollers (pass
+//! g − a_housing through [`RollerBearing::set_gravity`] if wanted).
+//!
+//! # Integration
+//! The roller spin and orbit are stiff (traction slope ~30 s/m × kN loads / grams of mass gives
+//! eigenvalues ~10⁷ s⁻¹). Each bearing substep is one step of the two-stage linearly implicit
+//! Rosenbrock–W method ROS2 (Verwer, Spee, Blom & Hundsdorfer, SIAM J. Sci. Comput. 20, 1999):
+//! second order for any Jacobian approximation, L-stable with the exact one, γ = 1 + 1/√2. The
+//! Jacobian holds the analytic friction slopes dμ/dΔV, the pocket stiffness and damping and the
+//! pocket-friction regularisation; it couples every roller's (offset, orbit, spin) block with the
+//! cage speed and is solved exactly by block elimination (3×3 per roller + a scalar Schur
+//! complement for the cage), so one step costs O(Z). The slow dependence of the loads on the
+//! roller position is left out of the Jacobian, which a W-method tolerates.
+
+use super::geometry::BearingGeometry;
+use super::traction::TractionCurve;
+use crate::constants::{GRAVITY_M_S2, STEEL_DENSITY_KG_M3};
+use crate::{Error, Result};
+use std::f64::consts::TAU;
+
+/// Load–deflection exponent of a line contact, n = 10/9.
+pub const LINE_CONTACT_EXPONENT: f64 = 10.0 / 9.0;
+
+/// Palmgren's line-contact constant: δ = 3.84·10⁻⁵ Q^0.9 / l^0.8 (δ mm, Q N, l mm), steel on
+/// steel (Harris & Kotzalas, *Rolling Bearing Analysis*; bearing.md §4.1).
+const PALMGREN_MM: f64 = 3.84e-5;
+
+/// Density of a machined brass cage, kg/m³ (typical CuZn alloy; estimate).
+const BRASS_DENSITY_KG_M3: f64 = 8500.0;
+
+/// Stiffness K of one steel roller–raceway line contact of effective length `length_m`,
+/// Q = K δ^(10/9), in N/m^(10/9): K = (l^0.8 / 3.84·10⁻⁵)^(10/9) N/mm^(10/9) (Palmgren,
+/// bearing.md §4.1), converted to SI (× 1000^(10/9)).
+pub fn palmgren_contact_stiffness(length_m: f64) -> f64 {
+    let l_mm = length_m * 1e3;
+    (l_mm.powf(0.8) / PALMGREN_MM).powf(LINE_CONTACT_EXPONENT) * 1e3f64.powf(LINE_CONTACT_EXPONENT)
+}
+
+/// Stiffness of two line contacts in series (bearing.md §4.2), N/m^(10/9):
+/// K_e = [K_i^(−1/n) + K_o^(−1/n)]^(−n), n = 10/9.
+pub fn series_contact_stiffness(k_inner: f64, k_outer: f64) -> f64 {
+    let inv_n = 1.0 / LINE_CONTACT_EXPONENT;
+    (k_inner.powf(-inv_n) + k_outer.powf(-inv_n)).powf(-LINE_CONTACT_EXPONENT)
+}
+
+/// Parameters of the roller–cage dynamics model (SI units). Build with
+/// [`BearingDynamicsParams::for_geometry`] and change what is known better.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingDynamicsParams {
+    /// Roller–races stiffness K_e of one roller (inner and outer contact in series),
+    /// N/m^(10/9). Default: Palmgren line contact for L_we, both contacts in series
+    /// (bearing.md §4.1–4.2; 8.61·10⁸ N/m^(10/9) = 4.00·10⁵ N/mm^(10/9) for NU 214 EG15).
+    pub contact_stiffness_n_per_m10_9: f64,
+    /// Lubricant traction curve of the roller–race contacts. Default: the unverified
+    /// placeholder set of bearing.md §4.5.
+    pub traction: TractionCurve,
+    /// Circumferential pocket clearance (total play of a roller in its pocket), m.
+    /// Default 0.2 mm — estimate, middle of 0.1–0.3 mm for machined cages of this size
+    /// (bearing.md §4.6).
+    pub pocket_clearance_m: f64,
+    /// Roller–pocket contact stiffness K_c (linear, as in the paper), N/m. Default 5·10⁷ N/m —
+    /// estimate: a brass cage bar (3.2 × 6 mm, 16 mm long, clamped–clamped, E = 105 GPa) in bending,
+    /// 8·10⁷ N/m, in series with the brass–steel line contact linearised at 10 N, 2·10⁸ N/m
+    /// (bearing.md §4.6).
+    pub pocket_stiffness_n_per_m: f64,
+    /// Roller–pocket contact damping C_c, N·s/m. Default 2ζ√(K_c m_r) with ζ = 0.1 — estimate
+    /// (bearing.md §4.6: ζ ≈ 0.05–0.2).
+    pub pocket_damping_n_s_per_m: f64,
+    /// Roller–pocket friction coefficient μ_c (dimensionless). Default 0.1 — estimate
+    /// (bearing.md §4.6: 0.05–0.1).
+    pub pocket_friction: f64,
+    /// Sliding speed below which the pocket friction is regularised (ρ = v/√(v² + v_r²)), m/s.
+    /// Default 0.01 m/s — numerical choice; rollers normally slide at metres per second.
+    pub pocket_friction_regularisation_m_s: f64,
+    /// Mass of one roller m_r, kg. Default ρ_steel π D_we²/4 L_w (bearing.md §4.3).
+    pub roller_mass_kg: f64,
+    /// Moment of inertia of one roller about its own axis I_r, kg·m². Default m_r D_we²/8 (solid
+    /// cylinder).
+    pub roller_inertia_kg_m2: f64,
+    /// Moment of inertia of the cage about the bearing axis I_c, kg·m². Default: estimate of a
+    /// machined brass cage (ρ = 8 500 kg/m³), a ring of radial thickness 0.4 D_we and width
+    /// L_w + D_we/2 at the pitch radius, less the pockets, as a thin ring at R_m.
+    pub cage_inertia_kg_m2: f64,
+    /// Viscous drag coefficient on each roller's orbital speed relative to the outer ring, N·s/m.
+    /// Default 0.02 N·s/m — estimate (0.13 N per roller at 6.5 m/s, ~0.1 N·m drag torque for
+    /// NU 214 at 3 000 r/min).
+    pub roller_drag_n_s_per_m: f64,
+    /// Viscous drag torque coefficient on the cage speed relative to the outer ring, N·m·s/rad.
+    /// Default 1·10⁻⁴ N·m·s — estimate.
+    pub cage_drag_n_m_s: f64,
+    /// Gravitational acceleration in the bearing plane (x, z), m/s². Default (0, g): z is
+    /// downward.
+    pub gravity_m_s2: [f64; 2],
+}
+
+impl BearingDynamicsParams {
+    /// Default parameters for `geometry` (sources and estimates listed on each field).
+    pub fn for_geometry(geometry: &BearingGeometry) -> Self {
+        let dw = geometry.roller_diameter_m;
+        let lw = geometry.roller_length_m;
+        let rm = 0.5 * geometry.pitch_diameter_m;
+        let k = palmgren_contact_stiffness(geometry.effective_length_m);
+        let mass = STEEL_DENSITY_KG_M3 * std::f64::consts::PI * 0.25 * dw * dw * lw;
+        let inertia = mass * dw * dw / 8.0;
+        let rows = geometry.rows.max(1) as f64;
+        let thickness = 0.4 * dw;
+        let width = rows * lw + 0.5 * dw;
+        let pockets = geometry.roller_count as f64 * dw * rows * lw * thickness;
+        let volume =
+            (TAU * rm * thickness * width - pockets).max(0.1 * TAU * rm * thickness * width);
+        let cage_mass = BRASS_DENSITY_KG_M3 * volume;
+        let pocket_stiffness = 5e7;
+        Self {
+            contact_stiffness_n_per_m10_9: series_contact_stiffness(k, k),
+            traction: TractionCurve::placeholder(),
+            pocket_clearance_m: 0.2e-3,
+            pocket_stiffness_n_per_m: pocket_stiffness,
+            pocket_damping_n_s_per_m: 2.0 * 0.1 * (pocket_stiffness * mass).sqrt(),
+            pocket_friction: 0.1,
+            pocket_friction_regularisation_m_s: 0.01,
+            roller_mass_kg: mass,
+            roller_inertia_kg_m2: inertia,
+            cage_inertia_kg_m2: cage_mass * rm * rm,
+            roller_drag_n_s_per_m: 0.02,
+            cage_drag_n_m_s: 1e-4,
+            gravity_m_s2: [0.0, GRAVITY_M_S2],
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        fn check(key: &str, v: f64, ok: bool, reason: &str) -> Result<()> {
+            if v.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(Error::invalid(key, v, reason))
+            }
+        }
+        let p = self;
+        check(
+            "bearing.contact_stiffness_n_per_m10_9",
+            p.contact_stiffness_n_per_m10_9,
+            p.contact_stiffness_n_per_m10_9 > 0.0,
+            "must be > 0 N/m^(10/9)",
+        )?;
+        check(
+            "bearing.pocket_clearance_m",
+            p.pocket_clearance_m,
+            p.pocket_clearance_m >= 0.0,
+            "must be ≥ 0 m",
+        )?;
+        check(
+            "bearing.pocket_stiffness_n_per_m",
+            p.pocket_stiffness_n_per_m,
+            p.pocket_stiffness_n_per_m >= 0.0,
+            "must be ≥ 0 N/m",
+        )?;
+        check(
+            "bearing.pocket_damping_n_s_per_m",
+            p.pocket_damping_n_s_per_m,
+            p.pocket_damping_n_s_per_m >= 0.0,
+            "must be ≥ 0 N·s/m",
+        )?;
+        check(
+            "bearing.pocket_friction",
+            p.pocket_friction,
+            (0.0..=1.0).contains(&p.pocket_friction),
+            "must lie in [0, 1] (dimensionless)",
+        )?;
+        check(
+            "bearing.pocket_friction_regularisation_m_s",
+            p.pocket_friction_regularisation_m_s,
+            p.pocket_friction_regularisation_m_s > 0.0,
+            "must be > 0 m/s",
+        )?;
+        check(
+            "bearing.roller_mass_kg",
+            p.roller_mass_kg,
+            p.roller_mass_kg > 0.0,
+            "must be > 0 kg",
+        )?;
+        check(
+            "bearing.roller_inertia_kg_m2",
+            p.roller_inertia_kg_m2,
+            p.roller_inertia_kg_m2 > 0.0,
+            "must be > 0 kg·m²",
+        )?;
+        check(
+            "bearing.cage_inertia_kg_m2",
+            p.cage_inertia_kg_m2,
+            p.cage_inertia_kg_m2 > 0.0,
+            "must be > 0 kg·m²",
+        )?;
+        check(
+            "bearing.roller_drag_n_s_per_m",
+            p.roller_drag_n_s_per_m,
+            p.roller_drag_n_s_per_m >= 0.0,
+            "must be ≥ 0 N·s/m",
+        )?;
+        check(
+            "bearing.cage_drag_n_m_s",
+            p.cage_drag_n_m_s,
+            p.cage_drag_n_m_s >= 0.0,
+            "must be ≥ 0 N·m·s",
+        )?;
+        for (i, &g) in p.gravity_m_s2.iter().enumerate() {
+            check(
+                if i == 0 {
+                    "bearing.gravity_x_m_s2"
+                } else {
+                    "bearing.gravity_z_m_s2"
+                },
+                g,
+                g.abs() <= 1e4,
+                "must be finite, |g| ≤ 10⁴ m/s²",
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Motion of the rings at one instant, input from the coupled model.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RingMotion {
+    /// Displacement (x, z) of the inner-ring centre relative to the outer-ring centre, m.
+    pub displacement_m: [f64; 2],
+    /// Velocity (x, z) of the inner-ring centre relative to the outer ring, m/s.
+    pub velocity_m_s: [f64; 2],
+    /// Inner-ring angular speed, rad/s (positive from +x towards +z).
+    pub inner_speed_rad_s: f64,
+    /// Outer-ring angular speed, rad/s (same sense).
+    pub outer_speed_rad_s: f64,
+}
+
+/// Forces and torques of the bearing on its rings, output to the coupled model.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RingForces {
+    /// Force (x, z) of the rollers on the inner ring, N. Opposes the displacement under load.
+    pub inner_force_n: [f64; 2],
+    /// Force (x, z) of the rollers (and the drag) on the outer ring, N. Equals −inner force up to
+    /// the rollers' centrifugal forces, weight and inertia.
+    pub outer_force_n: [f64; 2],
+    /// Torque on the inner ring about the bearing axis, N·m (sign of the angular speeds). This is
+    /// the bearing friction torque on the rotor; it opposes ω_i − ω_o.
+    pub inner_torque_n_m: f64,
+    /// Torque on the outer ring about the bearing axis (race friction and drag reactions), N·m.
+    pub outer_torque_n_m: f64,
+}
+
+impl RingForces {
+    fn add_scaled(&mut self, other: &RingForces, w: f64) {
+        for k in 0..2 {
+            self.inner_force_n[k] += w * other.inner_force_n[k];
+            self.outer_force_n[k] += w * other.outer_force_n[k];
+        }
+        self.inner_torque_n_m += w * other.inner_torque_n_m;
+        self.outer_torque_n_m += w * other.outer_torque_n_m;
+    }
+
+    fn is_finite(&self) -> bool {
+        self.inner_force_n
+            .iter()
+            .chain(&self.outer_force_n)
+            .all(|v| v.is_finite())
+            && self.inner_torque_n_m.is_finite()
+            && self.outer_torque_n_m.is_finite()
+    }
+}
+
+/// The two-stage Rosenbrock–W method ROS2 (Verwer et al. 1999).
+mod ros2 {
+    /// γ = 1 + 1/√2 (L-stable, positivity-friendly branch).
+    pub const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
+    /// A system y' = f(t, y) with a solver for W = I − γh·J, J any approximation of ∂f/∂y.
+    pub trait LinearlyImplicit {
+        /// f ← f(t, y). With `prepare = Some(γh)` also build and factor W at (t, y).
+        fn eval(&mut self, t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>);
+        /// x ← W⁻¹ x with the last prepared W.
+        fn solve(&self, x: &mut [f64]);
+    }
+
+    /// Stage vectors of one step.
+    #[derive(Debug, Clone)]
+    pub struct Workspace {
+        pub f: Vec<f64>,
+        k1: Vec<f64>,
+        k2: Vec<f64>,
+        tmp: Vec<f64>,
+    }
+
+    impl Workspace {
+        pub fn new(n: usize) -> Self {
+            Self {
+                f: vec![0.0; n],
+                k1: vec![0.0; n],
+                k2: vec![0.0; n],
+                tmp: vec![0.0; n],
+            }
+        }
+    }
+
+    /// One step y(t0) → y(t0 + h), `t1` the time argument at the end of the step. Requires
+    /// `ws.f` = f(t0, y) and W prepared at (t0, y) with γh.
+    ///   W k1 = f(t0, y);  W k2 = f(t1, y + h k1) − 2 k1;  y ← y + h(3/2 k1 + 1/2 k2).
+    pub fn step_prepared<S: LinearlyImplicit>(
+        sys: &mut S,
+        y: &mut [f64],
+        ws: &mut Workspace,
+        t1: f64,
+        h: f64,
+    ) {
+        ws.k1.copy_from_slice(&ws.f);
+        sys.solve(&mut ws.k1);
+        for ((t, &yi), &k) in ws.tmp.iter_mut().zip(y.iter()).zip(&ws.k1) {
+            *t = yi + h * k;
+        }
+        sys.eval(t1, &ws.tmp, &mut ws.k2, None);
+        for (k2, &k1) in ws.k2.iter_mut().zip(&ws.k1) {
+            *k2 -= 2.0 * k1;
+        }
+        sys.solve(&mut ws.k2);
+        for ((yi, &k1), &k2) in y.iter_mut().zip(&ws.k1).zip(&ws.k2) {
+            *yi += h * (1.5 * k1 + 0.5 * k2);
+        }
+    }
+
+    /// One full step from scratch (evaluates and prepares at t0 first).
+    #[cfg(test)]
+    pub fn step<S: LinearlyImplicit>(
+        sys: &mut S,
+        y: &mut [f64],
+        ws: &mut Workspace,
+        t0: f64,
+        h: f64,
+    ) {
+        sys.eval(t0, y, &mut ws.f, Some(GAMMA * h));
+        step_prepared(sys, y, ws, t0 + h, h);
+    }
+}
+
+/// Precomputed constants of the model.
+#[derive(Debug, Clone)]
+struct Consts {
+    z: usize,
+    rows: f64,
+    r_i: f64,
+    r_o: f64,
+    r_m: f64,
+    r_r: f64,
+    half_clearance: f64,
+    k_e: f64,
+    mass: f64,
+    traction: TractionCurve,
+    pocket_half: f64,
+    k_c: f64,
+    c_c: f64,
+    mu_c: f64,
+    v_reg2: f64,
+    roller_drag: f64,
+    cage_drag: f64,
+    gravity: [f64; 2],
+    inv_m_rm: f64,
+    inv_ir: f64,
+    inv_ic: f64,
+    roller_inertia: f64,
+    cage_inertia: f64,
+    /// Largest admissible race approach and pocket penetration before the step is declared
+    /// unphysical, m.
+    max_approach: f64,
+    max_pocket_penetration: f64,
+    pocket_cos: Vec<f64>,
+    pocket_sin: Vec<f64>,
+}
+
+/// Per-roller entries of the factored W = I − γhJ (see [`Model::solve`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct RollerFactor {
+    /// P⁻¹ of the roller's (orbit, spin) 2×2 block after eliminating the offset.
+    p11: f64,
+    p12: f64,
+    p21: f64,
+    p22: f64,
+    /// γh·∂σ̈/∂φ and γh·∂ω̇_r/∂φ.
+    ga1: f64,
+    gb1: f64,
+    /// Response of (φ, σ̇, ω_r) to the cage-speed unknown.
+    a_phi: f64,
+    a_v: f64,
+    a_w: f64,
+    /// γh·∂(cage acceleration)/∂(φ, σ̇, ω_r) of this roller.
+    gk1: f64,
+    gk2: f64,
+    gk3: f64,
+}
+
+/// Model with its scratch outputs; the state vector lives outside (ROS2 stages).
+#[derive(Debug, Clone)]
+struct Model {
+    c: Consts,
+    start: RingMotion,
+    end: RingMotion,
+    g: f64,
+    schur: f64,
+    factors: Vec<RollerFactor>,
+    q_inner: Vec<f64>,
+    q_outer: Vec<f64>,
+    f_inner: Vec<f64>,
+    f_outer: Vec<f64>,
+    slip_inner: Vec<f64>,
+    slip_outer: Vec<f64>,
+    pocket: Vec<f64>,
+    forces: RingForces,
+    max_approach: f64,
+    max_penetration: f64,
+}
+
+#[inline]
+fn lerp(a: f64, b: f64, tau: f64) -> f64 {
+    a * (1.0 - tau) + b * tau
+}
+
+/// sin and cos of a small angle (|φ| < 0.02 rad: series exact to double precision), else libm.
+#[inline]
+fn sin_cos_small(phi: f64) -> (f64, f64) {
+    if phi.abs() < 0.02 {
+        let p2 = phi * phi;
+        let s = phi * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0)));
+        let c = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0));
+        (s, c)
+    } else {
+        phi.sin_cos()
+    }
+}
+
+impl Model {
+    /// Ring motion at fraction `tau` ∈ [0, 1] of the vehicle step (linear interpolation; exact
+    /// end values at 0 and 1).
+    fn motion(&self, tau: f64) -> RingMotion {
+        let (a, b) = (&self.start, &self.end);
+        RingMotion {
+            displacement_m: [
+                lerp(a.displacement_m[0], b.displacement_m[0], tau),
+                lerp(a.displacement_m[1], b.displacement_m[1], tau),
+            ],
+            velocity_m_s: [
+                lerp(a.velocity_m_s[0], b.velocity_m_s[0], tau),
+                lerp(a.velocity_m_s[1], b.velocity_m_s[1], tau),
+            ],
+            inner_speed_rad_s: lerp(a.inner_speed_rad_s, b.inner_speed_rad_s, tau),
+            outer_speed_rad_s: lerp(a.outer_speed_rad_s, b.outer_speed_rad_s, tau),
+        }
+    }
+}
+
+impl ros2::LinearlyImplicit for Model {
+    fn eval(&mut self, tau: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+        let m = self.motion(tau);
+        let c = &self.c;
+        let z = c.z;
+        let (om_c, sig_c) = (y[1], y[0]);
+        let (phi, rest) = y[2..].split_at(z);
+        let (vel, spin) = rest.split_at(z);
+        let (f_head, f_rest) = f.split_at_mut(2);
+        let (f_phi, f_rest) = f_rest.split_at_mut(z);
+        let (f_vel, f_spin) = f_rest.split_at_mut(z);
+        let (sc, cc) = sig_c.sin_cos();
+        let [dx, dz] = m.displacement_m;
+        let [vx, vz] = m.velocity_m_s;
+        let wo = m.outer_speed_rad_s;
+        let wi_ri = m.inner_speed_rad_s * c.r_i;
+        let wo_ro = wo * c.r_o;
+        let (gx, gz) = (c.gravity[0], c.gravity[1]);
+        let traction = c.traction;
+        let g = prepare.unwrap_or(0.0);
+
+        let mut fxi = 0.0;
+        let mut fzi = 0.0;
+        let mut fxo = 0.0;
+        let mut fzo = 0.0;
+        let mut ti = 0.0;
+        let mut to = 0.0;
+        let mut cage_torque = 0.0;
+        let mut kappa0 = 0.0;
+        let mut schur_sum = 0.0;
+        let mut max_approach = f64::NEG_INFINITY;
+        let mut max_pen = f64::NEG_INFINITY;
+
+        for j in 0..z {
+            // Azimuth: cage angle + pocket angle + offset, by rotations (one libm call per eval).
+            let (cp, sp) = (c.pocket_cos[j], c.pocket_sin[j]);
+            let cb = cc * cp - sc * sp;
+            let sb = sc * cp + cc * sp;
+            let (sf, cf) = sin_cos_small(phi[j]);
+            let cos_s = cb * cf - sb * sf;
+            let sin_s = sb * cf + cb * sf;
+
+            let delta = dx * cos_s + dz * sin_s - c.half_clearance;
+            max_approach = max_approach.max(delta);
+            let q = if delta > 0.0 {
+                c.k_e * delta.powf(LINE_CONTACT_EXPONENT)
+            } else {
+                0.0
+            };
+            let v = vel[j];
+            let w = spin[j];
+            let fb = c.mass * (v * v * c.r_m + gx * cos_s + gz * sin_s);
+            let (ni, no) = if fb >= 0.0 { (q, q + fb) } else { (q - fb, q) };
+
+            let vt = -vx * sin_s + vz * cos_s;
+            let s_i = wi_ri + vt - v * c.r_m + w * c.r_r;
+            let s_o = wo_ro - v * c.r_m - w * c.r_r;
+            let (mu_i, dmu_i) = if ni > 0.0 {
+                traction.coefficient_and_slope(s_i)
+            } else {
+                (0.0, 0.0)
+            };
+            let (mu_o, dmu_o) = if no > 0.0 {
+                traction.coefficient_and_slope(s_o)
+            } else {
+                (0.0, 0.0)
+            };
+            let fi = mu_i * ni;
+            let fo = mu_o * no;
+
+            // Pocket contact.
+            let u = c.r_m * phi[j];
+            let du = c.r_m * (v - om_c);
+            let sgn = if u >= 0.0 { 1.0 } else { -1.0 };
+            let pen = u.abs() - c.pocket_half;
+            max_pen = max_pen.max(pen);
+            let nc_raw = c.k_c * pen + c.c_c * sgn * du;
+            let contact = pen > 0.0 && nc_raw > 0.0;
+            let nc = if contact { nc_raw } else { 0.0 };
+            let p = -sgn * nc;
+            let rel = c.r_r * (w - om_c);
+            let den2 = rel * rel + c.v_reg2;
+            let inv_den = 1.0 / den2.sqrt();
+            let rho = rel * inv_den;
+            let t_pf = -c.r_r * c.mu_c * nc * rho;
+
+            let ft_grav = c.mass * (-gx * sin_s + gz * cos_s);
+            let f_drag = -c.roller_drag * c.r_m * (v - wo);
+
+            f_phi[j] = v - om_c;
+            f_vel[j] = (fi + fo + p + ft_grav + f_drag) * c.inv_m_rm;
+            f_spin[j] = (c.r_r * (fo - fi) + t_pf) * c.inv_ir;
+            cage_torque += -p * c.r_m - t_pf;
+
+            fxi += -ni * cos_s + fi * sin_s;
+            fzi += -ni * sin_s - fi * cos_s;
+            let fot = fo + f_drag;
+            fxo += no * cos_s + fot * sin_s;
+            fzo += no * sin_s - fot * cos_s;
+            ti -= fi * c.r_i;
+            to -= fo * c.r_o + f_drag * c.r_m;
+
+            self.q_inner[j] = ni;
+            self.q_outer[j] = no;
+            self.f_inner[j] = fi;
+            self.f_outer[j] = fo;
+            self.slip_inner[j] = s_i;
+            self.slip_outer[j] = s_o;
+            self.pocket[j] = p;
+
+            if prepare.is_some() {
+                // Jacobian entries of this roller (see module docs for the equations).
+                let (kc_eff, cc_eff) = if contact { (c.k_c, c.c_c) } else { (0.0, 0.0) };
+                let dfi_ds = dmu_i * ni;
+                let dfo_ds = dmu_o * no;
+                // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
+                let dfb_dv = 2.0 * c.mass * v * c.r_m;
+                let (dni_dv, dno_dv) = if fb >= 0.0 {
+                    (0.0, dfb_dv)
+                } else {
+                    (-dfb_dv, 0.0)
+                };
+                let dfi_dv = -c.r_m * dfi_ds + mu_i * dni_dv;
+                let dfo_dv = -c.r_m * dfo_ds + mu_o * dno_dv;
+                let (dfi_dw, dfo_dw) = (c.r_r * dfi_ds, -c.r_r * dfo_ds);
+                let drho = c.r_r * c.v_reg2 * inv_den * inv_den * inv_den;
+                let fric = c.r_r * c.mu_c;
+                let a1 = -kc_eff * c.r_m * c.inv_m_rm;
+                let a2 = (dfi_dv + dfo_dv - cc_eff * c.r_m - c.roller_drag * c.r_m) * c.inv_m_rm;
+                let a3 = (dfi_dw + dfo_dw) * c.inv_m_rm;
+                let a4 = cc_eff * c.r_m * c.inv_m_rm;
+                let b1 = -fric * rho * sgn * kc_eff * c.r_m * c.inv_ir;
+                let b2 = (c.r_r * (dfo_dv - dfi_dv) - fric * rho * sgn * cc_eff * c.r_m) * c.inv_ir;
+                let b3 = (c.r_r * (dfo_dw - dfi_dw) - fric * nc * drho) * c.inv_ir;
+                let b4 = (fric * rho * sgn * cc_eff * c.r_m + fric * nc * drho) * c.inv_ir;
+                let k1 = c.rows
+                    * (kc_eff * c.r_m * c.r_m + fric * rho * sgn * kc_eff * c.r_m)
+                    * c.inv_ic;
+                let k2 = c.rows
+                    * (cc_eff * c.r_m * c.r_m + fric * rho * sgn * cc_eff * c.r_m)
+                    * c.inv_ic;
+                let k3 = c.rows * fric * nc * drho * c.inv_ic;
+                kappa0 -= c.rows
+                    * (cc_eff * c.r_m * c.r_m
+                        + fric * rho * sgn * cc_eff * c.r_m
+                        + fric * nc * drho)
+                    * c.inv_ic;
+
+                let g2 = g * g;
+                let m11 = 1.0 - g * a2 - g2 * a1;
+                let m12 = -g * a3;
+                let m21 = -g * b2 - g2 * b1;
+                let m22 = 1.0 - g * b3;
+                let inv_det = 1.0 / (m11 * m22 - m12 * m21);
+                let (p11, p12, p21, p22) =
+                    (m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det);
+                let ev = g * a4 - g2 * a1;
+                let ew = g * b4 - g2 * b1;
+                let a_v = p11 * ev + p12 * ew;
+                let a_w = p21 * ev + p22 * ew;
+                let a_phi = g * a_v - g;
+                let (gk1, gk2, gk3) = (g * k1, g * k2, g * k3);
+                schur_sum += gk1 * a_phi + gk2 * a_v + gk3 * a_w;
+                self.factors[j] = RollerFactor {
+                    p11,
+                    p12,
+                    p21,
+                    p22,
+                    ga1: g * a1,
+                    gb1: g * b1,
+                    a_phi,
+                    a_v,
+                    a_w,
+                    gk1,
+                    gk2,
+                    gk3,
+                };
+            }
+        }
+
+        let cage_drag = -c.cage_drag * (om_c - wo);
+        f_head[0] = om_c;
+        f_head[1] = (c.rows * cage_torque + cage_drag) * c.inv_ic;
+        let r = c.rows;
+        self.forces = RingForces {
+            inner_force_n: [r * fxi, r * fzi],
+            outer_force_n: [r * fxo, r * fzo],
+            inner_torque_n_m: r * ti,
+            outer_torque_n_m: r * to - cage_drag,
+        };
+        self.max_approach = max_approach;
+        self.max_penetration = max_pen;
+        if prepare.is_some() {
+            kappa0 -= c.cage_drag * c.inv_ic;
+            self.g = g;
+            self.schur = 1.0 - g * kappa0 - schur_sum;
+        }
+    }
+
+    fn solve(&self, x: &mut [f64]) {
+        let z = self.c.z;
+        let g = self.g;
+        let (head, rest) = x.split_at_mut(2);
+        let (xp, rest) = rest.split_at_mut(z);
+        let (xv, xw) = rest.split_at_mut(z);
+        // Forward: per-roller solution with the cage-speed unknown set to zero.
+        let mut rhs_c = head[1];
+        for j in 0..z {
+            let fj = &self.factors[j];
+            let rv = xv[j] + fj.ga1 * xp[j];
+            let rw = xw[j] + fj.gb1 * xp[j];
+            let zv = fj.p11 * rv + fj.p12 * rw;
+            let zw = fj.p21 * rv + fj.p22 * rw;
+            let zp = xp[j] + g * zv;
+            xp[j] = zp;
+            xv[j] = zv;
+            xw[j] = zw;
+            rhs_c += fj.gk1 * zp + fj.gk2 * zv + fj.gk3 * zw;
+        }
+        let x_c = rhs_c / self.schur;
+        head[1] = x_c;
+        head[0] += g * x_c;
+        for j in 0..z {
+            let fj = &self.factors[j];
+            xp[j] += fj.a_phi * x_c;
+            xv[j] += fj.a_v * x_c;
+            xw[j] += fj.a_w * x_c;
+        }
+    }
+}
+
+/// Dynamic model of a radial cylindrical roller bearing: rollers with orbit and spin, a cage,
+/// traction at the races, pocket contacts. See the module documentation for conventions.
+#[derive(Debug, Clone)]
+pub struct RollerBearing {
+    model: Model,
+    /// State: [σ_c, σ̇_c, φ_0..φ_{Z−1}, σ̇_0..σ̇_{Z−1}, ω_r0..ω_r(Z−1)] (rad, rad/s; φ_j the roller's
+    /// angular offset from its pocket centre).
+    state: Vec<f64>,
+    ws: ros2::Workspace,
+    /// f and W in `ws` belong to the state at `cached_motion` with γh = `cached_g`.
+    cache_valid: bool,
+    cached_motion: RingMotion,
+    cached_g: f64,
+    mean: RingForces,
+    last_motion: RingMotion,
+    time_s: f64,
+}
+
+impl RollerBearing {
+    /// Builds the model for `geometry` (radial cylindrical roller bearing, α = 0) and `params`.
+    /// The rollers start at rest, centred in their pockets; call [`RollerBearing::initialise`].
+    pub fn new(geometry: &BearingGeometry, params: &BearingDynamicsParams) -> Result<Self> {
+        validate_geometry(geometry)?;
+        params.validate()?;
+        let z = geometry.roller_count;
+        let r_r = 0.5 * geometry.roller_diameter_m;
+        let r_m = 0.5 * geometry.pitch_diameter_m;
+        let p = params;
+        if p.pocket_clearance_m >= 0.5 * geometry.roller_diameter_m {
+            return Err(Error::invalid(
+                "bearing.pocket_clearance_m",
+                p.pocket_clearance_m,
+                format!(
+                    "must be ≥ 0 and < D_we/2 = {} m",
+                    0.5 * geometry.roller_diameter_m
+                ),
+            ));
+        }
+        let (pocket_sin, pocket_cos): (Vec<f64>, Vec<f64>) = (0..z)
+            .map(|j| (TAU * j as f64 / z as f64).sin_cos())
+            .unzip();
+        let c = Consts {
+            z,
+            rows: geometry.rows as f64,
+            r_i: geometry.inner_race_radius_m(),
+            r_o: geometry.outer_race_radius_m(),
+            r_m,
+            r_r,
+            half_clearance: 0.5 * geometry.diametral_clearance_m,
+            k_e: p.contact_stiffness_n_per_m10_9,
+            mass: p.roller_mass_kg,
+            traction: p.traction,
+            pocket_half: 0.5 * p.pocket_clearance_m,
+            k_c: p.pocket_stiffness_n_per_m,
+            c_c: p.pocket_damping_n_s_per_m,
+            mu_c: p.pocket_friction,
+            v_reg2: p.pocket_friction_regularisation_m_s.powi(2),
+            roller_drag: p.roller_drag_n_s_per_m,
+            cage_drag: p.cage_drag_n_m_s,
+            gravity: p.gravity_m_s2,
+            inv_m_rm: 1.0 / (p.roller_mass_kg * r_m),
+            inv_ir: 1.0 / p.roller_inertia_kg_m2,
+            inv_ic: 1.0 / p.cage_inertia_kg_m2,
+            roller_inertia: p.roller_inertia_kg_m2,
+            cage_inertia: p.cage_inertia_kg_m2,
+            max_approach: 0.02 * geometry.roller_diameter_m,
+            max_pocket_penetration: 0.05 * geometry.roller_diameter_m,
+            pocket_cos,
+            pocket_sin,
+        };
+        let n = 2 + 3 * z;
+        let model = Model {
+            c,
+            start: RingMotion::default(),
+            end: RingMotion::default(),
+            g: 0.0,
+            schur: 1.0,
+            factors: vec![RollerFactor::default(); z],
+            q_inner: vec![0.0; z],
+            q_outer: vec![0.0; z],
+            f_inner: vec![0.0; z],
+            f_outer: vec![0.0; z],
+            slip_inner: vec![0.0; z],
+            slip_outer: vec![0.0; z],
+            pocket: vec![0.0; z],
+            forces: RingForces::default(),
+            max_approach: 0.0,
+            max_penetration: 0.0,
+        };
+        Ok(Self {
+            model,
+            state: vec![0.0; n],
+            ws: ros2::Workspace::new(n),
+            cache_valid: false,
+            cached_motion: RingMotion::default(),
+            cached_g: 0.0,
+            mean: RingForces::default(),
+            last_motion: RingMotion::default(),
+            time_s: 0.0,
+        })
+    }
+
+    /// Puts every roller and the cage at pure rolling for the given ring speeds (rad/s), rollers
+    /// centred in their pockets; the cage angle is kept. Cage speed (ω_i R_i + ω_o R_o)/(2R_m),
+    /// roller spin from zero slip at the inner race (bearing.md §4.4).
+    pub fn initialise(&mut self, inner_speed_rad_s: f64, outer_speed_rad_s: f64) -> Result<()> {
+        for (key, v) in [
+            ("bearing.inner_speed_rad_s", inner_speed_rad_s),
+            ("bearing.outer_speed_rad_s", outer_speed_rad_s),
+        ] {
+            if !(v.is_finite() && v.abs() <= 1e5) {
+                return Err(Error::invalid(key, v, "must be finite, |ω| ≤ 10⁵ rad/s"));
+            }
+        }
+        let c = &self.model.c;
+        let om = self.pure_rolling_cage_speed(inner_speed_rad_s, outer_speed_rad_s);
+        let spin = (om * c.r_m - inner_speed_rad_s * c.r_i) / c.r_r;
+        let z = c.z;
+        self.state[1] = om;
+        self.state[2..2 + z].fill(0.0);
+        self.state[2 + z..2 + 2 * z].fill(om);
+        self.state[2 + 2 * z..].fill(spin);
+        self.cache_valid = false;
+        self.last_motion.inner_speed_rad_s = inner_speed_rad_s;
+        self.last_motion.outer_speed_rad_s = outer_speed_rad_s;
+        Ok(())
+    }
+
+    /// Sets the cage angle σ_c, rad (roller j's pocket centre is at σ_c + 2πj/Z, j from 0).
+    pub fn set_cage_angle(&mut self, angle_rad: f64) {
+        self.state[0] = angle_rad.rem_euclid(TAU);
+        self.cache_valid = false;
+    }
+
+    /// Sets the speeds of every roller (orbit and spin, rad/s) and of the cage (rad/s), rollers
+    /// centred in their pockets — an arbitrary initial condition (e.g. a bearing at rest).
+    pub fn set_speeds(&mut self, orbit_rad_s: f64, spin_rad_s: f64, cage_rad_s: f64) {
+        let z = self.model.c.z;
+        self.state[1] = cage_rad_s;
+        self.state[2..2 + z].fill(0.0);
+        self.state[2 + z..2 + 2 * z].fill(orbit_rad_s);
+        self.state[2 + 2 * z..].fill(spin_rad_s);
+        self.cache_valid = false;
+    }
+
+    /// Sets the gravitational (or effective, g − a_housing) acceleration in the bearing plane
+    /// (x, z), m/s².
+    pub fn set_gravity(&mut self, gravity_m_s2: [f64; 2]) {
+        self.model.c.gravity = gravity_m_s2;
+        self.cache_valid = false;
+    }
+
+    /// Advances the rollers and cage over one vehicle step `dt_vehicle_s` (s) in `substeps` equal
+    /// ROS2 substeps, with the ring motion interpolated linearly from `start` to `end`. Returns
+    /// the forces at the end of the step (ring motion `end`, new roller state) — what an explicit
+    /// vehicle integrator needs at t + Δt. [`RollerBearing::mean_forces`] gives the step average.
+    ///
+    /// Allocation-free. If `start` equals the previous call's `end` (and the substep length is
+    /// unchanged) the previous end evaluation is reused, so a step costs 2 model evaluations per
+    /// substep.
+    pub fn advance(
+        &mut self,
+        dt_vehicle_s: f64,
+        substeps: usize,
+        start: &RingMotion,
+        end: &RingMotion,
+    ) -> Result<RingForces> {
+        if !(dt_vehicle_s.is_finite() && dt_vehicle_s > 0.0 && dt_vehicle_s <= 1e-2) {
+            return Err(Error::invalid(
+                "bearing.dt_vehicle_s",
+                dt_vehicle_s,
+                "must lie in (0, 0.01] s",
+            ));
+        }
+        if substeps == 0 || substeps > 10_000 {
+            return Err(Error::invalid(
+                "bearing.substeps",
+                substeps,
+                "must lie in 1..=10000",
+            ));
+        }
+        use ros2::LinearlyImplicit;
+        let h = dt_vehicle_s / substeps as f64;
+        let g = ros2::GAMMA * h;
+        self.model.start = *start;
+        self.model.end = *end;
+        if !(self.cache_valid && self.cached_motion == *start && self.cached_g == g) {
+            self.model.eval(0.0, &self.state, &mut self.ws.f, Some(g));
+        }
+        let mut mean = RingForces::default();
+        mean.add_scaled(&self.model.forces, 0.5);
+        let inv_n = 1.0 / substeps as f64;
+        for i in 0..substeps {
+            let t1 = if i + 1 == substeps {
+                1.0
+            } else {
+                (i + 1) as f64 * inv_n
+            };
+            ros2::step_prepared(&mut self.model, &mut self.state, &mut self.ws, t1, h);
+            self.model.eval(t1, &self.state, &mut self.ws.f, Some(g));
+            mean.add_scaled(
+                &self.model.forces,
+                if i + 1 == substeps { 0.5 } else { 1.0 },
+            );
+        }
+        let mut scaled = RingForces::default();
+        scaled.add_scaled(&mean, inv_n);
+        self.mean = scaled;
+        self.time_s += dt_vehicle_s;
+        self.state[0] = self.state[0].rem_euclid(TAU);
+        self.cache_valid = true;
+        self.cached_motion = *end;
+        self.cached_g = g;
+        self.last_motion = *end;
+        self.check()?;
+        Ok(self.model.forces)
+    }
+
+    fn check(&self) -> Result<()> {
+        let c = &self.model.c;
+        if !(self.state.iter().all(|v| v.is_finite()) && self.model.forces.is_finite()) {
+            return Err(Error::Numerical {
+                time_s: self.time_s,
+                what: "the roller bearing state became non-finite".into(),
+                advice: "use more bearing substeps per vehicle step, or check the ring motion passed to the bearing".into(),
+            });
+        }
+        if self.model.max_approach > c.max_approach {
+            return Err(Error::Numerical {
+                time_s: self.time_s,
+                what: format!("roller–race approach {:.1} µm exceeds D_we/50 = {:.1} µm", self.model.max_approach * 1e6, c.max_approach * 1e6),
+                advice: "the ring displacement given to the bearing is unphysical; check the rotor–motor coupling or reduce the vehicle step".into(),
+            });
+        }
+        if self.model.max_penetration > c.max_pocket_penetration {
+            return Err(Error::Numerical {
+                time_s: self.time_s,
+                what: format!(
+                    "roller–pocket penetration {:.1} µm exceeds D_we/20",
+                    self.model.max_penetration * 1e6
+                ),
+                advice: "use more bearing substeps, or raise the pocket stiffness".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Evaluates the forces for the current roller state at ring motion `motion` without
+    /// stepping (updates the per-roller outputs).
+    pub fn forces_at(&mut self, motion: &RingMotion) -> RingForces {
+        use ros2::LinearlyImplicit;
+        self.model.start = *motion;
+        self.model.end = *motion;
+        self.model.eval(1.0, &self.state, &mut self.ws.f, None);
+        self.cache_valid = false;
+        self.model.forces
+    }
+
+    /// Forces at the end of the last [`RollerBearing::advance`] (or of the last
+    /// [`RollerBearing::forces_at`]).
+    pub fn forces(&self) -> RingForces {
+        self.model.forces
+    }
+
+    /// Forces averaged over the last vehicle step (trapezoidal rule over the substep ends), i.e.
+    /// impulse / Δt to second order.
+    pub fn mean_forces(&self) -> RingForces {
+        self.mean
+    }
+
+    /// Number of rollers per row, Z.
+    pub fn roller_count(&self) -> usize {
+        self.model.c.z
+    }
+
+    /// Simulated time advanced so far, s.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// Inner-race normal load of each roller (one roller of a row), N.
+    pub fn inner_loads_n(&self) -> &[f64] {
+        &self.model.q_inner
+    }
+
+    /// Outer-race normal load of each roller, N (inner load plus centrifugal force and the radial
+    /// part of the weight).
+    pub fn outer_loads_n(&self) -> &[f64] {
+        &self.model.q_outer
+    }
+
+    /// Traction force of the inner race on each roller along t (positive in the σ sense), N.
+    pub fn inner_friction_n(&self) -> &[f64] {
+        &self.model.f_inner
+    }
+
+    /// Traction force of the outer race on each roller along t, N.
+    pub fn outer_friction_n(&self) -> &[f64] {
+        &self.model.f_outer
+    }
+
+    /// Slip velocity at each inner contact, race surface minus roller surface along t, m/s.
+    pub fn inner_slip_m_s(&self) -> &[f64] {
+        &self.model.slip_inner
+    }
+
+    /// Slip velocity at each outer contact, race surface minus roller surface along t, m/s.
+    pub fn outer_slip_m_s(&self) -> &[f64] {
+        &self.model.slip_outer
+    }
+
+    /// Tangential pocket force on each roller (positive in the σ sense), N.
+    pub fn pocket_forces_n(&self) -> &[f64] {
+        &self.model.pocket
+    }
+
+    /// Orbital speed σ̇_j of each roller, rad/s.
+    pub fn orbital_speeds_rad_s(&self) -> &[f64] {
+        let z = self.model.c.z;
+        &self.state[2 + z..2 + 2 * z]
+    }
+
+    /// Absolute spin speed ω_rj of each roller about its own axis, rad/s (negative for ω_i > 0
+    /// under rolling). The spin relative to the orbiting roller, MODEL.md's θ̇, is σ̇_j − ω_rj.
+    pub fn spin_speeds_rad_s(&self) -> &[f64] {
+        let z = self.model.c.z;
+        &self.state[2 + 2 * z..]
+    }
+
+    /// Angular offset of each roller from its pocket centre, rad.
+    pub fn pocket_offsets_rad(&self) -> &[f64] {
+        let z = self.model.c.z;
+        &self.state[2..2 + z]
+    }
+
+    /// Azimuth σ_j of roller j, rad in [0, 2π).
+    pub fn roller_azimuth_rad(&self, j: usize) -> f64 {
+        let z = self.model.c.z;
+        (self.state[0] + TAU * j as f64 / z as f64 + self.state[2 + j]).rem_euclid(TAU)
+    }
+
+    /// Cage angle σ_c, rad in [0, 2π).
+    pub fn cage_angle_rad(&self) -> f64 {
+        self.state[0]
+    }
+
+    /// Cage speed σ̇_c, rad/s.
+    pub fn cage_speed_rad_s(&self) -> f64 {
+        self.state[1]
+    }
+
+    /// Cage speed under pure rolling, (ω_i R_i + ω_o R_o)/(2R_m), rad/s — ω_i(1 − γ)/2 for a
+    /// fixed outer ring (bearing.md §4.4).
+    pub fn pure_rolling_cage_speed(&self, inner_speed_rad_s: f64, outer_speed_rad_s: f64) -> f64 {
+        let c = &self.model.c;
+        (inner_speed_rad_s * c.r_i + outer_speed_rad_s * c.r_o) / (c.r_i + c.r_o)
+    }
+
+    /// Cage slip ratio S = 1 − (σ̇_c − ω_o)/(σ̇_c,pure − ω_o) at the ring speeds of the last step
+    /// (bearing.md §4.4); 0 when the rings turn together.
+    pub fn slip_ratio(&self) -> f64 {
+        let (wi, wo) = (
+            self.last_motion.inner_speed_rad_s,
+            self.last_motion.outer_speed_rad_s,
+        );
+        let pure = self.pure_rolling_cage_speed(wi, wo) - wo;
+        if pure.abs() < 1e-9 {
+            0.0
+        } else {
+            1.0 - (self.state[1] - wo) / pure
+        }
+    }
+
+    /// Mass of one roller, kg.
+    pub fn roller_mass_kg(&self) -> f64 {
+        self.model.c.mass
+    }
+
+    /// Angular momentum of rollers and cage about the bearing axis, kg·m²/s.
+    pub fn angular_momentum_kg_m2_s(&self) -> f64 {
+        let c = &self.model.c;
+        let z = c.z;
+        let orbit: f64 = self.state[2 + z..2 + 2 * z].iter().sum();
+        let spin: f64 = self.state[2 + 2 * z..].iter().sum();
+        c.rows * (c.mass * c.r_m * c.r_m * orbit + c.roller_inertia * spin)
+            + c.cage_inertia * self.state[1]
+    }
+}
+
+fn validate_geometry(g: &BearingGeometry) -> Result<()> {
+    let pos = |key: &str, v: f64| -> Result<()> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(Error::invalid(key, v, "must be finite and > 0 m"))
+        }
+    };
+    if !(3..=200).contains(&g.roller_count) {
+        return Err(Error::invalid(
+            "bearing.roller_count",
+            g.roller_count,
+            "must lie in 3..=200",
+        ));
+    }
+    if !(1..=8).contains(&g.rows) {
+        return Err(Error::invalid("bearing.rows", g.rows, "must lie in 1..=8"));
+    }
+    pos("bearing.roller_diameter_m", g.roller_diameter_m)?;
+    pos("bearing.effective_length_m", g.effective_length_m)?;
+    pos("bearing.roller_length_m", g.roller_length_m)?;
+    pos("bearing.pitch_diameter_m", g.pitch_diameter_m)?;
+    if g.pitch_diameter_m <= 2.0 * g.roller_diameter_m {
+        return Err(Error::invalid(
+            "bearing.pitch_diameter_m",
+            g.pitch_diameter_m,
+            format!("must exceed 2·D_we = {} m", 2.0 * g.roller_diameter_m),
+        ));
+    }
+    if !(g.contact_angle_rad.is_finite() && g.contact_angle_rad.abs() < 1e-9) {
+        return Err(Error::invalid(
+            "bearing.contact_angle_rad",
+            g.contact_angle_rad,
+            "the roller dynamics model covers radial cylindrical roller bearings: must be 0 rad",
+        ));
+    }
+    let e = g.diametral_clearance_m;
+    if !(e.is_finite() && e.abs() < 0.1 * g.roller_diameter_m) {
+        return Err(Error::invalid(
+            "bearing.diametral_clearance_m",
+            e,
+            format!(
+                "must be finite with |e| < D_we/10 = {} m (negative: preload)",
+                0.1 * g.roller_diameter_m
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ros2::{self, LinearlyImplicit};
+    use super::*;
+
+    /// Scalar Prothero–Robinson problem y' = λ(y − φ(t)) + φ'(t), φ = sin t: exact solution
+    /// y = sin t for y(0) = 0, whatever λ (Prothero & Robinson 1974). `jac` is the Jacobian the
+    /// W-method is given (λ exact, anything else approximate).
+    struct ProtheroRobinson {
+        lambda: f64,
+        jac: f64,
+        w: f64,
+    }
+
+    impl LinearlyImplicit for ProtheroRobinson {
+        fn eval(&mut self, t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+            f[0] = self.lambda * (y[0] - t.sin()) + t.cos();
+            if let Some(g) = prepare {
+                self.w = 1.0 - g * self.jac;
+            }
+        }
+        fn solve(&self, x: &mut [f64]) {
+            x[0] /= self.w;
+        }
+    }
+
+    fn pr_error(lambda: f64, jac: f64, steps: usize, t_end: f64) -> f64 {
+        let mut sys = ProtheroRobinson {
+            lambda,
+            jac,
+            w: 1.0,
+        };
+        let mut ws = ros2::Workspace::new(1);
+        let mut y = [0.0];
+        let h = t_end / steps as f64;
+        for i in 0..steps {
+            ros2::step(&mut sys, &mut y, &mut ws, i as f64 * h, h);
+        }
+        (y[0] - t_end.sin()).abs()
+    }
+
+    /// Order of convergence on a closed-form problem: the global error falls by 4× per halving
+    /// (second order), with the exact Jacobian and with a crude one (W-method property).
+    #[test]
+    fn ros2_second_order_on_prothero_robinson() {
+        for &(lambda, jac) in &[(-1.0, -1.0), (-1.0, 0.0), (-3.0, -10.0)] {
+            let e: Vec<f64> = [40, 80, 160, 320, 640, 1280, 2560, 5120]
+                .iter()
+                .map(|&n| pr_error(lambda, jac, n, 2.0))
+                .collect();
+            let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+            // Pre-asymptotic while γh·|J| is not small (the h³ terms carry powers of J), then 2.
+            assert!(
+                orders.iter().all(|&p| p > 0.8),
+                "λ {lambda}, J {jac}: orders {orders:?}"
+            );
+            for &p in &orders[5..] {
+                assert!(
+                    (p - 2.0).abs() < 0.05,
+                    "λ {lambda}, J {jac}: orders {orders:?}"
+                );
+            }
+        }
+    }
+
+    /// Stiff linear test problem y' = λy, λ = −10⁷ s⁻¹ (the roller-spin eigenvalue magnitude),
+    /// h = 10⁻⁵ s: hλ = −100, far beyond the explicit RK4 limit |hλ| < 2.785. ROS2 decays
+    /// monotonically (L-stable: R(∞) = 0), RK4 blows up.
+    #[test]
+    fn ros2_stable_far_beyond_explicit_limit() {
+        struct Lin(f64, f64);
+        impl LinearlyImplicit for Lin {
+            fn eval(&mut self, _t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+                f[0] = self.0 * y[0];
+                if let Some(g) = prepare {
+                    self.1 = 1.0 - g * self.0;
+                }
+            }
+            fn solve(&self, x: &mut [f64]) {
+                x[0] /= self.1;
+            }
+        }
+        let (lambda, h) = (-1e7, 1e-5);
+        let mut sys = Lin(lambda, 1.0);
+        let mut ws = ros2::Workspace::new(1);
+        let mut y = [1.0];
+        let mut prev: f64 = 1.0;
+        for i in 0..100 {
+            ros2::step(&mut sys, &mut y, &mut ws, i as f64 * h, h);
+            assert!(
+                y[0].abs() <= prev.abs() && y[0].abs() < 1e-2,
+                "step {i}: {}",
+                y[0]
+            );
+            prev = y[0];
+        }
+        // Stability function R(z) = [1 + (1 − 2γ)z + (γ² − 2γ + 1/2)z²]/(1 − γz)² at z = −100.
+        let (gm, zz) = (ros2::GAMMA, h * lambda);
+        let r = (1.0 + (1.0 - 2.0 * gm) * zz + (gm * gm - 2.0 * gm + 0.5) * zz * zz)
+            / (1.0 - gm * zz).powi(2);
+        let mut y1 = [1.0];
+        ros2::step(&mut sys, &mut y1, &mut ws, 0.0, h);
+        assert!((y1[0] - r).abs() < 1e-12, "{} vs {r}", y1[0]);
+        // Explicit RK4 on the same problem diverges.
+        let mut x: f64 = 1.0;
+        for _ in 0..20 {
+            let z = h * lambda;
+            x *= 1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0;
+        }
+        assert!(x.abs() > 1e30);
+        // A stiff oscillatory 2×2 system (eigenvalues −10⁶ ± 10⁵ i) also decays.
+        struct Osc(f64, f64, f64, f64);
+        impl LinearlyImplicit for Osc {
+            fn eval(&mut self, _t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+                f[0] = self.0 * y[0] - self.1 * y[1];
+                f[1] = self.1 * y[0] + self.0 * y[1];
+                if let Some(g) = prepare {
+                    self.2 = 1.0 - g * self.0;
+                    self.3 = g * self.1;
+                }
+            }
+            fn solve(&self, x: &mut [f64]) {
+                // W = I − gJ = [[m11, m12], [−m12, m11]].
+                let (m11, m12) = (self.2, self.3);
+                let det = m11 * m11 + m12 * m12;
+                let (p, q) = (x[0], x[1]);
+                x[0] = (m11 * p - m12 * q) / det;
+                x[1] = (m12 * p + m11 * q) / det;
+            }
+        }
+        let mut osc = Osc(-1e6, 1e5, 1.0, 0.0);
+        let mut ws2 = ros2::Workspace::new(2);
+        let mut y2 = [1.0, 0.0];
+        for i in 0..100 {
+            ros2::step(&mut osc, &mut y2, &mut ws2, i as f64 * h, h);
+        }
+        assert!(y2[0].hypot(y2[1]) < 1e-6);
+    }
+
+    fn nu214() -> BearingGeometry {
+        BearingGeometry {
+            roller_count: 17,
+            rows: 1,
+            roller_diameter_m: 15e-3,
+            effective_length_m: 14.4e-3,
+            roller_length_m: 16e-3,
+            pitch_diameter_m: 98.5e-3,
+            contact_angle_rad: 0.0,
+            diametral_clearance_m: 20e-6,
+        }
+    }
+
+    /// Largest entry of W_fd·W⁻¹ − I over the columns `cols`, each relative to the sum of the
+    /// magnitudes of its terms; W_fd = I − gJ_fd built from central differences of the
+    /// right-hand side, W⁻¹ applied by the model's structured solve.
+    fn w_residual(model: &mut Model, y: &[f64], g: f64, cols: std::ops::Range<usize>) -> f64 {
+        let n = y.len();
+        let mut f = vec![0.0; n];
+        let mut jfd = vec![vec![0.0; n]; n];
+        for k in 1..n {
+            // Small steps: μ'' jumps at zero slip, so a central difference there is only first order.
+            let hk = 1e-9 * y[k].abs().max(1e-3);
+            let (mut yp, mut ym) = (y.to_vec(), y.to_vec());
+            yp[k] += hk;
+            ym[k] -= hk;
+            let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+            model.eval(0.0, &yp, &mut fp, None);
+            model.eval(0.0, &ym, &mut fm, None);
+            for i in 0..n {
+                jfd[i][k] = (fp[i] - fm[i]) / (2.0 * hk);
+            }
+        }
+        model.eval(0.0, y, &mut f, Some(g));
+        let mut worst: f64 = 0.0;
+        for k in cols {
+            let mut col = vec![0.0; n];
+            col[k] = 1.0;
+            model.solve(&mut col);
+            for i in 1..n {
+                let s: f64 = (1..n).map(|kk| jfd[i][kk] * col[kk]).sum();
+                let scale: f64 = col[i].abs()
+                    + g * (1..n).map(|kk| (jfd[i][kk] * col[kk]).abs()).sum::<f64>()
+                    + 1.0;
+                let r = col[i] - g * s - if i == k { 1.0 } else { 0.0 };
+                worst = worst.max(r.abs() / scale);
+            }
+        }
+        worst
+    }
+
+    /// The analytic Jacobian in W = I − γhJ and its structured block solve agree with central
+    /// finite differences of the model's right-hand side: W_fd·W⁻¹ = I. At pure rolling slips
+    /// (a) every implicit column is checked to 10⁻⁵ — the one dependence J deliberately omits,
+    /// that of the loads on the roller position, is multiplied by μ = 0 there. With slip
+    /// (b, μ up to 0.13) the speed columns are checked; the omitted term then enters through the
+    /// offsets' response and grows with γh (10⁻⁷ at γh = 10⁻⁷ s, ~10⁻⁴ at 10⁻⁵ s), hence 10⁻³.
+    #[test]
+    fn jacobian_and_block_solve_match_finite_differences() {
+        let geom = nu214();
+        let mut p = BearingDynamicsParams::for_geometry(&geom);
+        p.gravity_m_s2 = [0.0, 0.0];
+        let mut b = RollerBearing::new(&geom, &p).unwrap();
+        b.initialise(300.0, 0.0).unwrap();
+        let motion = RingMotion {
+            displacement_m: [2e-6, 25e-6],
+            velocity_m_s: [0.0, 0.0],
+            inner_speed_rad_s: 300.0,
+            outer_speed_rad_s: 0.0,
+        };
+        let z = 17;
+        // Pocket offsets so that rollers 0–3 and 13–16 touch their pockets (none at the edge).
+        let mut y = b.state.clone();
+        for j in 0..z {
+            y[2 + j] = (j as f64 - 8.0) * 0.023e-3 / 0.04925;
+        }
+        y[1] *= 0.999;
+        let model = &mut b.model;
+        model.start = motion;
+        model.end = motion;
+        let n = y.len();
+        for &g in &[1e-7, 1e-5] {
+            let r = w_residual(model, &y, g, 1..n);
+            assert!(r < 1e-5, "pure rolling, γh = {g}: residual {r}");
+        }
+        for j in 0..z {
+            y[2 + z + j] *= 1.0 + 1e-4 * (j as f64 - 5.0);
+            y[2 + 2 * z + j] *= 1.0 - 2e-4 * (j as f64 - 9.0);
+        }
+        for &g in &[1e-7, 1e-5] {
+            let r = w_residual(model, &y, g, 2 + z..n);
+            assert!(r < 1e-3, "with slip, γh = {g}: residual {r}");
+            let r1 = w_residual(model, &y, g, 1..2);
+            assert!(r1 < 1e-3, "with slip, cage column, γh = {g}: residual {r1}");
+        }
+    }
+
+    /// Palmgren line contact for NU 214 EG15 (L_we = 14.4 mm): K = 8.63·10⁵ N/mm^(10/9) per
+    /// contact, K_e = 4.00·10⁵ N/mm^(10/9) in series (bearing.md §4.1–4.2).
+    #[test]
+    fn palmgren_stiffness_nu214() {
+        let mm = 1e3f64.powf(LINE_CONTACT_EXPONENT);
+        let k = palmgren_contact_stiffness(14.4e-3) / mm;
+        assert!((k / 8.63e5 - 1.0).abs() < 2e-3, "{k}");
+        let ke = BearingDynamicsParams::for_geometry(&nu214()).contact_stiffness_n_per_m10_9 / mm;
+        assert!((ke / 4.00e5 - 1.0).abs() < 3e-3, "{ke}");
+        assert!((ke / k - 2f64.powf(-10.0 / 9.0)).abs() < 1e-12);
+    }
+}
