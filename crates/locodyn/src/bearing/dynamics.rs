@@ -63,7 +63,7 @@
 //! roller position is left out of the Jacobian, which a W-method tolerates.
 
 use super::geometry::BearingGeometry;
-use super::traction::TractionCurve;
+use super::traction::{TractionCurve, exp_fast, ln_fast};
 use crate::constants::{GRAVITY_M_S2, STEEL_DENSITY_KG_M3};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
@@ -321,12 +321,29 @@ mod ros2 {
     /// γ = 1 + 1/√2 (L-stable, positivity-friendly branch).
     pub const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
 
+    /// What an evaluation of the right-hand side is for.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum Stage {
+        /// Start of a step: also build and factor W = I − γh·J at (t, y), with γh given.
+        Prepare(f64),
+        /// The second stage of the step just prepared: the system may replace slowly varying
+        /// terms by their first-order expansion about the prepared point (an O(h²) change of the
+        /// stage value, which keeps the method's order).
+        Second,
+        /// A plain, exact evaluation.
+        Plain,
+    }
+
     /// A system y' = f(t, y) with a solver for W = I − γh·J, J any approximation of ∂f/∂y.
     pub trait LinearlyImplicit {
-        /// f ← f(t, y). With `prepare = Some(γh)` also build and factor W at (t, y).
-        fn eval(&mut self, t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>);
+        /// f ← f(t, y) for the purpose `stage`.
+        fn eval(&mut self, t: f64, y: &[f64], f: &mut [f64], stage: Stage);
         /// x ← W⁻¹ x with the last prepared W.
         fn solve(&self, x: &mut [f64]);
+        /// x ← x + scale·∂f/∂t at the prepared point (the explicit time dependence; systems
+        /// may also fold in slow coordinates that their J leaves out, moving at their current
+        /// rates). Without it a Rosenbrock method loses an order on stiff forced problems.
+        fn add_time_derivative(&self, x: &mut [f64], scale: f64);
     }
 
     /// Stage vectors of one step.
@@ -350,8 +367,9 @@ mod ros2 {
     }
 
     /// One step y(t0) → y(t0 + h), `t1` the time argument at the end of the step. Requires
-    /// `ws.f` = f(t0, y) and W prepared at (t0, y) with γh.
-    ///   W k1 = f(t0, y);  W k2 = f(t1, y + h k1) − 2 k1;  y ← y + h(3/2 k1 + 1/2 k2).
+    /// `ws.f` = f(t0, y) and W prepared at (t0, y) with γh. Non-autonomous form (f_t = ∂f/∂t):
+    ///   W k1 = f(t0, y) + γh f_t;  W k2 = f(t1, y + h k1) − 2 k1 − γh f_t;
+    ///   y ← y + h(3/2 k1 + 1/2 k2).
     pub fn step_prepared<S: LinearlyImplicit>(
         sys: &mut S,
         y: &mut [f64],
@@ -359,15 +377,18 @@ mod ros2 {
         t1: f64,
         h: f64,
     ) {
+        let gh = GAMMA * h;
         ws.k1.copy_from_slice(&ws.f);
+        sys.add_time_derivative(&mut ws.k1, gh);
         sys.solve(&mut ws.k1);
         for ((t, &yi), &k) in ws.tmp.iter_mut().zip(y.iter()).zip(&ws.k1) {
             *t = yi + h * k;
         }
-        sys.eval(t1, &ws.tmp, &mut ws.k2, None);
+        sys.eval(t1, &ws.tmp, &mut ws.k2, Stage::Second);
         for (k2, &k1) in ws.k2.iter_mut().zip(&ws.k1) {
             *k2 -= 2.0 * k1;
         }
+        sys.add_time_derivative(&mut ws.k2, -gh);
         sys.solve(&mut ws.k2);
         for ((yi, &k1), &k2) in y.iter_mut().zip(&ws.k1).zip(&ws.k2) {
             *yi += h * (1.5 * k1 + 0.5 * k2);
@@ -383,7 +404,7 @@ mod ros2 {
         t0: f64,
         h: f64,
     ) {
-        sys.eval(t0, y, &mut ws.f, Some(GAMMA * h));
+        sys.eval(t0, y, &mut ws.f, Stage::Prepare(GAMMA * h));
         step_prepared(sys, y, ws, t0 + h, h);
     }
 }
@@ -401,6 +422,8 @@ struct Consts {
     k_e: f64,
     mass: f64,
     traction: TractionCurve,
+    /// dμ/dΔV at zero slip, s/m.
+    mu_slope0: f64,
     pocket_half: f64,
     k_c: f64,
     c_c: f64,
@@ -443,6 +466,23 @@ struct RollerFactor {
     gk3: f64,
 }
 
+/// Per-roller pieces of ∂f/∂t at the last prepared evaluation (see `Model::eval`).
+#[derive(Debug, Clone, Copy, Default)]
+struct TimeCoef {
+    /// μ·dQ/dδ at the inner and outer contact, N/m.
+    load_i: f64,
+    load_o: f64,
+    /// (slope of μ)·N at the inner and outer contact, N·s/m.
+    slip_i: f64,
+    slip_o: f64,
+    /// cos σ_j and sin σ_j.
+    cos: f64,
+    sin: f64,
+    /// Part from the roller's own orbital motion, rad/s³.
+    base_vel: f64,
+    base_spin: f64,
+}
+
 /// Model with its scratch outputs; the state vector lives outside (ROS2 stages).
 #[derive(Debug, Clone)]
 struct Model {
@@ -462,6 +502,33 @@ struct Model {
     forces: RingForces,
     max_approach: f64,
     max_penetration: f64,
+    /// Approach, elastic load and its slope dQ/dδ of each roller at the last prepared
+    /// evaluation (m, N, N/m), for the second-stage expansion.
+    lin_delta: Vec<f64>,
+    lin_q: Vec<f64>,
+    lin_dq: Vec<f64>,
+    /// Explicit time derivative of the orbit and spin accelerations of each roller and of the
+    /// cage acceleration at the last prepared evaluation (rad/s³), see `add_time_derivative`,
+    /// and the per-roller coefficients they are made of.
+    ft_vel: Vec<f64>,
+    ft_spin: Vec<f64>,
+    ft_cage: f64,
+    time_coef: Vec<TimeCoef>,
+    /// Length of the current vehicle step, s (the ring motion is interpolated over it).
+    dt_vehicle: f64,
+    /// Reference cage angle (rad) with its exact sine and cosine; evaluations rotate these by
+    /// the (small) change of the cage angle since.
+    ref_angle: f64,
+    ref_sin: f64,
+    ref_cos: f64,
+    /// Use secant slopes μ(ΔV)/ΔV and ρ/v (true, the default) instead of the tangents dμ/dΔV
+    /// and dρ/dv in the Jacobian. The secant is positive for every slip, equals the tangent at
+    /// zero slip and exceeds it elsewhere (μ is concave on the rising branch and falls beyond
+    /// the peak), so W never becomes singular on the falling branch, and a roller that starts a
+    /// substep far out on the saturated branch relaxes towards rolling without overshooting
+    /// through zero slip — the failure of the tangent linearisation there (its slope is ~0).
+    /// The order of a W-method does not depend on this choice.
+    secant_jacobian: bool,
 }
 
 #[inline]
@@ -469,20 +536,65 @@ fn lerp(a: f64, b: f64, tau: f64) -> f64 {
     a * (1.0 - tau) + b * tau
 }
 
-/// sin and cos of a small angle (|φ| < 0.02 rad: series exact to double precision), else libm.
-#[inline]
+/// sin and cos of a small angle (|φ| < 0.02 rad: Taylor series to φ⁷, truncation < 10⁻¹⁸),
+/// else libm.
+#[inline(always)]
 fn sin_cos_small(phi: f64) -> (f64, f64) {
     if phi.abs() < 0.02 {
         let p2 = phi * phi;
-        let s = phi * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0)));
-        let c = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0));
+        let s =
+            phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0) * (1.0 - p2 * (1.0 / 42.0))));
+        let c = 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0) * (1.0 - p2 * (1.0 / 30.0)));
         (s, c)
     } else {
         phi.sin_cos()
     }
 }
 
+/// δ^(10/9) for δ > 0 by the inlined exp and ln (a few ulp; tested against `powf`).
+#[inline(always)]
+fn pow_10_9(delta: f64) -> f64 {
+    exp_fast(LINE_CONTACT_EXPONENT * ln_fast(delta))
+}
+
 impl Model {
+    /// ∂f/∂t from the stored coefficients and the rates of the current step's ring motion (the
+    /// motion is linear in time over the step).
+    fn refresh_time_derivative(&mut self) {
+        let c = &self.c;
+        let inv_dt = 1.0 / self.dt_vehicle;
+        let (a, b) = (&self.start, &self.end);
+        let ddx = (b.displacement_m[0] - a.displacement_m[0]) * inv_dt;
+        let ddz = (b.displacement_m[1] - a.displacement_m[1]) * inv_dt;
+        let dvx = (b.velocity_m_s[0] - a.velocity_m_s[0]) * inv_dt;
+        let dvz = (b.velocity_m_s[1] - a.velocity_m_s[1]) * inv_dt;
+        let dwi_ri = (b.inner_speed_rad_s - a.inner_speed_rad_s) * inv_dt * c.r_i;
+        let dwo = (b.outer_speed_rad_s - a.outer_speed_rad_s) * inv_dt;
+        let dso = dwo * c.r_o;
+        let drag = c.roller_drag * c.r_m * dwo;
+        for ((tc, fv), fs) in self
+            .time_coef
+            .iter()
+            .zip(self.ft_vel.iter_mut())
+            .zip(self.ft_spin.iter_mut())
+        {
+            let dd = ddx * tc.cos + ddz * tc.sin;
+            let dsi = dwi_ri + dvz * tc.cos - dvx * tc.sin;
+            let dfi = tc.load_i * dd + tc.slip_i * dsi;
+            let dfo = tc.load_o * dd + tc.slip_o * dso;
+            *fv = tc.base_vel + (dfi + dfo + drag) * c.inv_m_rm;
+            *fs = tc.base_spin + c.r_r * (dfo - dfi) * c.inv_ir;
+        }
+        self.ft_cage = c.cage_drag * dwo * c.inv_ic;
+    }
+
+    fn set_reference_angle(&mut self, angle_rad: f64) {
+        let (s, c) = angle_rad.sin_cos();
+        self.ref_angle = angle_rad;
+        self.ref_sin = s;
+        self.ref_cos = c;
+    }
+
     /// Ring motion at fraction `tau` ∈ [0, 1] of the vehicle step (linear interpolation; exact
     /// end values at 0 and 1).
     fn motion(&self, tau: f64) -> RingMotion {
@@ -503,25 +615,55 @@ impl Model {
 }
 
 impl ros2::LinearlyImplicit for Model {
-    fn eval(&mut self, tau: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+    fn eval(&mut self, tau: f64, y: &[f64], f: &mut [f64], stage: ros2::Stage) {
         let m = self.motion(tau);
         let c = &self.c;
         let z = c.z;
+        let (prepare, second) = match stage {
+            ros2::Stage::Prepare(g) => (Some(g), false),
+            ros2::Stage::Second => (None, true),
+            ros2::Stage::Plain => (None, false),
+        };
+        let g = prepare.unwrap_or(0.0);
         let (om_c, sig_c) = (y[1], y[0]);
-        let (phi, rest) = y[2..].split_at(z);
-        let (vel, spin) = rest.split_at(z);
+        // Re-slice everything to length z once so the loop runs without bounds checks.
+        let phi = &y[2..2 + z];
+        let vel = &y[2 + z..2 + 2 * z];
+        let spin = &y[2 + 2 * z..2 + 3 * z];
         let (f_head, f_rest) = f.split_at_mut(2);
         let (f_phi, f_rest) = f_rest.split_at_mut(z);
         let (f_vel, f_spin) = f_rest.split_at_mut(z);
-        let (sc, cc) = sig_c.sin_cos();
+        let f_spin = &mut f_spin[..z];
+        let pocket_cos = &c.pocket_cos[..z];
+        let pocket_sin = &c.pocket_sin[..z];
+        let q_inner = &mut self.q_inner[..z];
+        let q_outer = &mut self.q_outer[..z];
+        let f_inner = &mut self.f_inner[..z];
+        let f_outer = &mut self.f_outer[..z];
+        let slip_inner = &mut self.slip_inner[..z];
+        let slip_outer = &mut self.slip_outer[..z];
+        let pocket = &mut self.pocket[..z];
+        let lin_delta = &mut self.lin_delta[..z];
+        let lin_q = &mut self.lin_q[..z];
+        let lin_dq = &mut self.lin_dq[..z];
+        let factors = &mut self.factors[..z];
+
+        // Cage angle: rotate the exact sin/cos of the step's reference angle by the small change.
+        let (sd, cd) = sin_cos_small(sig_c - self.ref_angle);
+        let sc = self.ref_sin * cd + self.ref_cos * sd;
+        let cc = self.ref_cos * cd - self.ref_sin * sd;
+
         let [dx, dz] = m.displacement_m;
         let [vx, vz] = m.velocity_m_s;
         let wo = m.outer_speed_rad_s;
+        let time_coef = &mut self.time_coef[..z];
         let wi_ri = m.inner_speed_rad_s * c.r_i;
         let wo_ro = wo * c.r_o;
-        let (gx, gz) = (c.gravity[0], c.gravity[1]);
+        let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
         let traction = c.traction;
-        let g = prepare.unwrap_or(0.0);
+        let (r_m, r_r) = (c.r_m, c.r_r);
+        let fric = r_r * c.mu_c;
+        let secant = self.secant_jacobian;
 
         let mut fxi = 0.0;
         let mut fzi = 0.0;
@@ -536,29 +678,43 @@ impl ros2::LinearlyImplicit for Model {
         let mut max_pen = f64::NEG_INFINITY;
 
         for j in 0..z {
-            // Azimuth: cage angle + pocket angle + offset, by rotations (one libm call per eval).
-            let (cp, sp) = (c.pocket_cos[j], c.pocket_sin[j]);
+            // Azimuth σ_j = σ_c + 2πj/Z + φ_j by rotations (no libm call per roller).
+            let (cp, sp) = (pocket_cos[j], pocket_sin[j]);
             let cb = cc * cp - sc * sp;
             let sb = sc * cp + cc * sp;
             let (sf, cf) = sin_cos_small(phi[j]);
             let cos_s = cb * cf - sb * sf;
             let sin_s = sb * cf + cb * sf;
 
+            // Elastic load K_e δ^(10/9); in the second stage its expansion about the prepared
+            // point, exact whenever the roller enters or leaves the load zone in between.
             let delta = dx * cos_s + dz * sin_s - c.half_clearance;
             max_approach = max_approach.max(delta);
-            let q = if delta > 0.0 {
-                c.k_e * delta.powf(LINE_CONTACT_EXPONENT)
-            } else {
+            let q = if delta <= 0.0 {
                 0.0
+            } else if second && lin_delta[j] > 0.0 {
+                lin_q[j] + lin_dq[j] * (delta - lin_delta[j])
+            } else {
+                c.k_e * pow_10_9(delta)
             };
+            if prepare.is_some() {
+                lin_delta[j] = delta;
+                lin_q[j] = q;
+                lin_dq[j] = if delta > 0.0 {
+                    LINE_CONTACT_EXPONENT * q / delta
+                } else {
+                    0.0
+                };
+            }
+
             let v = vel[j];
             let w = spin[j];
-            let fb = c.mass * (v * v * c.r_m + gx * cos_s + gz * sin_s);
+            let fb = c.mass * v * v * r_m + gx * cos_s + gz * sin_s;
             let (ni, no) = if fb >= 0.0 { (q, q + fb) } else { (q - fb, q) };
 
             let vt = -vx * sin_s + vz * cos_s;
-            let s_i = wi_ri + vt - v * c.r_m + w * c.r_r;
-            let s_o = wo_ro - v * c.r_m - w * c.r_r;
+            let s_i = wi_ri + vt - v * r_m + w * r_r;
+            let s_o = wo_ro - v * r_m - w * r_r;
             let (mu_i, dmu_i) = if ni > 0.0 {
                 traction.coefficient_and_slope(s_i)
             } else {
@@ -572,83 +728,109 @@ impl ros2::LinearlyImplicit for Model {
             let fi = mu_i * ni;
             let fo = mu_o * no;
 
-            // Pocket contact.
-            let u = c.r_m * phi[j];
-            let du = c.r_m * (v - om_c);
+            // Pocket contact (linear spring–damper beyond half the pocket clearance).
+            let u = r_m * phi[j];
+            let du = r_m * (v - om_c);
             let sgn = if u >= 0.0 { 1.0 } else { -1.0 };
             let pen = u.abs() - c.pocket_half;
             max_pen = max_pen.max(pen);
             let nc_raw = c.k_c * pen + c.c_c * sgn * du;
             let contact = pen > 0.0 && nc_raw > 0.0;
-            let nc = if contact { nc_raw } else { 0.0 };
+            let (nc, rho, inv_den) = if contact {
+                let rel = r_r * (w - om_c);
+                let inv_den = 1.0 / (rel * rel + c.v_reg2).sqrt();
+                (nc_raw, rel * inv_den, inv_den)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
             let p = -sgn * nc;
-            let rel = c.r_r * (w - om_c);
-            let den2 = rel * rel + c.v_reg2;
-            let inv_den = 1.0 / den2.sqrt();
-            let rho = rel * inv_den;
-            let t_pf = -c.r_r * c.mu_c * nc * rho;
+            let t_pf = -fric * nc * rho;
 
-            let ft_grav = c.mass * (-gx * sin_s + gz * cos_s);
-            let f_drag = -c.roller_drag * c.r_m * (v - wo);
+            let ft_grav = -gx * sin_s + gz * cos_s;
+            let f_drag = -c.roller_drag * r_m * (v - wo);
 
             f_phi[j] = v - om_c;
             f_vel[j] = (fi + fo + p + ft_grav + f_drag) * c.inv_m_rm;
-            f_spin[j] = (c.r_r * (fo - fi) + t_pf) * c.inv_ir;
-            cage_torque += -p * c.r_m - t_pf;
+            f_spin[j] = (r_r * (fo - fi) + t_pf) * c.inv_ir;
+            cage_torque -= p * r_m + t_pf;
 
-            fxi += -ni * cos_s + fi * sin_s;
-            fzi += -ni * sin_s - fi * cos_s;
+            fxi += fi * sin_s - ni * cos_s;
+            fzi -= ni * sin_s + fi * cos_s;
             let fot = fo + f_drag;
             fxo += no * cos_s + fot * sin_s;
             fzo += no * sin_s - fot * cos_s;
             ti -= fi * c.r_i;
-            to -= fo * c.r_o + f_drag * c.r_m;
+            to -= fo * c.r_o + f_drag * r_m;
 
-            self.q_inner[j] = ni;
-            self.q_outer[j] = no;
-            self.f_inner[j] = fi;
-            self.f_outer[j] = fo;
-            self.slip_inner[j] = s_i;
-            self.slip_outer[j] = s_o;
-            self.pocket[j] = p;
+            q_inner[j] = ni;
+            q_outer[j] = no;
+            f_inner[j] = fi;
+            f_outer[j] = fo;
+            slip_inner[j] = s_i;
+            slip_outer[j] = s_o;
+            pocket[j] = p;
 
             if prepare.is_some() {
-                // Jacobian entries of this roller (see module docs for the equations).
-                let (kc_eff, cc_eff) = if contact { (c.k_c, c.c_c) } else { (0.0, 0.0) };
-                let dfi_ds = dmu_i * ni;
-                let dfo_ds = dmu_o * no;
+                // Jacobian entries of this roller (see the module docs for the equations).
+                // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
+                let (slope_i, slope_o, drho) = if secant {
+                    let sec = |mu: f64, s: f64| if s.abs() > 1e-12 { mu / s } else { c.mu_slope0 };
+                    (sec(mu_i, s_i), sec(mu_o, s_o), r_r * inv_den)
+                } else {
+                    (dmu_i, dmu_o, r_r * c.v_reg2 * inv_den * inv_den * inv_den)
+                };
+                let dfi_ds = slope_i * ni;
+                let dfo_ds = slope_o * no;
+
+                // ∂f/∂t, split into the roller moving through the load field at its orbital
+                // speed (the position dependence J leaves out; `base`) and terms linear in the
+                // rates of the ring motion, which `refresh_time_derivative` applies.
+                let dq_pos = lin_dq[j] * (dz * cos_s - dx * sin_s) * v;
+                let dfb = (gz * cos_s - gx * sin_s) * v;
+                let (dni, dno) = if fb >= 0.0 {
+                    (dq_pos, dq_pos + dfb)
+                } else {
+                    (dq_pos - dfb, dq_pos)
+                };
+                let dsi_pos = -(vx * cos_s + vz * sin_s) * v;
+                let dfi = mu_i * dni + dfi_ds * dsi_pos;
+                let dfo = mu_o * dno;
+                let dgrav = -(gx * cos_s + gz * sin_s) * v;
+                time_coef[j] = TimeCoef {
+                    load_i: mu_i * lin_dq[j],
+                    load_o: mu_o * lin_dq[j],
+                    slip_i: dfi_ds,
+                    slip_o: dfo_ds,
+                    cos: cos_s,
+                    sin: sin_s,
+                    base_vel: (dfi + dfo + dgrav) * c.inv_m_rm,
+                    base_spin: r_r * (dfo - dfi) * c.inv_ir,
+                };
                 // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
-                let dfb_dv = 2.0 * c.mass * v * c.r_m;
+                let dfb_dv = 2.0 * c.mass * v * r_m;
                 let (dni_dv, dno_dv) = if fb >= 0.0 {
                     (0.0, dfb_dv)
                 } else {
                     (-dfb_dv, 0.0)
                 };
-                let dfi_dv = -c.r_m * dfi_ds + mu_i * dni_dv;
-                let dfo_dv = -c.r_m * dfo_ds + mu_o * dno_dv;
-                let (dfi_dw, dfo_dw) = (c.r_r * dfi_ds, -c.r_r * dfo_ds);
-                let drho = c.r_r * c.v_reg2 * inv_den * inv_den * inv_den;
-                let fric = c.r_r * c.mu_c;
-                let a1 = -kc_eff * c.r_m * c.inv_m_rm;
-                let a2 = (dfi_dv + dfo_dv - cc_eff * c.r_m - c.roller_drag * c.r_m) * c.inv_m_rm;
+                let dfi_dv = mu_i * dni_dv - r_m * dfi_ds;
+                let dfo_dv = mu_o * dno_dv - r_m * dfo_ds;
+                let (dfi_dw, dfo_dw) = (r_r * dfi_ds, -r_r * dfo_ds);
+                let (kc_eff, cc_eff) = if contact { (c.k_c, c.c_c) } else { (0.0, 0.0) };
+                let pf = fric * rho * sgn; // ∂(pocket friction torque)/∂N_c, with sign
+                let a1 = -kc_eff * r_m * c.inv_m_rm;
+                let a2 = (dfi_dv + dfo_dv - (cc_eff + c.roller_drag) * r_m) * c.inv_m_rm;
                 let a3 = (dfi_dw + dfo_dw) * c.inv_m_rm;
-                let a4 = cc_eff * c.r_m * c.inv_m_rm;
-                let b1 = -fric * rho * sgn * kc_eff * c.r_m * c.inv_ir;
-                let b2 = (c.r_r * (dfo_dv - dfi_dv) - fric * rho * sgn * cc_eff * c.r_m) * c.inv_ir;
-                let b3 = (c.r_r * (dfo_dw - dfi_dw) - fric * nc * drho) * c.inv_ir;
-                let b4 = (fric * rho * sgn * cc_eff * c.r_m + fric * nc * drho) * c.inv_ir;
-                let k1 = c.rows
-                    * (kc_eff * c.r_m * c.r_m + fric * rho * sgn * kc_eff * c.r_m)
-                    * c.inv_ic;
-                let k2 = c.rows
-                    * (cc_eff * c.r_m * c.r_m + fric * rho * sgn * cc_eff * c.r_m)
-                    * c.inv_ic;
-                let k3 = c.rows * fric * nc * drho * c.inv_ic;
-                kappa0 -= c.rows
-                    * (cc_eff * c.r_m * c.r_m
-                        + fric * rho * sgn * cc_eff * c.r_m
-                        + fric * nc * drho)
-                    * c.inv_ic;
+                let a4 = cc_eff * r_m * c.inv_m_rm;
+                let b1 = -pf * kc_eff * r_m * c.inv_ir;
+                let b2 = (r_r * (dfo_dv - dfi_dv) - pf * cc_eff * r_m) * c.inv_ir;
+                let b3 = (r_r * (dfo_dw - dfi_dw) - fric * nc * drho) * c.inv_ir;
+                let b4 = (pf * cc_eff * r_m + fric * nc * drho) * c.inv_ir;
+                let cage = c.rows * c.inv_ic;
+                let k1 = cage * kc_eff * r_m * (r_m + pf);
+                let k2 = cage * cc_eff * r_m * (r_m + pf);
+                let k3 = cage * fric * nc * drho;
+                kappa0 -= k2 + k3;
 
                 let g2 = g * g;
                 let m11 = 1.0 - g * a2 - g2 * a1;
@@ -665,7 +847,7 @@ impl ros2::LinearlyImplicit for Model {
                 let a_phi = g * a_v - g;
                 let (gk1, gk2, gk3) = (g * k1, g * k2, g * k3);
                 schur_sum += gk1 * a_phi + gk2 * a_v + gk3 * a_w;
-                self.factors[j] = RollerFactor {
+                factors[j] = RollerFactor {
                     p11,
                     p12,
                     p21,
@@ -698,6 +880,18 @@ impl ros2::LinearlyImplicit for Model {
             kappa0 -= c.cage_drag * c.inv_ic;
             self.g = g;
             self.schur = 1.0 - g * kappa0 - schur_sum;
+            self.refresh_time_derivative();
+        }
+    }
+
+    fn add_time_derivative(&self, x: &mut [f64], scale: f64) {
+        let z = self.c.z;
+        x[1] += scale * self.ft_cage;
+        for (xi, &d) in x[2 + z..2 + 2 * z].iter_mut().zip(&self.ft_vel) {
+            *xi += scale * d;
+        }
+        for (xi, &d) in x[2 + 2 * z..2 + 3 * z].iter_mut().zip(&self.ft_spin) {
+            *xi += scale * d;
         }
     }
 
@@ -785,6 +979,7 @@ impl RollerBearing {
             k_e: p.contact_stiffness_n_per_m10_9,
             mass: p.roller_mass_kg,
             traction: p.traction,
+            mu_slope0: p.traction.initial_slope_s_per_m(),
             pocket_half: 0.5 * p.pocket_clearance_m,
             k_c: p.pocket_stiffness_n_per_m,
             c_c: p.pocket_damping_n_s_per_m,
@@ -821,6 +1016,18 @@ impl RollerBearing {
             forces: RingForces::default(),
             max_approach: 0.0,
             max_penetration: 0.0,
+            lin_delta: vec![0.0; z],
+            lin_q: vec![0.0; z],
+            lin_dq: vec![0.0; z],
+            ft_vel: vec![0.0; z],
+            ft_spin: vec![0.0; z],
+            ft_cage: 0.0,
+            time_coef: vec![TimeCoef::default(); z],
+            dt_vehicle: 1.0,
+            ref_angle: 0.0,
+            ref_sin: 0.0,
+            ref_cos: 1.0,
+            secant_jacobian: true,
         };
         Ok(Self {
             model,
@@ -919,8 +1126,15 @@ impl RollerBearing {
         let g = ros2::GAMMA * h;
         self.model.start = *start;
         self.model.end = *end;
-        if !(self.cache_valid && self.cached_motion == *start && self.cached_g == g) {
-            self.model.eval(0.0, &self.state, &mut self.ws.f, Some(g));
+        self.model.dt_vehicle = dt_vehicle_s;
+        self.model.set_reference_angle(self.state[0]);
+        if self.cache_valid && self.cached_motion == *start && self.cached_g == g {
+            // f and W at the start are those of the previous step's end; ∂f/∂t needs the new
+            // step's rates.
+            self.model.refresh_time_derivative();
+        } else {
+            self.model
+                .eval(0.0, &self.state, &mut self.ws.f, ros2::Stage::Prepare(g));
         }
         let mut mean = RingForces::default();
         mean.add_scaled(&self.model.forces, 0.5);
@@ -932,7 +1146,8 @@ impl RollerBearing {
                 (i + 1) as f64 * inv_n
             };
             ros2::step_prepared(&mut self.model, &mut self.state, &mut self.ws, t1, h);
-            self.model.eval(t1, &self.state, &mut self.ws.f, Some(g));
+            self.model
+                .eval(t1, &self.state, &mut self.ws.f, ros2::Stage::Prepare(g));
             mean.add_scaled(
                 &self.model.forces,
                 if i + 1 == substeps { 0.5 } else { 1.0 },
@@ -986,7 +1201,9 @@ impl RollerBearing {
         use ros2::LinearlyImplicit;
         self.model.start = *motion;
         self.model.end = *motion;
-        self.model.eval(1.0, &self.state, &mut self.ws.f, None);
+        self.model.set_reference_angle(self.state[0]);
+        self.model
+            .eval(1.0, &self.state, &mut self.ws.f, ros2::Stage::Plain);
         self.cache_valid = false;
         self.model.forces
     }
@@ -1184,25 +1401,38 @@ mod tests {
         lambda: f64,
         jac: f64,
         w: f64,
+        /// ∂f/∂t at the prepared point, if the method is to be given it.
+        with_ft: bool,
+        ft: f64,
     }
 
     impl LinearlyImplicit for ProtheroRobinson {
-        fn eval(&mut self, t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+        fn eval(&mut self, t: f64, y: &[f64], f: &mut [f64], stage: ros2::Stage) {
             f[0] = self.lambda * (y[0] - t.sin()) + t.cos();
-            if let Some(g) = prepare {
+            if let ros2::Stage::Prepare(g) = stage {
                 self.w = 1.0 - g * self.jac;
+                self.ft = if self.with_ft {
+                    -self.lambda * t.cos() - t.sin()
+                } else {
+                    0.0
+                };
             }
         }
         fn solve(&self, x: &mut [f64]) {
             x[0] /= self.w;
         }
+        fn add_time_derivative(&self, x: &mut [f64], scale: f64) {
+            x[0] += scale * self.ft;
+        }
     }
 
-    fn pr_error(lambda: f64, jac: f64, steps: usize, t_end: f64) -> f64 {
+    fn pr_error_ft(lambda: f64, jac: f64, with_ft: bool, steps: usize, t_end: f64) -> f64 {
         let mut sys = ProtheroRobinson {
             lambda,
             jac,
             w: 1.0,
+            with_ft,
+            ft: 0.0,
         };
         let mut ws = ros2::Workspace::new(1);
         let mut y = [0.0];
@@ -1220,7 +1450,7 @@ mod tests {
         for &(lambda, jac) in &[(-1.0, -1.0), (-1.0, 0.0), (-3.0, -10.0)] {
             let e: Vec<f64> = [40, 80, 160, 320, 640, 1280, 2560, 5120]
                 .iter()
-                .map(|&n| pr_error(lambda, jac, n, 2.0))
+                .map(|&n| pr_error_ft(lambda, jac, false, n, 2.0))
                 .collect();
             let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
             // Pre-asymptotic while γh·|J| is not small (the h³ terms carry powers of J), then 2.
@@ -1237,6 +1467,35 @@ mod tests {
         }
     }
 
+    /// Stiff Prothero–Robinson problem, λ = −10⁶ and −10⁹ (hλ up to −10⁸): with ∂f/∂t in the
+    /// stages the stiff solution keeps second order (error ÷4 per halving); without it ROS2
+    /// drops to first order (÷2) — the order reduction that made the bearing's friction
+    /// forces converge only linearly before ∂f/∂t was added.
+    #[test]
+    fn ros2_keeps_second_order_on_stiff_prothero_robinson_with_time_derivative() {
+        for &lambda in &[-1e6, -1e9] {
+            let e: Vec<f64> = [10, 20, 40, 80, 160]
+                .iter()
+                .map(|&n| pr_error_ft(lambda, lambda, true, n, 1.0))
+                .collect();
+            for w in e.windows(2) {
+                let ratio = w[0] / w[1];
+                assert!((ratio - 4.0).abs() < 0.15, "λ {lambda}: errors {e:?}");
+            }
+            let e1: Vec<f64> = [10, 20, 40, 80, 160]
+                .iter()
+                .map(|&n| pr_error_ft(lambda, lambda, false, n, 1.0))
+                .collect();
+            for w in e1.windows(2) {
+                let ratio = w[0] / w[1];
+                assert!(
+                    (ratio - 2.0).abs() < 0.1,
+                    "λ {lambda} without f_t: errors {e1:?}"
+                );
+            }
+        }
+    }
+
     /// Stiff linear test problem y' = λy, λ = −10⁷ s⁻¹ (the roller-spin eigenvalue magnitude),
     /// h = 10⁻⁵ s: hλ = −100, far beyond the explicit RK4 limit |hλ| < 2.785. ROS2 decays
     /// monotonically (L-stable: R(∞) = 0), RK4 blows up.
@@ -1244,15 +1503,16 @@ mod tests {
     fn ros2_stable_far_beyond_explicit_limit() {
         struct Lin(f64, f64);
         impl LinearlyImplicit for Lin {
-            fn eval(&mut self, _t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+            fn eval(&mut self, _t: f64, y: &[f64], f: &mut [f64], stage: ros2::Stage) {
                 f[0] = self.0 * y[0];
-                if let Some(g) = prepare {
+                if let ros2::Stage::Prepare(g) = stage {
                     self.1 = 1.0 - g * self.0;
                 }
             }
             fn solve(&self, x: &mut [f64]) {
                 x[0] /= self.1;
             }
+            fn add_time_derivative(&self, _x: &mut [f64], _scale: f64) {}
         }
         let (lambda, h) = (-1e7, 1e-5);
         let mut sys = Lin(lambda, 1.0);
@@ -1285,10 +1545,10 @@ mod tests {
         // A stiff oscillatory 2×2 system (eigenvalues −10⁶ ± 10⁵ i) also decays.
         struct Osc(f64, f64, f64, f64);
         impl LinearlyImplicit for Osc {
-            fn eval(&mut self, _t: f64, y: &[f64], f: &mut [f64], prepare: Option<f64>) {
+            fn eval(&mut self, _t: f64, y: &[f64], f: &mut [f64], stage: ros2::Stage) {
                 f[0] = self.0 * y[0] - self.1 * y[1];
                 f[1] = self.1 * y[0] + self.0 * y[1];
-                if let Some(g) = prepare {
+                if let ros2::Stage::Prepare(g) = stage {
                     self.2 = 1.0 - g * self.0;
                     self.3 = g * self.1;
                 }
@@ -1301,6 +1561,7 @@ mod tests {
                 x[0] = (m11 * p - m12 * q) / det;
                 x[1] = (m12 * p + m11 * q) / det;
             }
+            fn add_time_derivative(&self, _x: &mut [f64], _scale: f64) {}
         }
         let mut osc = Osc(-1e6, 1e5, 1.0, 0.0);
         let mut ws2 = ros2::Workspace::new(2);
@@ -1338,13 +1599,13 @@ mod tests {
             yp[k] += hk;
             ym[k] -= hk;
             let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-            model.eval(0.0, &yp, &mut fp, None);
-            model.eval(0.0, &ym, &mut fm, None);
+            model.eval(0.0, &yp, &mut fp, ros2::Stage::Plain);
+            model.eval(0.0, &ym, &mut fm, ros2::Stage::Plain);
             for i in 0..n {
                 jfd[i][k] = (fp[i] - fm[i]) / (2.0 * hk);
             }
         }
-        model.eval(0.0, y, &mut f, Some(g));
+        model.eval(0.0, y, &mut f, ros2::Stage::Prepare(g));
         let mut worst: f64 = 0.0;
         for k in cols {
             let mut col = vec![0.0; n];
@@ -1391,6 +1652,7 @@ mod tests {
         let model = &mut b.model;
         model.start = motion;
         model.end = motion;
+        model.secant_jacobian = false;
         let n = y.len();
         for &g in &[1e-7, 1e-5] {
             let r = w_residual(model, &y, g, 1..n);

@@ -128,11 +128,11 @@ impl TractionCurve {
         self.coefficient_and_slope(slip_m_s).0
     }
 
-    /// μ(ΔV) and dμ/dΔV (s/m) together; one exponential per call.
+    /// μ(ΔV) and dμ/dΔV (s/m) together; one exponential per call (the inlined [`exp_fast`]).
     #[inline]
     pub fn coefficient_and_slope(&self, slip_m_s: f64) -> (f64, f64) {
         let s = slip_m_s.abs();
-        let e = (-self.c * s).exp();
+        let e = exp_fast(-self.c * s);
         let lin = self.a + self.b * s;
         let mu = (lin * e + self.d).copysign(slip_m_s);
         // Exactly zero slip: copysign keeps μ = ±0, which is 0 either way.
@@ -154,6 +154,99 @@ impl TractionCurve {
         let s = (1.0 / self.c - self.a / self.b).max(0.0);
         (s, self.coefficient(s))
     }
+}
+
+/// 2^(j/32), j = 0…31, correctly rounded (computed with 60-digit decimal arithmetic).
+const EXP2_32THS: [u64; 32] = [
+    0x3ff0000000000000,
+    0x3ff059b0d3158574,
+    0x3ff0b5586cf9890f,
+    0x3ff11301d0125b51,
+    0x3ff172b83c7d517b,
+    0x3ff1d4873168b9aa,
+    0x3ff2387a6e756238,
+    0x3ff29e9df51fdee1,
+    0x3ff306fe0a31b715,
+    0x3ff371a7373aa9cb,
+    0x3ff3dea64c123422,
+    0x3ff44e086061892d,
+    0x3ff4bfdad5362a27,
+    0x3ff5342b569d4f82,
+    0x3ff5ab07dd485429,
+    0x3ff6247eb03a5585,
+    0x3ff6a09e667f3bcd,
+    0x3ff71f75e8ec5f74,
+    0x3ff7a11473eb0187,
+    0x3ff82589994cce13,
+    0x3ff8ace5422aa0db,
+    0x3ff93737b0cdc5e5,
+    0x3ff9c49182a3f090,
+    0x3ffa5503b23e255d,
+    0x3ffae89f995ad3ad,
+    0x3ffb7f76f2fb5e47,
+    0x3ffc199bdd85529c,
+    0x3ffcb720dcef9069,
+    0x3ffd5818dcfba487,
+    0x3ffdfc97337b9b5f,
+    0x3ffea4afa2a490da,
+    0x3fff50765b6e4540,
+];
+
+/// e^x, inlined, for the hot loop of the bearing model (glibc's `exp` costs a call and twice the
+/// instructions). Range reduction x = (32n + j)·ln2/32 + r, |r| ≤ ln2/64, e^x = 2^n·2^(j/32)·p(r)
+/// with p the degree-6 Taylor polynomial (truncation < 4·10⁻¹⁸). Relative error a few ulp
+/// (tested against `f64::exp`); returns 0 below −700 and saturates at e^700.
+#[inline(always)]
+pub(crate) fn exp_fast(x: f64) -> f64 {
+    const INV_LN2_32: f64 = 46.16624130844683; // 32/ln 2
+    const LN2_32_HI: f64 = 0.02166084937925916; // ln2/32, 30 significant bits: k·HI is exact
+    const LN2_32_LO: f64 = 1.3239129268154012e-11;
+    const ROUND: f64 = 6755399441055744.0; // 1.5·2^52: adding it rounds to an integer
+    if x < -700.0 {
+        return 0.0;
+    }
+    let x = x.min(700.0);
+    let kf = (x * INV_LN2_32 + ROUND) - ROUND;
+    let k = kf as i64;
+    let r = (x - kf * LN2_32_HI) - kf * LN2_32_LO;
+    // Estrin form of 1 + r + r²/2 + … + r⁶/720.
+    let r2 = r * r;
+    let p01 = 1.0 + r;
+    let p23 = 0.5 + r * (1.0 / 6.0);
+    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let p = p01 + r2 * (p23 + r2 * (p45 + r2 * (1.0 / 720.0)));
+    let scale = f64::from_bits(((((k >> 5) + 1023) as u64) << 52) & 0x7ff0_0000_0000_0000);
+    p * f64::from_bits(EXP2_32THS[(k & 31) as usize]) * scale
+}
+
+/// ln x for finite x > 0 (normal numbers), inlined: x = 2^e·m with m ∈ [√½, √2),
+/// ln m = 2·atanh(s), s = (m − 1)/(m + 1), |s| ≤ 0.1716, series to s²¹ (truncation < 10⁻¹⁷).
+#[inline(always)]
+pub(crate) fn ln_fast(x: f64) -> f64 {
+    const LN2_HI: f64 = 0.6931471801362932;
+    const LN2_LO: f64 = 4.236521365809284e-10;
+    let bits = x.to_bits();
+    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let s4 = s2 * s2;
+    // 2·(1 + s²/3 + s⁴/5 + … + s²⁰/21), Estrin in s².
+    let q0 = 2.0 + s2 * (2.0 / 3.0);
+    let q1 = 2.0 / 5.0 + s2 * (2.0 / 7.0);
+    let q2 = 2.0 / 9.0 + s2 * (2.0 / 11.0);
+    let q3 = 2.0 / 13.0 + s2 * (2.0 / 15.0);
+    let q4 = 2.0 / 17.0 + s2 * (2.0 / 19.0);
+    let s8 = s4 * s4;
+    let lo = q0 + s4 * q1;
+    let hi = q2 + s4 * q3 + s8 * (q4 + s4 * (2.0 / 21.0));
+    let ln_m = s * (lo + s8 * hi);
+    let ef = e as f64;
+    ef * LN2_HI + (ln_m + ef * LN2_LO)
 }
 
 impl Default for TractionCurve {
@@ -201,6 +294,50 @@ mod tests {
         assert!((s0 - s1).abs() < 1e-6);
         // Negative slope beyond the peak (falling friction).
         assert!(t.coefficient_and_slope(0.05).1 < 0.0);
+    }
+
+    /// The inlined exp and ln agree with the correctly rounded libm values to a few ulp over the
+    /// ranges the bearing model uses (traction −c|ΔV| ∈ [−700, 0], loads ln δ for δ ∈ [10⁻¹², 1]).
+    #[test]
+    fn fast_exp_and_ln_match_libm() {
+        let mut worst_exp: f64 = 0.0;
+        let mut x = -700.0;
+        while x < 700.0 {
+            let rel = (exp_fast(x) / x.exp() - 1.0).abs();
+            worst_exp = worst_exp.max(rel);
+            x += 0.0137;
+        }
+        for &x in &[
+            0.0,
+            -1e-300,
+            1e-17,
+            -0.5 * std::f64::consts::LN_2 / 32.0,
+            -3.0,
+            2.0,
+        ] {
+            worst_exp = worst_exp.max((exp_fast(x) / x.exp() - 1.0).abs());
+        }
+        assert!(worst_exp < 1e-15, "exp: {worst_exp:e}");
+        assert_eq!(exp_fast(-701.0), 0.0);
+        assert_eq!(exp_fast(0.0), 1.0);
+        let mut worst_ln: f64 = 0.0;
+        let mut x: f64 = 1e-12;
+        while x < 1.0 {
+            let rel = (ln_fast(x) - x.ln()).abs() / x.ln().abs().max(1.0);
+            worst_ln = worst_ln.max(rel);
+            x *= 1.000_37;
+        }
+        for &x in &[
+            1.0,
+            std::f64::consts::SQRT_2,
+            2.0,
+            1e-300,
+            1e300,
+            0.999_999_999,
+        ] {
+            worst_ln = worst_ln.max((ln_fast(x) - x.ln()).abs() / x.ln().abs().max(1.0));
+        }
+        assert!(worst_ln < 1e-15, "ln: {worst_ln:e}");
     }
 
     #[test]
