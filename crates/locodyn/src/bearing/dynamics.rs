@@ -445,77 +445,71 @@ struct Consts {
     pocket_sin: Vec<f64>,
 }
 
-/// Per-roller entries of the factored W = I − γhJ (see [`Model::solve`]).
-#[derive(Debug, Clone, Copy, Default)]
-struct RollerFactor {
-    /// P⁻¹ of the roller's (orbit, spin) 2×2 block after eliminating the offset.
-    p11: f64,
-    p12: f64,
-    p21: f64,
-    p22: f64,
-    /// γh·∂σ̈/∂φ and γh·∂ω̇_r/∂φ.
-    ga1: f64,
-    gb1: f64,
-    /// Response of (φ, σ̇, ω_r) to the cage-speed unknown.
-    a_phi: f64,
-    a_v: f64,
-    a_w: f64,
-    /// γh·∂(cage acceleration)/∂(φ, σ̇, ω_r) of this roller.
-    gk1: f64,
-    gk2: f64,
-    gk3: f64,
+/// Declares the per-roller arrays (struct of arrays, each of length Z) of the model.
+macro_rules! roller_arrays {
+    ($($(#[$doc:meta])* $name:ident),* $(,)?) => {
+        /// Per-roller arrays of the model (struct of arrays, each of length Z): outputs of the
+        /// last evaluation, intermediates shared by the passes of an evaluation, the factors of
+        /// the prepared W and the pieces of ∂f/∂t.
+        #[derive(Debug, Clone)]
+        struct Rollers {
+            $($(#[$doc])* $name: Vec<f64>,)*
+        }
+
+        impl Rollers {
+            fn new(z: usize) -> Self {
+                Self { $($name: vec![0.0; z],)* }
+            }
+        }
+    };
 }
 
-/// Per-roller pieces of ∂f/∂t at the last prepared evaluation (see `Model::eval`).
-#[derive(Debug, Clone, Copy, Default)]
-struct TimeCoef {
-    /// μ·dQ/dδ at the inner and outer contact, N/m.
-    load_i: f64,
-    load_o: f64,
-    /// (slope of μ)·N at the inner and outer contact, N·s/m.
-    slip_i: f64,
-    slip_o: f64,
-    /// cos σ_j and sin σ_j.
-    cos: f64,
-    sin: f64,
-    /// Part from the roller's own orbital motion, rad/s³.
-    base_vel: f64,
-    base_spin: f64,
+roller_arrays! {
+    /// Inner and outer normal loads N_i, N_o, N.
+    q_inner, q_outer,
+    /// Traction forces on the roller at the inner and outer contact (along t), N.
+    f_inner, f_outer,
+    /// Slip velocities (race minus roller surface) at the inner and outer contact, m/s.
+    slip_inner, slip_outer,
+    /// Tangential pocket force on the roller, N.
+    pocket,
+    /// cos σ_j, sin σ_j, radial approach δ_j (m), elastic load K_e δ^(10/9) (N).
+    cos, sin, delta, q,
+    /// μ and its slope (s/m) at the inner and outer contact.
+    mu_i, dmu_i, mu_o, dmu_o,
+    /// Radial body force F_b (N), pocket normal force N_c (N), regularised sign ρ of the pocket
+    /// sliding and 1/√(v² + v_r²) (s/m), sign of the pocket offset, contact flag (1 or 0).
+    fb, nc, rho, inv_den, sgn, contact,
+    /// Approach, elastic load and dQ/dδ at the last prepared evaluation (m, N, N/m).
+    lin_delta, lin_q, lin_dq,
+    /// Factors of W = I − γhJ: P⁻¹ of the (orbit, spin) block after eliminating the offset,
+    /// γh·∂σ̈/∂φ and γh·∂ω̇_r/∂φ, the response (φ, σ̇, ω_r) to the cage-speed unknown, and
+    /// γh·∂(cage acceleration)/∂(φ, σ̇, ω_r).
+    p11, p12, p21, p22, ga1, gb1, a_phi, a_v, a_w, gk1, gk2, gk3,
+    /// Pieces of ∂f/∂t: μ·dQ/dδ (N/m) and slope·N (N·s/m) at both contacts, cos σ, sin σ at the
+    /// prepared point, the part from the roller's own orbit (rad/s³), and the assembled ∂f/∂t
+    /// of the orbit and spin accelerations (rad/s³).
+    tc_load_i, tc_load_o, tc_slip_i, tc_slip_o, tc_cos, tc_sin, tc_base_vel, tc_base_spin,
+    ft_vel, ft_spin,
 }
 
-/// Model with its scratch outputs; the state vector lives outside (ROS2 stages).
+/// Model with its per-roller arrays; the state vector lives outside (ROS2 stages).
 #[derive(Debug, Clone)]
 struct Model {
     c: Consts,
     start: RingMotion,
     end: RingMotion,
+    /// Length of the current vehicle step, s (the ring motion is interpolated over it).
+    dt_vehicle: f64,
+    r: Rollers,
+    /// γh and the cage Schur complement of the prepared W.
     g: f64,
     schur: f64,
-    factors: Vec<RollerFactor>,
-    q_inner: Vec<f64>,
-    q_outer: Vec<f64>,
-    f_inner: Vec<f64>,
-    f_outer: Vec<f64>,
-    slip_inner: Vec<f64>,
-    slip_outer: Vec<f64>,
-    pocket: Vec<f64>,
+    /// ∂f/∂t of the cage acceleration, rad/s³.
+    ft_cage: f64,
     forces: RingForces,
     max_approach: f64,
     max_penetration: f64,
-    /// Approach, elastic load and its slope dQ/dδ of each roller at the last prepared
-    /// evaluation (m, N, N/m), for the second-stage expansion.
-    lin_delta: Vec<f64>,
-    lin_q: Vec<f64>,
-    lin_dq: Vec<f64>,
-    /// Explicit time derivative of the orbit and spin accelerations of each roller and of the
-    /// cage acceleration at the last prepared evaluation (rad/s³), see `add_time_derivative`,
-    /// and the per-roller coefficients they are made of.
-    ft_vel: Vec<f64>,
-    ft_spin: Vec<f64>,
-    ft_cage: f64,
-    time_coef: Vec<TimeCoef>,
-    /// Length of the current vehicle step, s (the ring motion is interpolated over it).
-    dt_vehicle: f64,
     /// Reference cage angle (rad) with its exact sine and cosine; evaluations rotate these by
     /// the (small) change of the cage angle since.
     ref_angle: f64,
@@ -536,16 +530,23 @@ fn lerp(a: f64, b: f64, tau: f64) -> f64 {
     a * (1.0 - tau) + b * tau
 }
 
-/// sin and cos of a small angle (|φ| < 0.02 rad: Taylor series to φ⁷, truncation < 10⁻¹⁸),
-/// else libm.
+/// Offsets below which [`sin_cos_series`] is exact to double precision, rad.
+const SMALL_ANGLE: f64 = 0.02;
+
+/// sin and cos by their Taylor series to φ⁷ (truncation < 10⁻¹⁸ for |φ| < 0.02 rad).
+#[inline(always)]
+fn sin_cos_series(phi: f64) -> (f64, f64) {
+    let p2 = phi * phi;
+    let s = phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0) * (1.0 - p2 * (1.0 / 42.0))));
+    let c = 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0) * (1.0 - p2 * (1.0 / 30.0)));
+    (s, c)
+}
+
+/// sin and cos of a small angle (series below 0.02 rad), else libm.
 #[inline(always)]
 fn sin_cos_small(phi: f64) -> (f64, f64) {
-    if phi.abs() < 0.02 {
-        let p2 = phi * phi;
-        let s =
-            phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0) * (1.0 - p2 * (1.0 / 42.0))));
-        let c = 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0) * (1.0 - p2 * (1.0 / 30.0)));
-        (s, c)
+    if phi.abs() < SMALL_ANGLE {
+        sin_cos_series(phi)
     } else {
         phi.sin_cos()
     }
@@ -558,10 +559,32 @@ fn pow_10_9(delta: f64) -> f64 {
 }
 
 impl Model {
-    /// ∂f/∂t from the stored coefficients and the rates of the current step's ring motion (the
+    fn new(c: Consts) -> Self {
+        let z = c.z;
+        Self {
+            c,
+            start: RingMotion::default(),
+            end: RingMotion::default(),
+            dt_vehicle: 1.0,
+            r: Rollers::new(z),
+            g: 0.0,
+            schur: 1.0,
+            ft_cage: 0.0,
+            forces: RingForces::default(),
+            max_approach: 0.0,
+            max_penetration: 0.0,
+            ref_angle: 0.0,
+            ref_sin: 0.0,
+            ref_cos: 1.0,
+            secant_jacobian: true,
+        }
+    }
+
+    /// ∂f/∂t from the stored pieces and the rates of the current step's ring motion (the
     /// motion is linear in time over the step).
     fn refresh_time_derivative(&mut self) {
         let c = &self.c;
+        let z = c.z;
         let inv_dt = 1.0 / self.dt_vehicle;
         let (a, b) = (&self.start, &self.end);
         let ddx = (b.displacement_m[0] - a.displacement_m[0]) * inv_dt;
@@ -572,18 +595,23 @@ impl Model {
         let dwo = (b.outer_speed_rad_s - a.outer_speed_rad_s) * inv_dt;
         let dso = dwo * c.r_o;
         let drag = c.roller_drag * c.r_m * dwo;
-        for ((tc, fv), fs) in self
-            .time_coef
-            .iter()
-            .zip(self.ft_vel.iter_mut())
-            .zip(self.ft_spin.iter_mut())
-        {
-            let dd = ddx * tc.cos + ddz * tc.sin;
-            let dsi = dwi_ri + dvz * tc.cos - dvx * tc.sin;
-            let dfi = tc.load_i * dd + tc.slip_i * dsi;
-            let dfo = tc.load_o * dd + tc.slip_o * dso;
-            *fv = tc.base_vel + (dfi + dfo + drag) * c.inv_m_rm;
-            *fs = tc.base_spin + c.r_r * (dfo - dfi) * c.inv_ir;
+        let r = &mut self.r;
+        let (cs, sn) = (&r.tc_cos[..z], &r.tc_sin[..z]);
+        let (li, lo, si, so) = (
+            &r.tc_load_i[..z],
+            &r.tc_load_o[..z],
+            &r.tc_slip_i[..z],
+            &r.tc_slip_o[..z],
+        );
+        let (bv, bs) = (&r.tc_base_vel[..z], &r.tc_base_spin[..z]);
+        let (fv, fs) = (&mut r.ft_vel[..z], &mut r.ft_spin[..z]);
+        for j in 0..z {
+            let dd = ddx * cs[j] + ddz * sn[j];
+            let dsi = dwi_ri + dvz * cs[j] - dvx * sn[j];
+            let dfi = li[j] * dd + si[j] * dsi;
+            let dfo = lo[j] * dd + so[j] * dso;
+            fv[j] = bv[j] + (dfi + dfo + drag) * c.inv_m_rm;
+            fs[j] = bs[j] + c.r_r * (dfo - dfi) * c.inv_ir;
         }
         self.ft_cage = c.cage_drag * dwo * c.inv_ic;
     }
@@ -612,6 +640,161 @@ impl Model {
             outer_speed_rad_s: lerp(a.outer_speed_rad_s, b.outer_speed_rad_s, tau),
         }
     }
+
+    /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller at the point just
+    /// evaluated (see the module docs for the equations), then the cage Schur complement.
+    fn prepare(&mut self, g: f64, y: &[f64], motion: &RingMotion) {
+        let c = &self.c;
+        let z = c.z;
+        let vel = &y[2 + z..2 + 2 * z];
+        let r = &mut self.r;
+        let [dx, dz] = motion.displacement_m;
+        let [vx, vz] = motion.velocity_m_s;
+        let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
+        let (r_m, r_r) = (c.r_m, c.r_r);
+        let fric = r_r * c.mu_c;
+        let cage = c.rows * c.inv_ic;
+        let g2 = g * g;
+        let secant = self.secant_jacobian;
+        let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
+        let (s_i, s_o) = (&r.slip_inner[..z], &r.slip_outer[..z]);
+        let (ni, no, fb) = (&r.q_inner[..z], &r.q_outer[..z], &r.fb[..z]);
+        let (mu_i, dmu_i, mu_o, dmu_o) = (&r.mu_i[..z], &r.dmu_i[..z], &r.mu_o[..z], &r.dmu_o[..z]);
+        let (nc, rho, inv_den, sgn, contact) = (
+            &r.nc[..z],
+            &r.rho[..z],
+            &r.inv_den[..z],
+            &r.sgn[..z],
+            &r.contact[..z],
+        );
+        let lin_dq = &r.lin_dq[..z];
+        let (p11, p12, p21, p22) = (
+            &mut r.p11[..z],
+            &mut r.p12[..z],
+            &mut r.p21[..z],
+            &mut r.p22[..z],
+        );
+        let (ga1, gb1) = (&mut r.ga1[..z], &mut r.gb1[..z]);
+        let (a_phi, a_v, a_w) = (&mut r.a_phi[..z], &mut r.a_v[..z], &mut r.a_w[..z]);
+        let (gk1, gk2, gk3) = (&mut r.gk1[..z], &mut r.gk2[..z], &mut r.gk3[..z]);
+        let (tli, tlo, tsi, tso) = (
+            &mut r.tc_load_i[..z],
+            &mut r.tc_load_o[..z],
+            &mut r.tc_slip_i[..z],
+            &mut r.tc_slip_o[..z],
+        );
+        let (tcs, tsn, tbv, tbs) = (
+            &mut r.tc_cos[..z],
+            &mut r.tc_sin[..z],
+            &mut r.tc_base_vel[..z],
+            &mut r.tc_base_spin[..z],
+        );
+        for j in 0..z {
+            let v = vel[j];
+            // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
+            let (slope_i, slope_o, drho) = if secant {
+                let si = if s_i[j].abs() > 1e-12 {
+                    mu_i[j] / s_i[j]
+                } else {
+                    c.mu_slope0
+                };
+                let so = if s_o[j].abs() > 1e-12 {
+                    mu_o[j] / s_o[j]
+                } else {
+                    c.mu_slope0
+                };
+                (si, so, r_r * inv_den[j])
+            } else {
+                let d = inv_den[j];
+                (dmu_i[j], dmu_o[j], r_r * c.v_reg2 * d * d * d)
+            };
+            let dfi_ds = slope_i * ni[j];
+            let dfo_ds = slope_o * no[j];
+            // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
+            let dfb_dv = 2.0 * c.mass * v * r_m;
+            let outward = fb[j] >= 0.0;
+            let (dni_dv, dno_dv) = if outward {
+                (0.0, dfb_dv)
+            } else {
+                (-dfb_dv, 0.0)
+            };
+            let dfi_dv = mu_i[j] * dni_dv - r_m * dfi_ds;
+            let dfo_dv = mu_o[j] * dno_dv - r_m * dfo_ds;
+            let (dfi_dw, dfo_dw) = (r_r * dfi_ds, -r_r * dfo_ds);
+            let kc_eff = contact[j] * c.k_c;
+            let cc_eff = contact[j] * c.c_c;
+            let pf = fric * rho[j] * sgn[j]; // ∂(pocket friction torque)/∂N_c, with sign
+            let fn_ = fric * nc[j] * drho;
+            let a1 = -kc_eff * r_m * c.inv_m_rm;
+            let a2 = (dfi_dv + dfo_dv - (cc_eff + c.roller_drag) * r_m) * c.inv_m_rm;
+            let a3 = (dfi_dw + dfo_dw) * c.inv_m_rm;
+            let a4 = cc_eff * r_m * c.inv_m_rm;
+            let b1 = -pf * kc_eff * r_m * c.inv_ir;
+            let b2 = (r_r * (dfo_dv - dfi_dv) - pf * cc_eff * r_m) * c.inv_ir;
+            let b3 = (r_r * (dfo_dw - dfi_dw) - fn_) * c.inv_ir;
+            let b4 = (pf * cc_eff * r_m + fn_) * c.inv_ir;
+            let k1 = cage * kc_eff * r_m * (r_m + pf);
+            let k2 = cage * cc_eff * r_m * (r_m + pf);
+            let k3 = cage * fn_;
+
+            let m11 = 1.0 - g * a2 - g2 * a1;
+            let m12 = -g * a3;
+            let m21 = -g * b2 - g2 * b1;
+            let m22 = 1.0 - g * b3;
+            let inv_det = 1.0 / (m11 * m22 - m12 * m21);
+            let (q11, q12, q21, q22) =
+                (m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det);
+            let ev = g * a4 - g2 * a1;
+            let ew = g * b4 - g2 * b1;
+            let av = q11 * ev + q12 * ew;
+            let aw = q21 * ev + q22 * ew;
+            p11[j] = q11;
+            p12[j] = q12;
+            p21[j] = q21;
+            p22[j] = q22;
+            ga1[j] = g * a1;
+            gb1[j] = g * b1;
+            a_v[j] = av;
+            a_w[j] = aw;
+            a_phi[j] = g * av - g;
+            gk1[j] = g * k1;
+            gk2[j] = g * k2;
+            gk3[j] = g * k3;
+
+            // ∂f/∂t, split into the roller moving through the load field at its orbital speed
+            // (the position dependence J leaves out; "base") and terms linear in the rates of
+            // the ring motion, applied by `refresh_time_derivative`.
+            let (cj, sj) = (cs[j], sn[j]);
+            let dq_pos = lin_dq[j] * (dz * cj - dx * sj) * v;
+            let dfb = (gz * cj - gx * sj) * v;
+            let (dni, dno) = if outward {
+                (dq_pos, dq_pos + dfb)
+            } else {
+                (dq_pos - dfb, dq_pos)
+            };
+            let dsi_pos = -(vx * cj + vz * sj) * v;
+            let dfi = mu_i[j] * dni + dfi_ds * dsi_pos;
+            let dfo = mu_o[j] * dno;
+            let dgrav = -(gx * cj + gz * sj) * v;
+            tli[j] = mu_i[j] * lin_dq[j];
+            tlo[j] = mu_o[j] * lin_dq[j];
+            tsi[j] = dfi_ds;
+            tso[j] = dfo_ds;
+            tcs[j] = cj;
+            tsn[j] = sj;
+            tbv[j] = (dfi + dfo + dgrav) * c.inv_m_rm;
+            tbs[j] = r_r * (dfo - dfi) * c.inv_ir;
+        }
+        // Cage Schur complement 1 − γh·∂(cage acc.)/∂σ̇_c − Σ γh·κ_j·a_j, with
+        // γh·∂(cage acc.)/∂σ̇_c = −γh c_cd/I_c − Σ (gk2 + gk3) (reductions out of the loop above).
+        let mut schur = 1.0 + g * c.cage_drag * c.inv_ic;
+        for j in 0..z {
+            schur += gk2[j] + gk3[j] - (gk1[j] * a_phi[j] + gk2[j] * a_v[j] + gk3[j] * a_w[j]);
+        }
+        self.g = g;
+        self.schur = schur;
+        self.refresh_time_derivative();
+    }
 }
 
 impl ros2::LinearlyImplicit for Model {
@@ -624,9 +807,7 @@ impl ros2::LinearlyImplicit for Model {
             ros2::Stage::Second => (None, true),
             ros2::Stage::Plain => (None, false),
         };
-        let g = prepare.unwrap_or(0.0);
-        let (om_c, sig_c) = (y[1], y[0]);
-        // Re-slice everything to length z once so the loop runs without bounds checks.
+        let om_c = y[1];
         let phi = &y[2..2 + z];
         let vel = &y[2 + z..2 + 2 * z];
         let spin = &y[2 + 2 * z..2 + 3 * z];
@@ -634,263 +815,214 @@ impl ros2::LinearlyImplicit for Model {
         let (f_phi, f_rest) = f_rest.split_at_mut(z);
         let (f_vel, f_spin) = f_rest.split_at_mut(z);
         let f_spin = &mut f_spin[..z];
-        let pocket_cos = &c.pocket_cos[..z];
-        let pocket_sin = &c.pocket_sin[..z];
-        let q_inner = &mut self.q_inner[..z];
-        let q_outer = &mut self.q_outer[..z];
-        let f_inner = &mut self.f_inner[..z];
-        let f_outer = &mut self.f_outer[..z];
-        let slip_inner = &mut self.slip_inner[..z];
-        let slip_outer = &mut self.slip_outer[..z];
-        let pocket = &mut self.pocket[..z];
-        let lin_delta = &mut self.lin_delta[..z];
-        let lin_q = &mut self.lin_q[..z];
-        let lin_dq = &mut self.lin_dq[..z];
-        let factors = &mut self.factors[..z];
+        let r = &mut self.r;
 
-        // Cage angle: rotate the exact sin/cos of the step's reference angle by the small change.
-        let (sd, cd) = sin_cos_small(sig_c - self.ref_angle);
+        // Cage angle: rotate the exact sin/cos of the step's reference angle by the change.
+        let (sd, cd) = sin_cos_small(y[0] - self.ref_angle);
         let sc = self.ref_sin * cd + self.ref_cos * sd;
         let cc = self.ref_cos * cd - self.ref_sin * sd;
-
         let [dx, dz] = m.displacement_m;
-        let [vx, vz] = m.velocity_m_s;
-        let wo = m.outer_speed_rad_s;
-        let time_coef = &mut self.time_coef[..z];
-        let wi_ri = m.inner_speed_rad_s * c.r_i;
-        let wo_ro = wo * c.r_o;
-        let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
-        let traction = c.traction;
-        let (r_m, r_r) = (c.r_m, c.r_r);
-        let fric = r_r * c.mu_c;
-        let secant = self.secant_jacobian;
 
-        let mut fxi = 0.0;
-        let mut fzi = 0.0;
-        let mut fxo = 0.0;
-        let mut fzo = 0.0;
-        let mut ti = 0.0;
-        let mut to = 0.0;
-        let mut cage_torque = 0.0;
-        let mut kappa0 = 0.0;
-        let mut schur_sum = 0.0;
-        let mut max_approach = f64::NEG_INFINITY;
-        let mut max_pen = f64::NEG_INFINITY;
-
-        for j in 0..z {
-            // Azimuth σ_j = σ_c + 2πj/Z + φ_j by rotations (no libm call per roller).
-            let (cp, sp) = (pocket_cos[j], pocket_sin[j]);
-            let cb = cc * cp - sc * sp;
-            let sb = sc * cp + cc * sp;
-            let (sf, cf) = sin_cos_small(phi[j]);
-            let cos_s = cb * cf - sb * sf;
-            let sin_s = sb * cf + cb * sf;
-
-            // Elastic load K_e δ^(10/9); in the second stage its expansion about the prepared
-            // point, exact whenever the roller enters or leaves the load zone in between.
-            let delta = dx * cos_s + dz * sin_s - c.half_clearance;
-            max_approach = max_approach.max(delta);
-            let q = if delta <= 0.0 {
-                0.0
-            } else if second && lin_delta[j] > 0.0 {
-                lin_q[j] + lin_dq[j] * (delta - lin_delta[j])
-            } else {
-                c.k_e * pow_10_9(delta)
-            };
-            if prepare.is_some() {
-                lin_delta[j] = delta;
-                lin_q[j] = q;
-                lin_dq[j] = if delta > 0.0 {
-                    LINE_CONTACT_EXPONENT * q / delta
-                } else {
-                    0.0
-                };
+        // Pass 1 — azimuths σ_j = σ_c + 2πj/Z + φ_j by rotations, and radial approaches.
+        let mut large_offset = false;
+        {
+            let (pc, ps) = (&c.pocket_cos[..z], &c.pocket_sin[..z]);
+            let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
+            for j in 0..z {
+                let cb = cc * pc[j] - sc * ps[j];
+                let sb = sc * pc[j] + cc * ps[j];
+                let (sf, cf) = sin_cos_series(phi[j]);
+                let (cj, sj) = (cb * cf - sb * sf, sb * cf + cb * sf);
+                cs[j] = cj;
+                sn[j] = sj;
+                de[j] = dx * cj + dz * sj - c.half_clearance;
+                large_offset |= phi[j].abs() >= SMALL_ANGLE;
             }
-
-            let v = vel[j];
-            let w = spin[j];
-            let fb = c.mass * v * v * r_m + gx * cos_s + gz * sin_s;
-            let (ni, no) = if fb >= 0.0 { (q, q + fb) } else { (q - fb, q) };
-
-            let vt = -vx * sin_s + vz * cos_s;
-            let s_i = wi_ri + vt - v * r_m + w * r_r;
-            let s_o = wo_ro - v * r_m - w * r_r;
-            let (mu_i, dmu_i) = if ni > 0.0 {
-                traction.coefficient_and_slope(s_i)
-            } else {
-                (0.0, 0.0)
-            };
-            let (mu_o, dmu_o) = if no > 0.0 {
-                traction.coefficient_and_slope(s_o)
-            } else {
-                (0.0, 0.0)
-            };
-            let fi = mu_i * ni;
-            let fo = mu_o * no;
-
-            // Pocket contact (linear spring–damper beyond half the pocket clearance).
-            let u = r_m * phi[j];
-            let du = r_m * (v - om_c);
-            let sgn = if u >= 0.0 { 1.0 } else { -1.0 };
-            let pen = u.abs() - c.pocket_half;
-            max_pen = max_pen.max(pen);
-            let nc_raw = c.k_c * pen + c.c_c * sgn * du;
-            let contact = pen > 0.0 && nc_raw > 0.0;
-            let (nc, rho, inv_den) = if contact {
-                let rel = r_r * (w - om_c);
-                let inv_den = 1.0 / (rel * rel + c.v_reg2).sqrt();
-                (nc_raw, rel * inv_den, inv_den)
-            } else {
-                (0.0, 0.0, 0.0)
-            };
-            let p = -sgn * nc;
-            let t_pf = -fric * nc * rho;
-
-            let ft_grav = -gx * sin_s + gz * cos_s;
-            let f_drag = -c.roller_drag * r_m * (v - wo);
-
-            f_phi[j] = v - om_c;
-            f_vel[j] = (fi + fo + p + ft_grav + f_drag) * c.inv_m_rm;
-            f_spin[j] = (r_r * (fo - fi) + t_pf) * c.inv_ir;
-            cage_torque -= p * r_m + t_pf;
-
-            fxi += fi * sin_s - ni * cos_s;
-            fzi -= ni * sin_s + fi * cos_s;
-            let fot = fo + f_drag;
-            fxo += no * cos_s + fot * sin_s;
-            fzo += no * sin_s - fot * cos_s;
-            ti -= fi * c.r_i;
-            to -= fo * c.r_o + f_drag * r_m;
-
-            q_inner[j] = ni;
-            q_outer[j] = no;
-            f_inner[j] = fi;
-            f_outer[j] = fo;
-            slip_inner[j] = s_i;
-            slip_outer[j] = s_o;
-            pocket[j] = p;
-
-            if prepare.is_some() {
-                // Jacobian entries of this roller (see the module docs for the equations).
-                // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
-                let (slope_i, slope_o, drho) = if secant {
-                    let sec = |mu: f64, s: f64| if s.abs() > 1e-12 { mu / s } else { c.mu_slope0 };
-                    (sec(mu_i, s_i), sec(mu_o, s_o), r_r * inv_den)
-                } else {
-                    (dmu_i, dmu_o, r_r * c.v_reg2 * inv_den * inv_den * inv_den)
-                };
-                let dfi_ds = slope_i * ni;
-                let dfo_ds = slope_o * no;
-
-                // ∂f/∂t, split into the roller moving through the load field at its orbital
-                // speed (the position dependence J leaves out; `base`) and terms linear in the
-                // rates of the ring motion, which `refresh_time_derivative` applies.
-                let dq_pos = lin_dq[j] * (dz * cos_s - dx * sin_s) * v;
-                let dfb = (gz * cos_s - gx * sin_s) * v;
-                let (dni, dno) = if fb >= 0.0 {
-                    (dq_pos, dq_pos + dfb)
-                } else {
-                    (dq_pos - dfb, dq_pos)
-                };
-                let dsi_pos = -(vx * cos_s + vz * sin_s) * v;
-                let dfi = mu_i * dni + dfi_ds * dsi_pos;
-                let dfo = mu_o * dno;
-                let dgrav = -(gx * cos_s + gz * sin_s) * v;
-                time_coef[j] = TimeCoef {
-                    load_i: mu_i * lin_dq[j],
-                    load_o: mu_o * lin_dq[j],
-                    slip_i: dfi_ds,
-                    slip_o: dfo_ds,
-                    cos: cos_s,
-                    sin: sin_s,
-                    base_vel: (dfi + dfo + dgrav) * c.inv_m_rm,
-                    base_spin: r_r * (dfo - dfi) * c.inv_ir,
-                };
-                // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
-                let dfb_dv = 2.0 * c.mass * v * r_m;
-                let (dni_dv, dno_dv) = if fb >= 0.0 {
-                    (0.0, dfb_dv)
-                } else {
-                    (-dfb_dv, 0.0)
-                };
-                let dfi_dv = mu_i * dni_dv - r_m * dfi_ds;
-                let dfo_dv = mu_o * dno_dv - r_m * dfo_ds;
-                let (dfi_dw, dfo_dw) = (r_r * dfi_ds, -r_r * dfo_ds);
-                let (kc_eff, cc_eff) = if contact { (c.k_c, c.c_c) } else { (0.0, 0.0) };
-                let pf = fric * rho * sgn; // ∂(pocket friction torque)/∂N_c, with sign
-                let a1 = -kc_eff * r_m * c.inv_m_rm;
-                let a2 = (dfi_dv + dfo_dv - (cc_eff + c.roller_drag) * r_m) * c.inv_m_rm;
-                let a3 = (dfi_dw + dfo_dw) * c.inv_m_rm;
-                let a4 = cc_eff * r_m * c.inv_m_rm;
-                let b1 = -pf * kc_eff * r_m * c.inv_ir;
-                let b2 = (r_r * (dfo_dv - dfi_dv) - pf * cc_eff * r_m) * c.inv_ir;
-                let b3 = (r_r * (dfo_dw - dfi_dw) - fric * nc * drho) * c.inv_ir;
-                let b4 = (pf * cc_eff * r_m + fric * nc * drho) * c.inv_ir;
-                let cage = c.rows * c.inv_ic;
-                let k1 = cage * kc_eff * r_m * (r_m + pf);
-                let k2 = cage * cc_eff * r_m * (r_m + pf);
-                let k3 = cage * fric * nc * drho;
-                kappa0 -= k2 + k3;
-
-                let g2 = g * g;
-                let m11 = 1.0 - g * a2 - g2 * a1;
-                let m12 = -g * a3;
-                let m21 = -g * b2 - g2 * b1;
-                let m22 = 1.0 - g * b3;
-                let inv_det = 1.0 / (m11 * m22 - m12 * m21);
-                let (p11, p12, p21, p22) =
-                    (m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det);
-                let ev = g * a4 - g2 * a1;
-                let ew = g * b4 - g2 * b1;
-                let a_v = p11 * ev + p12 * ew;
-                let a_w = p21 * ev + p22 * ew;
-                let a_phi = g * a_v - g;
-                let (gk1, gk2, gk3) = (g * k1, g * k2, g * k3);
-                schur_sum += gk1 * a_phi + gk2 * a_v + gk3 * a_w;
-                factors[j] = RollerFactor {
-                    p11,
-                    p12,
-                    p21,
-                    p22,
-                    ga1: g * a1,
-                    gb1: g * b1,
-                    a_phi,
-                    a_v,
-                    a_w,
-                    gk1,
-                    gk2,
-                    gk3,
-                };
+            if large_offset {
+                // Never in normal running (the pocket holds φ to ~10⁻³ rad): exact fallback.
+                for j in 0..z {
+                    let (s, co) = (sc * pc[j] + cc * ps[j], cc * pc[j] - sc * ps[j]);
+                    let (sf, cf) = phi[j].sin_cos();
+                    cs[j] = co * cf - s * sf;
+                    sn[j] = s * cf + co * sf;
+                    de[j] = dx * cs[j] + dz * sn[j] - c.half_clearance;
+                }
             }
         }
 
-        let cage_drag = -c.cage_drag * (om_c - wo);
-        f_head[0] = om_c;
-        f_head[1] = (c.rows * cage_torque + cage_drag) * c.inv_ic;
-        let r = c.rows;
-        self.forces = RingForces {
-            inner_force_n: [r * fxi, r * fzi],
-            outer_force_n: [r * fxo, r * fzo],
-            inner_torque_n_m: r * ti,
-            outer_torque_n_m: r * to - cage_drag,
-        };
+        // Pass 2 — elastic loads K_e δ^(10/9); in the second stage their expansion about the
+        // prepared point, exact whenever a roller enters or leaves the load zone in between.
+        let mut max_approach = f64::NEG_INFINITY;
+        {
+            let (de, q) = (&r.delta[..z], &mut r.q[..z]);
+            let (ld, lq, ldq) = (&mut r.lin_delta[..z], &mut r.lin_q[..z], &mut r.lin_dq[..z]);
+            for j in 0..z {
+                let d = de[j];
+                max_approach = max_approach.max(d);
+                let qj = if d <= 0.0 {
+                    0.0
+                } else if second && ld[j] > 0.0 {
+                    lq[j] + ldq[j] * (d - ld[j])
+                } else {
+                    c.k_e * pow_10_9(d)
+                };
+                q[j] = qj;
+                if prepare.is_some() {
+                    ld[j] = d;
+                    lq[j] = qj;
+                    ldq[j] = if d > 0.0 {
+                        LINE_CONTACT_EXPONENT * qj / d
+                    } else {
+                        0.0
+                    };
+                }
+            }
+        }
+
+        // Pass 3 — normal loads and slips; then the traction curve on each contact in its own
+        // small loop (vectorised), then pocket forces and the accelerations.
+        {
+            let [vx, vz] = m.velocity_m_s;
+            let wi_ri = m.inner_speed_rad_s * c.r_i;
+            let wo_ro = m.outer_speed_rad_s * c.r_o;
+            let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
+            let (r_m, r_r) = (c.r_m, c.r_r);
+            let (cs, sn, q) = (&r.cos[..z], &r.sin[..z], &r.q[..z]);
+            let (qi, qo, fbv) = (&mut r.q_inner[..z], &mut r.q_outer[..z], &mut r.fb[..z]);
+            let (sli, slo) = (&mut r.slip_inner[..z], &mut r.slip_outer[..z]);
+            for j in 0..z {
+                let (cj, sj) = (cs[j], sn[j]);
+                let v = vel[j];
+                let w = spin[j];
+                let fb = c.mass * v * v * r_m + gx * cj + gz * sj;
+                fbv[j] = fb;
+                qi[j] = q[j] + (-fb).max(0.0);
+                qo[j] = q[j] + fb.max(0.0);
+                sli[j] = wi_ri + vz * cj - vx * sj - v * r_m + w * r_r;
+                slo[j] = wo_ro - v * r_m - w * r_r;
+            }
+        }
+        {
+            let traction = c.traction;
+            for (s, mu, dmu) in [
+                (&r.slip_inner, &mut r.mu_i, &mut r.dmu_i),
+                (&r.slip_outer, &mut r.mu_o, &mut r.dmu_o),
+            ] {
+                let (s, mu, dmu) = (&s[..z], &mut mu[..z], &mut dmu[..z]);
+                for j in 0..z {
+                    let (m, d) = traction.coefficient_and_slope(s[j]);
+                    mu[j] = m;
+                    dmu[j] = d;
+                }
+            }
+        }
+        {
+            let wo = m.outer_speed_rad_s;
+            let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
+            let (r_m, r_r) = (c.r_m, c.r_r);
+            let fric = r_r * c.mu_c;
+            let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
+            let (qi, qo, mui, muo) = (&r.q_inner[..z], &r.q_outer[..z], &r.mu_i[..z], &r.mu_o[..z]);
+            let (fin, fout, pk) = (&mut r.f_inner[..z], &mut r.f_outer[..z], &mut r.pocket[..z]);
+            let (ncv, rhov, idv, sgv, ctv) = (
+                &mut r.nc[..z],
+                &mut r.rho[..z],
+                &mut r.inv_den[..z],
+                &mut r.sgn[..z],
+                &mut r.contact[..z],
+            );
+            for j in 0..z {
+                let v = vel[j];
+                let w = spin[j];
+                let fi = mui[j] * qi[j];
+                let fo = muo[j] * qo[j];
+
+                // Pocket contact (linear spring–damper beyond half the pocket clearance).
+                let u = r_m * phi[j];
+                let sgn = 1.0f64.copysign(u);
+                let pen = u.abs() - c.pocket_half;
+                let nc_raw = c.k_c * pen + c.c_c * sgn * r_m * (v - om_c);
+                let contact = if pen > 0.0 && nc_raw > 0.0 { 1.0 } else { 0.0 };
+                let nc = contact * nc_raw;
+                let rel = r_r * (w - om_c);
+                let inv_den = 1.0 / (rel * rel + c.v_reg2).sqrt();
+                let rho = rel * inv_den;
+                let p = -sgn * nc;
+                let t_pf = -fric * nc * rho;
+
+                let ft_grav = gz * cs[j] - gx * sn[j];
+                let f_drag = -c.roller_drag * r_m * (v - wo);
+                f_phi[j] = v - om_c;
+                f_vel[j] = (fi + fo + p + ft_grav + f_drag) * c.inv_m_rm;
+                f_spin[j] = (r_r * (fo - fi) + t_pf) * c.inv_ir;
+
+                fin[j] = fi;
+                fout[j] = fo;
+                pk[j] = p;
+                ncv[j] = nc;
+                rhov[j] = rho;
+                idv[j] = inv_den;
+                sgv[j] = sgn;
+                ctv[j] = contact;
+            }
+        }
+
+        // Pass 4 — resultants on the rings and the cage (scalar reductions).
+        {
+            let wo = m.outer_speed_rad_s;
+            let (r_m, r_r) = (c.r_m, c.r_r);
+            let fric = r_r * c.mu_c;
+            let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
+            let (qi, qo, fin, fout, pk) = (
+                &r.q_inner[..z],
+                &r.q_outer[..z],
+                &r.f_inner[..z],
+                &r.f_outer[..z],
+                &r.pocket[..z],
+            );
+            let (ncv, rhov) = (&r.nc[..z], &r.rho[..z]);
+            let (mut fxi, mut fzi, mut fxo, mut fzo, mut ti, mut to, mut cage_torque) =
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            let mut max_pen = f64::NEG_INFINITY;
+            for j in 0..z {
+                let (cj, sj) = (cs[j], sn[j]);
+                let (ni, no, fi, fo) = (qi[j], qo[j], fin[j], fout[j]);
+                let f_drag = -c.roller_drag * r_m * (vel[j] - wo);
+                fxi += fi * sj - ni * cj;
+                fzi -= ni * sj + fi * cj;
+                let fot = fo + f_drag;
+                fxo += no * cj + fot * sj;
+                fzo += no * sj - fot * cj;
+                ti -= fi * c.r_i;
+                to -= fo * c.r_o + f_drag * r_m;
+                cage_torque -= pk[j] * r_m - fric * ncv[j] * rhov[j];
+                max_pen = max_pen.max((r_m * phi[j]).abs() - c.pocket_half);
+            }
+            let cage_drag = -c.cage_drag * (om_c - wo);
+            f_head[0] = om_c;
+            f_head[1] = (c.rows * cage_torque + cage_drag) * c.inv_ic;
+            let rows = c.rows;
+            self.forces = RingForces {
+                inner_force_n: [rows * fxi, rows * fzi],
+                outer_force_n: [rows * fxo, rows * fzo],
+                inner_torque_n_m: rows * ti,
+                outer_torque_n_m: rows * to - cage_drag,
+            };
+            self.max_penetration = max_pen;
+        }
         self.max_approach = max_approach;
-        self.max_penetration = max_pen;
-        if prepare.is_some() {
-            kappa0 -= c.cage_drag * c.inv_ic;
-            self.g = g;
-            self.schur = 1.0 - g * kappa0 - schur_sum;
-            self.refresh_time_derivative();
+        if let Some(g) = prepare {
+            self.prepare(g, y, &m);
         }
     }
 
     fn add_time_derivative(&self, x: &mut [f64], scale: f64) {
         let z = self.c.z;
         x[1] += scale * self.ft_cage;
-        for (xi, &d) in x[2 + z..2 + 2 * z].iter_mut().zip(&self.ft_vel) {
+        for (xi, &d) in x[2 + z..2 + 2 * z].iter_mut().zip(&self.r.ft_vel) {
             *xi += scale * d;
         }
-        for (xi, &d) in x[2 + 2 * z..2 + 3 * z].iter_mut().zip(&self.ft_spin) {
+        for (xi, &d) in x[2 + 2 * z..2 + 3 * z].iter_mut().zip(&self.r.ft_spin) {
             *xi += scale * d;
         }
     }
@@ -898,31 +1030,36 @@ impl ros2::LinearlyImplicit for Model {
     fn solve(&self, x: &mut [f64]) {
         let z = self.c.z;
         let g = self.g;
+        let r = &self.r;
         let (head, rest) = x.split_at_mut(2);
         let (xp, rest) = rest.split_at_mut(z);
         let (xv, xw) = rest.split_at_mut(z);
+        let xw = &mut xw[..z];
+        let (p11, p12, p21, p22) = (&r.p11[..z], &r.p12[..z], &r.p21[..z], &r.p22[..z]);
+        let (ga1, gb1) = (&r.ga1[..z], &r.gb1[..z]);
+        let (a_phi, a_v, a_w) = (&r.a_phi[..z], &r.a_v[..z], &r.a_w[..z]);
+        let (gk1, gk2, gk3) = (&r.gk1[..z], &r.gk2[..z], &r.gk3[..z]);
         // Forward: per-roller solution with the cage-speed unknown set to zero.
-        let mut rhs_c = head[1];
         for j in 0..z {
-            let fj = &self.factors[j];
-            let rv = xv[j] + fj.ga1 * xp[j];
-            let rw = xw[j] + fj.gb1 * xp[j];
-            let zv = fj.p11 * rv + fj.p12 * rw;
-            let zw = fj.p21 * rv + fj.p22 * rw;
-            let zp = xp[j] + g * zv;
-            xp[j] = zp;
+            let rv = xv[j] + ga1[j] * xp[j];
+            let rw = xw[j] + gb1[j] * xp[j];
+            let zv = p11[j] * rv + p12[j] * rw;
+            let zw = p21[j] * rv + p22[j] * rw;
+            xp[j] += g * zv;
             xv[j] = zv;
             xw[j] = zw;
-            rhs_c += fj.gk1 * zp + fj.gk2 * zv + fj.gk3 * zw;
+        }
+        let mut rhs_c = head[1];
+        for j in 0..z {
+            rhs_c += gk1[j] * xp[j] + gk2[j] * xv[j] + gk3[j] * xw[j];
         }
         let x_c = rhs_c / self.schur;
         head[1] = x_c;
         head[0] += g * x_c;
         for j in 0..z {
-            let fj = &self.factors[j];
-            xp[j] += fj.a_phi * x_c;
-            xv[j] += fj.a_v * x_c;
-            xw[j] += fj.a_w * x_c;
+            xp[j] += a_phi[j] * x_c;
+            xv[j] += a_v[j] * x_c;
+            xw[j] += a_w[j] * x_c;
         }
     }
 }
@@ -999,36 +1136,7 @@ impl RollerBearing {
             pocket_sin,
         };
         let n = 2 + 3 * z;
-        let model = Model {
-            c,
-            start: RingMotion::default(),
-            end: RingMotion::default(),
-            g: 0.0,
-            schur: 1.0,
-            factors: vec![RollerFactor::default(); z],
-            q_inner: vec![0.0; z],
-            q_outer: vec![0.0; z],
-            f_inner: vec![0.0; z],
-            f_outer: vec![0.0; z],
-            slip_inner: vec![0.0; z],
-            slip_outer: vec![0.0; z],
-            pocket: vec![0.0; z],
-            forces: RingForces::default(),
-            max_approach: 0.0,
-            max_penetration: 0.0,
-            lin_delta: vec![0.0; z],
-            lin_q: vec![0.0; z],
-            lin_dq: vec![0.0; z],
-            ft_vel: vec![0.0; z],
-            ft_spin: vec![0.0; z],
-            ft_cage: 0.0,
-            time_coef: vec![TimeCoef::default(); z],
-            dt_vehicle: 1.0,
-            ref_angle: 0.0,
-            ref_sin: 0.0,
-            ref_cos: 1.0,
-            secant_jacobian: true,
-        };
+        let model = Model::new(c);
         Ok(Self {
             model,
             state: vec![0.0; n],
@@ -1232,38 +1340,38 @@ impl RollerBearing {
 
     /// Inner-race normal load of each roller (one roller of a row), N.
     pub fn inner_loads_n(&self) -> &[f64] {
-        &self.model.q_inner
+        &self.model.r.q_inner
     }
 
     /// Outer-race normal load of each roller, N (inner load plus centrifugal force and the radial
     /// part of the weight).
     pub fn outer_loads_n(&self) -> &[f64] {
-        &self.model.q_outer
+        &self.model.r.q_outer
     }
 
     /// Traction force of the inner race on each roller along t (positive in the σ sense), N.
     pub fn inner_friction_n(&self) -> &[f64] {
-        &self.model.f_inner
+        &self.model.r.f_inner
     }
 
     /// Traction force of the outer race on each roller along t, N.
     pub fn outer_friction_n(&self) -> &[f64] {
-        &self.model.f_outer
+        &self.model.r.f_outer
     }
 
     /// Slip velocity at each inner contact, race surface minus roller surface along t, m/s.
     pub fn inner_slip_m_s(&self) -> &[f64] {
-        &self.model.slip_inner
+        &self.model.r.slip_inner
     }
 
     /// Slip velocity at each outer contact, race surface minus roller surface along t, m/s.
     pub fn outer_slip_m_s(&self) -> &[f64] {
-        &self.model.slip_outer
+        &self.model.r.slip_outer
     }
 
     /// Tangential pocket force on each roller (positive in the σ sense), N.
     pub fn pocket_forces_n(&self) -> &[f64] {
-        &self.model.pocket
+        &self.model.r.pocket
     }
 
     /// Orbital speed σ̇_j of each roller, rad/s.

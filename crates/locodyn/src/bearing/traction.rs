@@ -156,67 +156,37 @@ impl TractionCurve {
     }
 }
 
-/// 2^(j/32), j = 0…31, correctly rounded (computed with 60-digit decimal arithmetic).
-const EXP2_32THS: [u64; 32] = [
-    0x3ff0000000000000,
-    0x3ff059b0d3158574,
-    0x3ff0b5586cf9890f,
-    0x3ff11301d0125b51,
-    0x3ff172b83c7d517b,
-    0x3ff1d4873168b9aa,
-    0x3ff2387a6e756238,
-    0x3ff29e9df51fdee1,
-    0x3ff306fe0a31b715,
-    0x3ff371a7373aa9cb,
-    0x3ff3dea64c123422,
-    0x3ff44e086061892d,
-    0x3ff4bfdad5362a27,
-    0x3ff5342b569d4f82,
-    0x3ff5ab07dd485429,
-    0x3ff6247eb03a5585,
-    0x3ff6a09e667f3bcd,
-    0x3ff71f75e8ec5f74,
-    0x3ff7a11473eb0187,
-    0x3ff82589994cce13,
-    0x3ff8ace5422aa0db,
-    0x3ff93737b0cdc5e5,
-    0x3ff9c49182a3f090,
-    0x3ffa5503b23e255d,
-    0x3ffae89f995ad3ad,
-    0x3ffb7f76f2fb5e47,
-    0x3ffc199bdd85529c,
-    0x3ffcb720dcef9069,
-    0x3ffd5818dcfba487,
-    0x3ffdfc97337b9b5f,
-    0x3ffea4afa2a490da,
-    0x3fff50765b6e4540,
-];
-
-/// e^x, inlined, for the hot loop of the bearing model (glibc's `exp` costs a call and twice the
-/// instructions). Range reduction x = (32n + j)·ln2/32 + r, |r| ≤ ln2/64, e^x = 2^n·2^(j/32)·p(r)
-/// with p the degree-6 Taylor polynomial (truncation < 4·10⁻¹⁸). Relative error a few ulp
-/// (tested against `f64::exp`); returns 0 below −700 and saturates at e^700.
+/// e^x, inlined and branch-free (vectorisable), for the hot loop of the bearing model; glibc's
+/// `exp` costs a call and twice the instructions. Range reduction x = k·ln 2 + r, |r| ≤ ln2/2,
+/// e^x = 2^k·p(r) with p the degree-12 Taylor polynomial in Estrin form (truncation < 3·10⁻¹⁶);
+/// k is read from the bits of x·log₂e + 1.5·2⁵² (round to nearest). Relative error a few ulp
+/// (tested against `f64::exp`); 0 below −700, saturates at e^700.
 #[inline(always)]
 pub(crate) fn exp_fast(x: f64) -> f64 {
-    const INV_LN2_32: f64 = 46.16624130844683; // 32/ln 2
-    const LN2_32_HI: f64 = 0.02166084937925916; // ln2/32, 30 significant bits: k·HI is exact
-    const LN2_32_LO: f64 = 1.3239129268154012e-11;
-    const ROUND: f64 = 6755399441055744.0; // 1.5·2^52: adding it rounds to an integer
-    if x < -700.0 {
-        return 0.0;
-    }
-    let x = x.min(700.0);
-    let kf = (x * INV_LN2_32 + ROUND) - ROUND;
-    let k = kf as i64;
-    let r = (x - kf * LN2_32_HI) - kf * LN2_32_LO;
-    // Estrin form of 1 + r + r²/2 + … + r⁶/720.
+    const LN2_HI: f64 = 0.6931471801362932; // ln 2 to 30 significant bits: k·HI is exact
+    const LN2_LO: f64 = 4.236521365809284e-10;
+    const ROUND: f64 = 6755399441055744.0; // 1.5·2^52
+    let xc = x.clamp(-700.0, 700.0);
+    let t = xc * std::f64::consts::LOG2_E + ROUND;
+    let kf = t - ROUND;
+    let k = (t.to_bits() as i64).wrapping_sub(ROUND.to_bits() as i64);
+    let r = (xc - kf * LN2_HI) - kf * LN2_LO;
     let r2 = r * r;
-    let p01 = 1.0 + r;
-    let p23 = 0.5 + r * (1.0 / 6.0);
-    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
-    let p = p01 + r2 * (p23 + r2 * (p45 + r2 * (1.0 / 720.0)));
-    let scale = f64::from_bits(((((k >> 5) + 1023) as u64) << 52) & 0x7ff0_0000_0000_0000);
-    p * f64::from_bits(EXP2_32THS[(k & 31) as usize]) * scale
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let a0 = 1.0 + r;
+    let a1 = 1.0 / 2.0 + r * (1.0 / 6.0);
+    let a2 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let a3 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+    let a4 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+    let a5 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+    let a6 = 1.0 / 479001600.0;
+    let b0 = a0 + r2 * a1;
+    let b1 = a2 + r2 * a3;
+    let b2 = a4 + r2 * a5;
+    let p = (b0 + r4 * b1) + r8 * (b2 + r4 * a6);
+    let scale = f64::from_bits(((k + 1023) as u64) << 52);
+    if x < -700.0 { 0.0 } else { p * scale }
 }
 
 /// ln x for finite x > 0 (normal numbers), inlined: x = 2^e·m with m ∈ [√½, √2),
