@@ -174,7 +174,21 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
         "mesh_frequency_hz": out.mesh_frequency_hz,
         "wheels": wheels,
         "gears": gears,
-        "bearings": [],
+        "bearings": out.bearings.iter().map(|b| {
+            let method = |d: &locodyn::life::miner::DamageAccumulator| json!({
+                "damage": d.damage(),
+                "mean_damage_ratio": d.mean_damage_ratio(),
+                "max_damage_ratio": d.max_damage_ratio(),
+                "life_km": d.life_km(),
+                "life_revolutions": d.life_revolutions(),
+            });
+            json!({
+                "id": b.id,
+                "designation": b.designation,
+                "lundberg_palmgren": method(&b.damage.lundberg_palmgren),
+                "iso281": method(&b.damage.iso281),
+            })
+        }).collect::<Vec<_>>(),
         "channels": out.channel_names.iter().zip(&out.stats).map(|(n, s)| {
             let mut v = stats_json(s);
             v["name"] = json!(n);

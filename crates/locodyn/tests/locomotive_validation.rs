@@ -12,9 +12,13 @@ fn run(case: &Case) -> RunOutput {
         .unwrap()
 }
 
+/// A short run; vehicle checks use the linear motor-bearing springs (fast), the bearing checks
+/// in `bearing_in_locomotive.rs` the roller model.
 fn short(mut c: Case, duration_s: f64) -> Case {
     c.run.duration_s = duration_s;
     c.run.settle_time_s = 0.3;
+    c.vehicle.locomotive.motor_bearings.model =
+        locodyn::vehicle::motor_bearings::MotorBearingModel::Linear;
     c
 }
 
@@ -46,7 +50,11 @@ fn static_wheel_loads_carry_the_weight() {
     let case = Case::default();
     let sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
     let total: f64 = 2.0 * sim.static_wheel_forces_n.iter().sum::<f64>();
-    let p = case.vehicle.locomotive.to_params(case.run.speed_kmh / 3.6);
+    let p = case
+        .vehicle
+        .locomotive
+        .to_params(case.run.speed_kmh / 3.6)
+        .unwrap();
     let weight = p.total_mass_kg() * GRAVITY_M_S2;
     assert!(
         (total / weight - 1.0).abs() < 1e-3,
@@ -65,7 +73,11 @@ fn static_wheel_loads_carry_the_weight() {
 fn torque_and_creep_balance_in_steady_running() {
     let case = short(healthy(), 2.0);
     let out = run(&case);
-    let p = case.vehicle.locomotive.to_params(case.run.speed_kmh / 3.6);
+    let p = case
+        .vehicle
+        .locomotive
+        .to_params(case.run.speed_kmh / 3.6)
+        .unwrap();
     let loco = locodyn::vehicle::Locomotive::new(p.clone(), "vehicle.locomotive").unwrap();
     let torque = mean(&out, "motor_torque_nm");
     let rb1 = loco.pinion_base_radius_m();

@@ -2,9 +2,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::bearing::presets::{preset, preset_names};
 use crate::contact::creep::{CreepLaw, CreepParams};
 use crate::gear::geometry::GearPairParams;
 use crate::vehicle::LocomotiveParams;
+use crate::vehicle::locomotive::default_bearing;
+use crate::vehicle::motor_bearings::{BearingLifeSettings, MotorBearingModel, MotorBearingParams};
+use crate::{Error, Result};
 
 /// The locomotive (defaults: [`LocomotiveParams::default`], an HXD1C-class estimate).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,8 +48,8 @@ pub struct LocomotiveCase {
     pub motor_hanger_damping_ns_m: f64,
     pub motor_axle_bearing_stiffness_n_m: f64,
     pub motor_axle_bearing_damping_ns_m: f64,
-    pub motor_bearing_stiffness_n_m: f64,
-    pub motor_bearing_damping_ns_m: f64,
+    /// The two bearings of every traction motor.
+    pub motor_bearings: MotorBearingsCase,
     /// The traction gear pair.
     pub gear: GearCase,
     /// Creep, resistance and speed control.
@@ -130,8 +134,23 @@ impl Default for LocomotiveCase {
             motor_hanger_damping_ns_m: p.motor_hanger_damping_ns_m,
             motor_axle_bearing_stiffness_n_m: p.motor_axle_bearing_stiffness_n_m,
             motor_axle_bearing_damping_ns_m: p.motor_axle_bearing_damping_ns_m,
-            motor_bearing_stiffness_n_m: p.motor_bearing_stiffness_n_m,
-            motor_bearing_damping_ns_m: p.motor_bearing_damping_ns_m,
+            motor_bearings: MotorBearingsCase {
+                model: p.motor_bearing_model,
+                drive_end_preset: "NU2214EG15".into(),
+                non_drive_end_preset: "NU214EG15".into(),
+                drive_end_axial_position_m: p.drive_end_bearing.axial_position_m,
+                non_drive_end_axial_position_m: p.non_drive_end_bearing.axial_position_m,
+                pinion_axial_position_m: p.pinion_axial_position_m,
+                operating_clearance_um: p.drive_end_bearing.geometry.diametral_clearance_m * 1e6,
+                linear_stiffness_n_m: p.drive_end_bearing.linear_stiffness_n_m,
+                damping_ns_m: p.drive_end_bearing.damping_ns_m,
+                rotor_tilt_inertia_kg_m2: p.rotor_tilt_inertia_kg_m2,
+                substeps: p.bearing_substeps,
+                viscosity_mm2_s: p.bearing_life.viscosity_mm2_s,
+                contamination_factor: p.bearing_life.contamination_factor,
+                reliability_percent: p.bearing_life.reliability_percent,
+                lundberg_palmgren_lambda: p.bearing_life.lp_lambda,
+            },
             gear: GearCase {
                 module_mm: g.module_m * 1e3,
                 teeth_pinion: g.teeth_pinion,
@@ -180,10 +199,10 @@ impl Default for TractionCase {
 
 impl LocomotiveCase {
     /// The locomotive parameters in SI at the reference speed `speed_m_s`.
-    pub fn to_params(&self, speed_m_s: f64) -> LocomotiveParams {
+    pub fn to_params(&self, speed_m_s: f64) -> Result<LocomotiveParams> {
         let g = &self.gear;
         let t = &self.traction;
-        LocomotiveParams {
+        Ok(LocomotiveParams {
             car_body_mass_kg: self.car_body_mass_kg,
             car_body_pitch_inertia_kg_m2: self.car_body_pitch_inertia_kg_m2,
             car_body_cg_height_m: self.car_body_cg_height_m,
@@ -217,8 +236,18 @@ impl LocomotiveCase {
             motor_hanger_damping_ns_m: self.motor_hanger_damping_ns_m,
             motor_axle_bearing_stiffness_n_m: self.motor_axle_bearing_stiffness_n_m,
             motor_axle_bearing_damping_ns_m: self.motor_axle_bearing_damping_ns_m,
-            motor_bearing_stiffness_n_m: self.motor_bearing_stiffness_n_m,
-            motor_bearing_damping_ns_m: self.motor_bearing_damping_ns_m,
+            motor_bearing_model: self.motor_bearings.model,
+            drive_end_bearing: self.motor_bearings.bearing(true)?,
+            non_drive_end_bearing: self.motor_bearings.bearing(false)?,
+            pinion_axial_position_m: self.motor_bearings.pinion_axial_position_m,
+            rotor_tilt_inertia_kg_m2: self.motor_bearings.rotor_tilt_inertia_kg_m2,
+            bearing_substeps: self.motor_bearings.substeps,
+            bearing_life: BearingLifeSettings {
+                viscosity_mm2_s: self.motor_bearings.viscosity_mm2_s,
+                contamination_factor: self.motor_bearings.contamination_factor,
+                reliability_percent: self.motor_bearings.reliability_percent,
+                lp_lambda: self.motor_bearings.lundberg_palmgren_lambda,
+            },
             gear: GearPairParams {
                 module_m: g.module_mm * 1e-3,
                 teeth_pinion: g.teeth_pinion,
@@ -259,6 +288,64 @@ impl LocomotiveCase {
             speed_gain_nm_s_m: t.speed_gain_nm_s_m,
             speed_integral_gain_nm_m: t.speed_integral_gain_nm_m,
             torque_ramp_s: t.torque_ramp_s,
-        }
+        })
+    }
+}
+
+/// The two bearings of every traction motor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+#[allow(missing_docs)]
+pub struct MotorBearingsCase {
+    pub model: MotorBearingModel,
+    pub drive_end_preset: String,
+    pub non_drive_end_preset: String,
+    pub drive_end_axial_position_m: f64,
+    pub non_drive_end_axial_position_m: f64,
+    pub pinion_axial_position_m: f64,
+    pub operating_clearance_um: f64,
+    pub linear_stiffness_n_m: f64,
+    pub damping_ns_m: f64,
+    pub rotor_tilt_inertia_kg_m2: f64,
+    pub substeps: usize,
+    pub viscosity_mm2_s: f64,
+    pub contamination_factor: f64,
+    pub reliability_percent: f64,
+    pub lundberg_palmgren_lambda: f64,
+}
+
+impl Default for MotorBearingsCase {
+    fn default() -> Self {
+        LocomotiveCase::default().motor_bearings
+    }
+}
+
+impl MotorBearingsCase {
+    fn bearing(&self, drive_end: bool) -> Result<MotorBearingParams> {
+        let (key, name, pos) = if drive_end {
+            (
+                "drive_end_preset",
+                &self.drive_end_preset,
+                self.drive_end_axial_position_m,
+            )
+        } else {
+            (
+                "non_drive_end_preset",
+                &self.non_drive_end_preset,
+                self.non_drive_end_axial_position_m,
+            )
+        };
+        let p = preset(name).ok_or_else(|| {
+            Error::invalid(
+                format!("vehicle.locomotive.motor_bearings.{key}"),
+                name,
+                format!("allowed: one of {}", preset_names().join(", ")),
+            )
+        })?;
+        let mut b = default_bearing(p.name, pos);
+        b.geometry = p.geometry_with_clearance_m(self.operating_clearance_um * 1e-6)?;
+        b.linear_stiffness_n_m = self.linear_stiffness_n_m;
+        b.damping_ns_m = self.damping_ns_m;
+        Ok(b)
     }
 }

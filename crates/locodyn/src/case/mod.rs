@@ -109,7 +109,7 @@ pub enum VehicleModel {
     SingleWheel,
 }
 
-pub use locomotive_case::{GearCase, LocomotiveCase, TractionCase};
+pub use locomotive_case::{GearCase, LocomotiveCase, MotorBearingsCase, TractionCase};
 
 /// Parameters of the single-wheel vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

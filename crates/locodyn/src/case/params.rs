@@ -118,8 +118,36 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.motor_hanger_damping_ns_m", "N*s/m", "Motor hanger rod damping", "estimate", >= 0.0, <= 1e8),
     p!("vehicle.locomotive.motor_axle_bearing_stiffness_n_m", "N/m", "Motor suspension (motor-axle) bearing stiffness, both directions", "estimate (dynamics.md §3.4)", > 1e5, <= 1e11),
     p!("vehicle.locomotive.motor_axle_bearing_damping_ns_m", "N*s/m", "Motor suspension bearing damping", "estimate", >= 0.0, <= 1e8),
-    p!("vehicle.locomotive.motor_bearing_stiffness_n_m", "N/m", "Radial stiffness of the two motor bearings together (linear placeholder model)", "estimate: two NU 2xx bearings near 10 kN (bearing.md §4)", > 1e5, <= 1e11),
-    p!("vehicle.locomotive.motor_bearing_damping_ns_m", "N*s/m", "Radial damping of the motor bearings", "estimate", >= 0.0, <= 1e8),
+    p!(
+        "vehicle.locomotive.motor_bearings.model",
+        "-",
+        "Motor bearing model: roller (roller-cage dynamics, MODEL.md §5) or linear (radial springs)",
+        "-"
+    ),
+    p!(
+        "vehicle.locomotive.motor_bearings.drive_end_preset",
+        "-",
+        "Drive-end (pinion side) bearing: NU214EG15, NU2214EG15, NU2316-EST, NU318-EST",
+        "NTN EG15 catalogue geometry (bearing.md §3) [V]; -EST presets are estimates"
+    ),
+    p!(
+        "vehicle.locomotive.motor_bearings.non_drive_end_preset",
+        "-",
+        "Non-drive-end bearing preset",
+        "NTN EG15 catalogue geometry (bearing.md §3) [V]"
+    ),
+    p!("vehicle.locomotive.motor_bearings.drive_end_axial_position_m", "m", "Axial position of the drive-end bearing from the rotor centre of gravity (towards the pinion positive)", "estimate", >= -2.0, <= 2.0),
+    p!("vehicle.locomotive.motor_bearings.non_drive_end_axial_position_m", "m", "Axial position of the non-drive-end bearing from the rotor centre of gravity", "estimate", >= -2.0, <= 2.0),
+    p!("vehicle.locomotive.motor_bearings.pinion_axial_position_m", "m", "Axial position of the pinion from the rotor centre of gravity", "estimate", >= -3.0, <= 3.0),
+    p!("vehicle.locomotive.motor_bearings.operating_clearance_um", "um", "Diametral operating clearance of both bearings", "estimate: C3 class after fits and temperature, 20-50 um typical (bearing.md §3)", >= 0.0, <= 500.0),
+    p!("vehicle.locomotive.motor_bearings.linear_stiffness_n_m", "N/m", "Radial stiffness of each bearing in the linear model", "estimate: NU 2xx near 10 kN (bearing.md §4)", > 1e5, <= 1e11),
+    p!("vehicle.locomotive.motor_bearings.damping_ns_m", "N*s/m", "Radial damping of each bearing (film and housing), both models", "estimate", >= 0.0, <= 1e7),
+    p!("vehicle.locomotive.motor_bearings.rotor_tilt_inertia_kg_m2", "kg*m^2", "Rotor moment of inertia about a transverse axis through its centre of gravity", "estimate: a 0.9 m, 500 kg rotor", > 0.01, <= 1e4),
+    p!("vehicle.locomotive.motor_bearings.substeps", "-", "Bearing substeps per vehicle step (paper: 1e-5 s inside 5e-5 s)", "paper §2.4", >= 1.0, <= 1000.0),
+    p!("vehicle.locomotive.motor_bearings.viscosity_mm2_s", "mm^2/s", "Base-oil viscosity of the grease at operating temperature (ISO 281 kappa)", "estimate", > 1.0, <= 10000.0),
+    p!("vehicle.locomotive.motor_bearings.contamination_factor", "-", "ISO 281 contamination factor e_C", "estimate: sealed, greased for life, normal cleanliness (ISO 281 guide, bearing.md §1.10)", >= 0.0, <= 1.0),
+    p!("vehicle.locomotive.motor_bearings.reliability_percent", "%", "Reliability of the lives (90 gives a_1 = 1)", "ISO 281", >= 90.0, <= 99.95),
+    p!("vehicle.locomotive.motor_bearings.lundberg_palmgren_lambda", "-", "Lundberg-Palmgren reduction factor lambda", "b_m x lambda_nu = 1.1 x 0.83 (bearing.md §5.3)", > 0.1, <= 2.0),
     p!("vehicle.locomotive.gear.module_mm", "mm", "Gear module", "estimate: gear-case clearance of a 1.25 m wheel (dynamics.md §3.4)", > 1.0, <= 30.0),
     p!("vehicle.locomotive.gear.teeth_pinion", "-", "Pinion teeth", "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)", >= 8.0, <= 200.0),
     p!("vehicle.locomotive.gear.teeth_gear", "-", "Gear wheel teeth", "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)", >= 8.0, <= 400.0),

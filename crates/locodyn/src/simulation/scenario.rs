@@ -65,6 +65,8 @@ pub struct RunOutput {
     pub mesh_frequency_hz: Option<f64>,
     /// Work and speed of the run.
     pub performance: RunStats,
+    /// Fatigue results of every motor bearing (from the settle time on).
+    pub bearings: Vec<crate::vehicle::BearingReport>,
 }
 
 impl Vehicle for Box<dyn Vehicle> {
@@ -107,6 +109,18 @@ impl Vehicle for Box<dyn Vehicle> {
     }
     fn mesh_frequency_hz(&self) -> Option<f64> {
         (**self).mesh_frequency_hz()
+    }
+    fn set_damage_start(&mut self, t_s: f64) {
+        (**self).set_damage_start(t_s)
+    }
+    fn static_stages(&self) -> usize {
+        (**self).static_stages()
+    }
+    fn set_static_stage(&mut self, stage: usize, x: &mut [f64]) {
+        (**self).set_static_stage(stage, x)
+    }
+    fn bearing_reports(&self) -> Vec<crate::vehicle::BearingReport> {
+        (**self).bearing_reports()
     }
     fn channel_names(&self) -> Vec<String> {
         (**self).channel_names()
@@ -175,7 +189,7 @@ impl Simulation {
                 }))
             }
             VehicleModel::Locomotive => Box::new(Locomotive::new(
-                case.vehicle.locomotive.to_params(speed_m_s),
+                case.vehicle.locomotive.to_params(speed_m_s)?,
                 "vehicle.locomotive",
             )?),
         };
@@ -242,7 +256,14 @@ impl Simulation {
         x[q0] = -system.track.uniform_mode_coordinate(lift);
         system.excitations = false;
         let free = system.static_dofs();
-        let static_iterations = static_equilibrium(&mut system, &mut x, &v, &free)?;
+        let mut static_iterations = 0;
+        let vr = system.layout().vehicle.clone();
+        for stage in 0..system.vehicle.static_stages() {
+            system.vehicle.set_static_stage(stage, &mut x[vr.clone()]);
+            static_iterations += static_equilibrium(&mut system, &mut x, &v, &free)?;
+        }
+        let running = system.vehicle.static_stages();
+        system.vehicle.set_static_stage(running, &mut x[vr.clone()]);
         let mut a = vec![0.0; x.len()];
         system.accelerations(0.0, &x, &v, &mut a)?;
         let static_wheel_forces_n: Vec<f64> = system.contacts().iter().map(|c| c.force_n).collect();
@@ -272,6 +293,7 @@ impl Simulation {
             + 2;
         let mut recorder = Recorder::new(channels, every, capacity, settle);
         let mut stats = StatsObserver::new(channels, settle);
+        self.system.vehicle.set_damage_start(settle);
         let performance = {
             let mut observers: [&mut dyn Observer; 2] = [&mut recorder, &mut stats];
             run(
@@ -294,6 +316,7 @@ impl Simulation {
             wheel_rotation_hz: speed_m_s
                 / (2.0 * std::f64::consts::PI * self.system.vehicle.wheel_radius_m(0)),
             mesh_frequency_hz: self.system.vehicle.mesh_frequency_hz(),
+            bearings: self.system.vehicle.bearing_reports(),
             performance,
         })
     }

@@ -26,7 +26,8 @@ pub fn static_equilibrium<M: SecondOrderModel>(
     for iteration in 1..=50 {
         let mut jac = DMatrix::<f64>::zeros(m, m);
         for (col, &j) in idx.iter().enumerate() {
-            let h = 1e-8 * x[j].abs().max(1e-3);
+            // Not too small: contact laws evaluated with fast exp/ln carry ~1e-7 relative noise.
+            let h = 1e-7 * x[j].abs().max(1e-2);
             let saved = x[j];
             x[j] = saved + h;
             model.accelerations(0.0, x, v, &mut a_pert)?;
@@ -36,13 +37,34 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             }
         }
         let rhs = DVector::from_iterator(m, idx.iter().map(|&i| -a[i]));
-        let dx = jac.lu().solve(&rhs).ok_or_else(|| Error::Numerical {
-            time_s: 0.0,
-            what: "the static stiffness matrix is singular".into(),
-            advice: "A body has no static support: check that every mass is connected by a \
-                     spring, and that no wheel starts out of contact"
-                .into(),
-        })?;
+        // Newton step; if the Jacobian is singular (a contact with no stiffness yet), regularise
+        // it like Levenberg–Marquardt with a growing diagonal until it solves.
+        let scale = (0..m)
+            .map(|k| jac[(k, k)].abs())
+            .fold(0.0_f64, f64::max)
+            .max(1.0);
+        let mut mu = 0.0;
+        let dx = loop {
+            let mut j = jac.clone();
+            for k in 0..m {
+                j[(k, k)] -= mu * scale;
+            }
+            if let Some(dx) = j.lu().solve(&rhs) {
+                if dx.iter().all(|d| d.is_finite()) {
+                    break dx;
+                }
+            }
+            mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
+            if mu > 1.0 {
+                return Err(Error::Numerical {
+                    time_s: 0.0,
+                    what: "the static stiffness matrix is singular".into(),
+                    advice: "A body has no static support: check that every mass is connected by \
+                             a spring, and that no wheel or bearing starts out of contact"
+                        .into(),
+                });
+            }
+        };
         // Backtracking: halve the step until the residual falls.
         let x0: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
         let mut scale = 1.0;
@@ -59,6 +81,17 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             scale *= 0.5;
         }
         let step = dx.amax() * scale;
+        if std::env::var_os("LOCODYN_DEBUG_STATIC").is_some() {
+            let worst = idx
+                .iter()
+                .max_by(|&&p, &&q| a[p].abs().total_cmp(&a[q].abs()))
+                .copied()
+                .unwrap_or(0);
+            eprintln!(
+                "newton {iteration}: residual {r0:.3e} step {step:.3e} scale {scale} worst dof {worst} a {:.3e}",
+                a[worst]
+            );
+        }
         if step < 1e-13 || r0 < 1e-9 {
             return Ok(iteration);
         }

@@ -22,7 +22,12 @@
 //! couples rotor and wheelset; the electromagnetic torque acts on the rotor and its reaction on
 //! the motor housing; creep forces act at the contact, running resistance on the car body.
 
+use super::BearingReport;
+use super::motor_bearings::{
+    BearingLifeSettings, MotorBearing, MotorBearingModel, MotorBearingParams,
+};
 use super::{Vehicle, WheelForce, WheelKinematics};
+use crate::bearing::presets::preset;
 use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
 use crate::gear::geometry::{GearPair, GearPairParams};
@@ -102,11 +107,21 @@ pub struct LocomotiveParams {
     pub motor_axle_bearing_stiffness_n_m: f64,
     /// Motor suspension bearing damping, N·s/m (estimate).
     pub motor_axle_bearing_damping_ns_m: f64,
-    /// Radial stiffness of the two motor bearings together (rotor–motor), N/m (estimate:
-    /// two NU 2xx bearings of about 5e8 N/m each near 10 kN, bearing.md §4).
-    pub motor_bearing_stiffness_n_m: f64,
-    /// Radial damping of the motor bearings, N·s/m (estimate).
-    pub motor_bearing_damping_ns_m: f64,
+    /// Motor bearing model: roller dynamics or linear springs.
+    pub motor_bearing_model: MotorBearingModel,
+    /// Drive-end bearing (next to the pinion).
+    pub drive_end_bearing: MotorBearingParams,
+    /// Non-drive-end bearing.
+    pub non_drive_end_bearing: MotorBearingParams,
+    /// Axial position of the pinion from the rotor centre of gravity, m (estimate).
+    pub pinion_axial_position_m: f64,
+    /// Rotor moment of inertia about a transverse axis through its centre of gravity, kg·m²
+    /// (estimate: a 0.9 m long 500 kg rotor).
+    pub rotor_tilt_inertia_kg_m2: f64,
+    /// Bearing substeps per vehicle step (paper: 1e-5 s inside 5e-5 s).
+    pub bearing_substeps: usize,
+    /// Lubrication and life settings of the motor bearings.
+    pub bearing_life: BearingLifeSettings,
     /// Gear pair.
     pub gear: GearPairParams,
     /// Half backlash along the line of action, m (estimate).
@@ -172,8 +187,13 @@ impl Default for LocomotiveParams {
             motor_hanger_damping_ns_m: 2.0e4,
             motor_axle_bearing_stiffness_n_m: 5.0e8,
             motor_axle_bearing_damping_ns_m: 5.0e4,
-            motor_bearing_stiffness_n_m: 1.0e9,
-            motor_bearing_damping_ns_m: 2.0e3,
+            motor_bearing_model: MotorBearingModel::Roller,
+            drive_end_bearing: default_bearing("NU2214EG15", 0.40),
+            non_drive_end_bearing: default_bearing("NU214EG15", -0.45),
+            pinion_axial_position_m: 0.60,
+            rotor_tilt_inertia_kg_m2: 35.0,
+            bearing_substeps: 5,
+            bearing_life: BearingLifeSettings::default(),
             gear: GearPairParams::hxd1c_estimate(),
             gear_half_backlash_m: 0.1e-3,
             gear_mesh_damping_ratio: 0.07,
@@ -186,6 +206,22 @@ impl Default for LocomotiveParams {
             speed_integral_gain_nm_m: 1500.0,
             torque_ramp_s: 0.0,
         }
+    }
+}
+
+/// A catalogue bearing at an axial station: C3-class bearing with an operating clearance of
+/// 30 µm after fits and temperature (estimate, bearing.md §3: 20–50 µm typical), linear
+/// stiffness 5e8 N/m (estimate: NU 2xx near 10 kN, bearing.md §4), damping 1 kN·s/m (estimate).
+pub fn default_bearing(name: &str, axial_position_m: f64) -> MotorBearingParams {
+    let p = preset(name).expect("built-in preset");
+    MotorBearingParams {
+        designation: p.designation.to_string(),
+        geometry: p
+            .geometry_with_clearance_m(30e-6)
+            .expect("valid preset geometry"),
+        axial_position_m,
+        linear_stiffness_n_m: 5.0e8,
+        damping_ns_m: 1.0e3,
     }
 }
 
@@ -240,9 +276,6 @@ struct Link {
     cz: f64,
 }
 
-/// Kinds of link, for output channels.
-const LINK_MOTOR_BEARING: usize = 5;
-
 /// The locomotive model.
 pub struct Locomotive {
     p: LocomotiveParams,
@@ -257,6 +290,10 @@ pub struct Locomotive {
     rotors: Vec<usize>,
     wheelset_x0_m: Vec<f64>,
     mesh: GearMesh,
+    /// The same mesh without backlash, for the static solve (the loaded flank's equilibrium is
+    /// the same with the pinion turned on by b/r_b1), so Newton never meets the open backlash.
+    mesh_static: GearMesh,
+    static_mode: bool,
     stiffness: MeshStiffness,
     gear_ratio: f64,
     creep: CreepModel,
@@ -268,7 +305,13 @@ pub struct Locomotive {
     torque_nm: f64,
     mesh_force_n: Vec<f64>,
     creep_force_n: Vec<f64>,
-    bearing_force_n: Vec<[f64; 2]>,
+    /// Bearing seat on each motor housing: (forward, downward) offset from the motor CG, m.
+    seats: Vec<(f64, f64)>,
+    /// Drive-end and non-drive-end bearing of each motor.
+    bearings: Vec<[MotorBearing; 2]>,
+    /// First DOF of the rotor tilts (two per rotor: dx/ds, dz/ds).
+    tilt0: usize,
+    damage_from_s: f64,
 }
 
 impl std::fmt::Debug for Locomotive {
@@ -391,6 +434,7 @@ impl Locomotive {
             cz,
         };
         let mut wheelset_x0_m = Vec::with_capacity(nw);
+        let mut seats = Vec::with_capacity(nw);
         let mut w = 0;
         for (bi, (&xb, list)) in p
             .bogie_positions_m
@@ -436,7 +480,6 @@ impl Locomotive {
                 wheelset_x0_m.push(xw);
                 let ws = wheelsets[w];
                 let motor = motors[w];
-                let rotor = rotors[w];
                 let side = p.motor_sides[w];
                 links.push((
                     2,
@@ -490,21 +533,7 @@ impl Locomotive {
                         p.motor_hanger_damping_ns_m,
                     ),
                 ));
-                links.push((
-                    LINK_MOTOR_BEARING,
-                    link(
-                        rotor,
-                        0.0,
-                        0.0,
-                        motor,
-                        xp - xm,
-                        hm - hp,
-                        p.motor_bearing_stiffness_n_m,
-                        p.motor_bearing_damping_ns_m,
-                        p.motor_bearing_stiffness_n_m,
-                        p.motor_bearing_damping_ns_m,
-                    ),
-                ));
+                seats.push((xp - xm, hm - hp));
                 w += 1;
             }
         }
@@ -516,6 +545,7 @@ impl Locomotive {
             // Motors on both sides: the mesh element is evaluated with the side's centre line.
         }
         let mesh = GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?;
+        let mesh_static = GearMesh::new(&pair, gamma, 0.0, c_m)?;
         let gear_ratio = rb2 / rb1;
         let creep = CreepModel::new(CreepParams {
             wheel_radius_m: p.wheel_radius_m,
@@ -523,7 +553,18 @@ impl Locomotive {
         });
         let feed_forward_nm =
             p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
-        let dof = 3 * bodies.len();
+        let tilt0 = 3 * bodies.len();
+        let dof = tilt0 + 2 * nw;
+        let rotor_speed = p.speed_m_s / p.wheel_radius_m * (rb2 / rb1);
+        let mut bearings = Vec::with_capacity(nw);
+        for _ in 0..nw {
+            let life = &p.bearing_life;
+            let model = p.motor_bearing_model;
+            bearings.push([
+                MotorBearing::new(p.drive_end_bearing.clone(), model, life, rotor_speed)?,
+                MotorBearing::new(p.non_drive_end_bearing.clone(), model, life, rotor_speed)?,
+            ]);
+        }
         Ok(Locomotive {
             bodies,
             masses,
@@ -535,6 +576,8 @@ impl Locomotive {
             rotors,
             wheelset_x0_m,
             mesh,
+            mesh_static,
+            static_mode: true,
             stiffness,
             gear_ratio,
             creep,
@@ -545,7 +588,10 @@ impl Locomotive {
             torque_nm: 0.0,
             mesh_force_n: vec![0.0; nw],
             creep_force_n: vec![0.0; nw],
-            bearing_force_n: vec![[0.0; 2]; nw],
+            seats,
+            bearings,
+            tilt0,
+            damage_from_s: 0.0,
             p,
         })
     }
@@ -645,7 +691,7 @@ impl Vehicle for Locomotive {
         }
         // Spring–damper links.
         for k in 0..self.links.len() {
-            let (kind, l) = self.links[k];
+            let (_kind, l) = self.links[k];
             let (xa, za) = self.point(l.a, l.la, l.ha, x);
             let (xb, zb) = self.point(l.b, l.lb, l.hb, x);
             let (vxa, vza) = self.point(l.a, l.la, l.ha, v);
@@ -654,11 +700,6 @@ impl Vehicle for Locomotive {
             let fz = -l.kz * (za - zb) - l.cz * (vza - vzb);
             self.apply(l.a, l.la, l.ha, fx, fz, a);
             self.apply(l.b, l.lb, l.hb, -fx, -fz, a);
-            if kind == LINK_MOTOR_BEARING {
-                let w = self.rotors.iter().position(|&r| r == l.a).unwrap_or(0);
-                // Force of the rotor on the motor housing through the bearings, N.
-                self.bearing_force_n[w] = [-fx, -fz];
-            }
         }
         // Speed control: feed-forward torque ramped in, plus PI on the car body speed error.
         let dt = t_s - self.last_t_s;
@@ -676,6 +717,36 @@ impl Vehicle for Locomotive {
             + self.p.speed_gain_nm_s_m * err
             + self.p.speed_integral_gain_nm_m * self.integral_m;
         self.torque_nm = torque;
+        // Motor bearings at their axial stations of the rotor; reactions on the housing seat.
+        let accumulate = dt > 0.0 && t_s + 1e-12 >= self.damage_from_s;
+        let distance = self.p.speed_m_s * dt;
+        for j in 0..self.rotors.len() {
+            let ro = self.bodies[self.rotors[j]];
+            let mo = self.bodies[self.motors[j]];
+            let (ls, hs) = self.seats[j];
+            let (sx, sz) = self.point(self.motors[j], ls, hs, x);
+            let (svx, svz) = self.point(self.motors[j], ls, hs, v);
+            let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+            let speeds = [v[ro.r], -v[mo.r]];
+            for e in 0..2 {
+                let s_ax = self.bearings[j][e].params.axial_position_m;
+                let u = [x[ro.x] + s_ax * x[tx] - sx, x[ro.z] + s_ax * x[tz] - sz];
+                let du = [v[ro.x] + s_ax * v[tx] - svx, v[ro.z] + s_ax * v[tz] - svz];
+                let f = self.bearings[j][e].update(
+                    dt,
+                    self.p.bearing_substeps,
+                    u,
+                    du,
+                    speeds,
+                    accumulate.then_some(distance),
+                )?;
+                a[ro.x] += f[0];
+                a[ro.z] += f[1];
+                a[tx] += s_ax * f[0];
+                a[tz] += s_ax * f[1];
+                self.apply(self.motors[j], ls, hs, -f[0], -f[1], a);
+            }
+        }
         // Running resistance on the car body (forward speed = reference + perturbation).
         let car = self.bodies[self.car];
         a[car.x] -= self.p.resistance_n(self.p.speed_m_s + v[car.x]);
@@ -686,15 +757,20 @@ impl Vehicle for Locomotive {
             let ro = self.bodies[self.rotors[j]];
             let motor = self.motors[j];
             let side = self.p.motor_sides[j];
-            // Mesh (mirror the longitudinal axis for motors behind their axle).
+            // Mesh (mirror the longitudinal axis for motors behind their axle); the pinion sits
+            // at its axial station of the tilting rotor.
+            let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+            let sp = self.p.pinion_axial_position_m;
+            let pin = [x[ro.x] + sp * x[tx], x[ro.z] + sp * x[tz]];
+            let pin_v = [v[ro.x] + sp * v[tx], v[ro.z] + sp * v[tz]];
             let state = MeshState {
                 pinion_angle_rad: x[ro.r],
                 gear_angle_rad: x[ws.r],
                 pinion_rate_rad_s: v[ro.r],
                 gear_rate_rad_s: v[ws.r],
-                pinion_displacement_m: [side * x[ro.x], x[ro.z]],
+                pinion_displacement_m: [side * pin[0], pin[1]],
                 gear_displacement_m: [side * x[ws.x], x[ws.z]],
-                pinion_velocity_m_s: [side * v[ro.x], v[ro.z]],
+                pinion_velocity_m_s: [side * pin_v[0], pin_v[1]],
                 gear_velocity_m_s: [side * v[ws.x], v[ws.z]],
             };
             let exc = MeshExcitation {
@@ -703,10 +779,16 @@ impl Vehicle for Locomotive {
                 error_m: 0.0,
                 error_rate_m_s: 0.0,
             };
-            let mf = self.mesh.evaluate(&state, &exc);
+            let mf = if self.static_mode {
+                self.mesh_static.evaluate(&state, &exc)
+            } else {
+                self.mesh.evaluate(&state, &exc)
+            };
             self.mesh_force_n[j] = mf.line_force_n;
             a[ro.x] += side * mf.pinion_force_n[0];
             a[ro.z] += mf.pinion_force_n[1];
+            a[tx] += sp * side * mf.pinion_force_n[0];
+            a[tz] += sp * mf.pinion_force_n[1];
             a[ro.r] += mf.pinion_torque_nm + torque;
             a[ws.x] += side * mf.gear_force_n[0];
             a[ws.z] += mf.gear_force_n[1];
@@ -728,6 +810,9 @@ impl Vehicle for Locomotive {
             a[b.x] /= m;
             a[b.z] /= m;
             a[b.r] /= i;
+        }
+        for t in &mut a[self.tilt0..] {
+            *t /= self.p.rotor_tilt_inertia_kg_m2;
         }
         Ok(())
     }
@@ -756,12 +841,17 @@ impl Vehicle for Locomotive {
         }
         let omega = speed * (1.0 + 0.5 * (lo + hi)) / self.p.wheel_radius_m;
         let rb1 = self.mesh.pinion_base_radius_m();
-        let lead =
-            self.mesh.half_backlash_m() + self.feed_forward_nm / rb1 / self.stiffness.mean_n_m();
+        // Backlash, mesh deflection, and 50 µm more so the flanks start closed whatever the
+        // rotor's offset in its bearings; the static solve takes the surplus back.
+        let lead = self.feed_forward_nm / rb1 / self.stiffness.mean_n_m() + 50e-6;
         for j in 0..self.wheelsets.len() {
             v[self.bodies[self.wheelsets[j]].r] = omega;
             v[self.bodies[self.rotors[j]].r] = omega * self.gear_ratio;
             x[self.bodies[self.rotors[j]].r] = lead / rb1;
+            // The rotor rests on the lower rollers: half the clearance plus a little contact
+            // deflection, so the static solve starts with closed roller contacts.
+            let e = self.p.drive_end_bearing.geometry.diametral_clearance_m;
+            x[self.bodies[self.rotors[j]].z] = 0.5 * e + 5e-6;
         }
         (x, v)
     }
@@ -785,6 +875,85 @@ impl Vehicle for Locomotive {
 
     fn speed_m_s(&self) -> f64 {
         self.p.speed_m_s
+    }
+
+    /// Stage 0 solves with linear bearings (always in contact); stage 1 places every bearing
+    /// end just outside its clearance in the direction of its stage-0 load and solves with the
+    /// roller model, whose contacts are then closed.
+    fn static_stages(&self) -> usize {
+        if self.p.motor_bearing_model == MotorBearingModel::Roller {
+            2
+        } else {
+            1
+        }
+    }
+
+    fn set_static_stage(&mut self, stage: usize, x: &mut [f64]) {
+        if stage == self.static_stages() {
+            // Running: open the backlash behind the loaded flanks.
+            self.static_mode = false;
+            let turn = self.mesh.half_backlash_m() / self.mesh.pinion_base_radius_m();
+            for &r in &self.rotors {
+                x[self.bodies[r].r] += turn;
+            }
+            for pair in &mut self.bearings {
+                for b in pair.iter_mut() {
+                    b.linear_override = false;
+                }
+            }
+            return;
+        }
+        self.static_mode = true;
+        let linear = stage == 0 && self.static_stages() == 2;
+        for pair in &mut self.bearings {
+            for b in pair.iter_mut() {
+                b.linear_override = linear;
+            }
+        }
+        if stage != 1 {
+            return;
+        }
+        for j in 0..self.rotors.len() {
+            let ro = self.bodies[self.rotors[j]];
+            let (ls, hs) = self.seats[j];
+            let (sx, sz) = self.point(self.motors[j], ls, hs, x);
+            let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+            let s = [
+                self.bearings[j][0].params.axial_position_m,
+                self.bearings[j][1].params.axial_position_m,
+            ];
+            let mut target = [[0.0; 2]; 2];
+            for e in 0..2 {
+                let u = [x[ro.x] + s[e] * x[tx] - sx, x[ro.z] + s[e] * x[tz] - sz];
+                let norm = (u[0] * u[0] + u[1] * u[1]).sqrt().max(1e-12);
+                let gap = 0.5 * self.bearings[j][e].params.geometry.diametral_clearance_m + 5e-6;
+                target[e] = [u[0] / norm * gap, u[1] / norm * gap];
+            }
+            // Rotor translation and tilt that put both ends at their targets.
+            for (d, (i_t, i_x, seat)) in [(tx, ro.x, sx), (tz, ro.z, sz)].into_iter().enumerate() {
+                let tilt = (target[0][d] - target[1][d]) / (s[0] - s[1]);
+                x[i_t] = tilt;
+                x[i_x] = seat + target[0][d] - s[0] * tilt;
+            }
+        }
+    }
+
+    fn set_damage_start(&mut self, t_s: f64) {
+        self.damage_from_s = t_s;
+    }
+
+    fn bearing_reports(&self) -> Vec<BearingReport> {
+        let mut out = Vec::new();
+        for (j, pair) in self.bearings.iter().enumerate() {
+            for (b, end) in pair.iter().zip(["de", "nde"]) {
+                out.push(BearingReport {
+                    id: format!("{}-{end}", j + 1),
+                    designation: b.params.designation.clone(),
+                    damage: b.damage,
+                });
+            }
+        }
+        out
     }
 
     fn mesh_frequency_hz(&self) -> Option<f64> {
@@ -811,8 +980,15 @@ impl Vehicle for Locomotive {
             n.push(format!("motor_{w}_z_m"));
             n.push(format!("motor_{w}_acceleration_m_s2"));
             n.push(format!("rotor_{w}_speed_rad_s"));
-            n.push(format!("motor_bearing_{w}_fx_n"));
-            n.push(format!("motor_bearing_{w}_fz_n"));
+            for end in ["de", "nde"] {
+                n.push(format!("bearing_{w}_{end}_fx_n"));
+                n.push(format!("bearing_{w}_{end}_fz_n"));
+                n.push(format!("bearing_{w}_{end}_roller_1_load_n"));
+                n.push(format!("bearing_{w}_{end}_roller_1_friction_n"));
+                n.push(format!("bearing_{w}_{end}_cage_speed_rad_s"));
+                n.push(format!("bearing_{w}_{end}_damage_ratio_lp"));
+                n.push(format!("bearing_{w}_{end}_damage_ratio_iso"));
+            }
         }
         n
     }
@@ -840,9 +1016,26 @@ impl Vehicle for Locomotive {
             out[k + 4] = x[mo.z];
             out[k + 5] = a[mo.z];
             out[k + 6] = v[ro.r];
-            out[k + 7] = self.bearing_force_n[j][0];
-            out[k + 8] = self.bearing_force_n[j][1];
-            k += 9;
+            k += 7;
+            for b in &self.bearings[j] {
+                // Force of the rotor on the housing through the bearing, N.
+                out[k] = -b.force_on_rotor_n[0];
+                out[k + 1] = -b.force_on_rotor_n[1];
+                let (q, f, cage) = match b.roller() {
+                    Some(r) => (
+                        r.inner_loads_n()[0],
+                        r.inner_friction_n()[0],
+                        r.cage_speed_rad_s(),
+                    ),
+                    None => (0.0, 0.0, 0.0),
+                };
+                out[k + 2] = q;
+                out[k + 3] = f;
+                out[k + 4] = cage;
+                out[k + 5] = b.last_damage_ratio[0];
+                out[k + 6] = b.last_damage_ratio[1];
+                k += 7;
+            }
         }
     }
 }

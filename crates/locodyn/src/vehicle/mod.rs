@@ -4,9 +4,22 @@
 //!   forward speed. For flat-impact studies and validation.
 
 pub mod locomotive;
+pub mod motor_bearings;
 pub mod single_wheel;
 
 use crate::Result;
+use crate::life::miner::BearingDamage;
+
+/// Fatigue result of one motor bearing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingReport {
+    /// Identifier, e.g. `1-de` (motor 1, drive end).
+    pub id: String,
+    /// Designation.
+    pub designation: String,
+    /// Miner sums of both methods.
+    pub damage: BearingDamage,
+}
 
 pub use locomotive::{Locomotive, LocomotiveParams};
 pub use single_wheel::{SingleWheel, SingleWheelParams};
@@ -74,6 +87,24 @@ pub trait Vehicle {
     /// Gear mesh frequency f_m = z_gear·f_w at the reference speed, Hz, if the vehicle has gears.
     fn mesh_frequency_hz(&self) -> Option<f64> {
         None
+    }
+
+    /// Number of static-solve stages (a model with contacts that start open solves a
+    /// regularised problem first).
+    fn static_stages(&self) -> usize {
+        1
+    }
+
+    /// Switches to static stage `stage` (from 0; `static_stages()` means running), adjusting the
+    /// vehicle state `x` between stages.
+    fn set_static_stage(&mut self, _stage: usize, _x: &mut [f64]) {}
+
+    /// Bearing damage is accumulated from this time on (s), like the statistics.
+    fn set_damage_start(&mut self, _t_s: f64) {}
+
+    /// Fatigue results of every motor bearing.
+    fn bearing_reports(&self) -> Vec<BearingReport> {
+        Vec::new()
     }
 
     /// Names (with unit suffix) of the vehicle's own output channels.

@@ -1,0 +1,224 @@
+//! The two bearings of a traction motor (drive end at the pinion, non-drive end), each either a
+//! linear radial spring or the roller–cage dynamics model, and their fatigue damage per step.
+//!
+//! Each bearing sits at its own axial station of the rotor. The rotor translates and tilts
+//! (two tilt DOFs), so the pinion force and the rotor weight split between the two ends by
+//! their axial positions, the lever rule in the quasi-static limit (MODEL.md §5, last paragraph).
+//!
+//! Frames: the roller model measures angles from +x towards +z while the rotor turns the other
+//! way when running forward; the bearing therefore works in the mirrored frame (−x, z), where the
+//! rotor speed is positive. Forces come back mirrored.
+
+use crate::Result;
+use crate::bearing::BearingGeometry;
+use crate::bearing::dynamics::{BearingDynamicsParams, RingMotion, RollerBearing};
+use crate::bearing::rating::Ratings;
+use crate::life::iso281::{Contamination, Iso281Params, Lubrication};
+use crate::life::lundberg_palmgren::{LAMBDA_DEFAULT, LundbergPalmgren, RotatingRing};
+use crate::life::miner::{BearingDamage, BearingLifeModels};
+
+/// Which bearing model connects rotor and motor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MotorBearingModel {
+    /// Roller-by-roller dynamics with cage and traction (MODEL.md §5).
+    Roller,
+    /// A linear radial spring–damper per bearing (fast; for checks and parameter studies of
+    /// the vehicle only).
+    Linear,
+}
+
+/// Parameters of one motor bearing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorBearingParams {
+    /// Designation, for outputs.
+    pub designation: String,
+    /// Internal geometry, with the operating clearance.
+    pub geometry: BearingGeometry,
+    /// Axial position from the rotor centre of gravity, m (positive towards the pinion).
+    pub axial_position_m: f64,
+    /// Linear radial stiffness (linear model), N/m.
+    pub linear_stiffness_n_m: f64,
+    /// Radial damping (both models: the lubricant film and housing), N·s/m.
+    pub damping_ns_m: f64,
+}
+
+/// Lubrication and life settings shared by all motor bearings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BearingLifeSettings {
+    /// Base-oil viscosity at operating temperature, mm²/s.
+    pub viscosity_mm2_s: f64,
+    /// ISO 281 contamination factor e_C.
+    pub contamination_factor: f64,
+    /// Reliability, % (90 gives a_1 = 1).
+    pub reliability_percent: f64,
+    /// Lundberg–Palmgren λ.
+    pub lp_lambda: f64,
+}
+
+impl Default for BearingLifeSettings {
+    /// Grease with about 30 mm²/s base oil at operating temperature (estimate), e_C = 0.5
+    /// (sealed, greased for life, normal cleanliness: ISO 281 guide 0.8…0.6 above 100 mm,
+    /// 0.6…0.5 below, estimate), 90 % reliability, λ = 0.913 (bearing.md §5.3).
+    fn default() -> Self {
+        BearingLifeSettings {
+            viscosity_mm2_s: 30.0,
+            contamination_factor: 0.5,
+            reliability_percent: 90.0,
+            lp_lambda: LAMBDA_DEFAULT,
+        }
+    }
+}
+
+enum Element {
+    Linear { k: f64 },
+    Roller(Box<RollerBearing>),
+}
+
+/// One bearing in the running model.
+pub struct MotorBearing {
+    /// Its parameters.
+    pub params: MotorBearingParams,
+    element: Element,
+    life: BearingLifeModels,
+    /// Miner sums from the start of the statistics on.
+    pub damage: BearingDamage,
+    previous: RingMotion,
+    /// Force of the bearing on the rotor (x, z) in the vehicle frame, N.
+    pub force_on_rotor_n: [f64; 2],
+    /// Damage ratios of the last step (L–P, ISO 281).
+    pub last_damage_ratio: [f64; 2],
+    radial_loads: Vec<f64>,
+    /// Use the linear spring whatever the model (first static stage).
+    pub linear_override: bool,
+}
+
+impl MotorBearing {
+    /// A bearing for a rotor turning at `rotor_speed_rad_s` (rad/s, > 0 running forward).
+    pub fn new(
+        params: MotorBearingParams,
+        model: MotorBearingModel,
+        life: &BearingLifeSettings,
+        rotor_speed_rad_s: f64,
+    ) -> Result<Self> {
+        let g = &params.geometry;
+        let element = match model {
+            MotorBearingModel::Linear => Element::Linear {
+                k: params.linear_stiffness_n_m,
+            },
+            MotorBearingModel::Roller => {
+                let mut b = RollerBearing::new(g, &BearingDynamicsParams::for_geometry(g))?;
+                b.initialise(rotor_speed_rad_s, 0.0)?;
+                Element::Roller(Box::new(b))
+            }
+        };
+        let ratings = Ratings::from_geometry(g)?;
+        let rpm = rotor_speed_rad_s.abs() * 60.0 / (2.0 * std::f64::consts::PI);
+        let iso = Iso281Params {
+            dynamic_rating_n: ratings.dynamic_n,
+            fatigue_limit_n: ratings.fatigue_limit_n,
+            pitch_diameter_mm: g.pitch_diameter_m * 1e3,
+            reliability_percent: life.reliability_percent,
+            lubrication: Some(Lubrication {
+                viscosity_mm2_s: life.viscosity_mm2_s,
+                contamination: Contamination::Value(life.contamination_factor),
+                ep_additives: false,
+            }),
+        }
+        .at_speed(rpm.max(1.0))?;
+        let models = BearingLifeModels {
+            lundberg_palmgren: LundbergPalmgren::new(g, life.lp_lambda, RotatingRing::Inner)?,
+            iso281: iso,
+        };
+        Ok(MotorBearing {
+            radial_loads: vec![0.0; g.roller_count * g.rows.max(1)],
+            params,
+            element,
+            life: models,
+            damage: BearingDamage::default(),
+            previous: RingMotion::default(),
+            force_on_rotor_n: [0.0; 2],
+            last_damage_ratio: [0.0; 2],
+            linear_override: false,
+        })
+    }
+
+    /// The roller model, if this bearing has one.
+    pub fn roller(&self) -> Option<&RollerBearing> {
+        match &self.element {
+            Element::Roller(b) => Some(b),
+            Element::Linear { .. } => None,
+        }
+    }
+
+    /// Evaluates the bearing for the relative displacement `u` (rotor minus housing, m) and
+    /// velocity `du` (m/s) in the vehicle frame, and the ring speeds (rad/s, rotor sense).
+    /// With `dt_s > 0` the roller model advances over the step from the previous motion; with
+    /// `dt_s = 0` (static solve, start) it only evaluates. `accumulate` adds the step's damage.
+    pub fn update(
+        &mut self,
+        dt_s: f64,
+        substeps: usize,
+        u: [f64; 2],
+        du: [f64; 2],
+        speeds_rad_s: [f64; 2],
+        accumulate: Option<f64>,
+    ) -> Result<[f64; 2]> {
+        let motion = RingMotion {
+            displacement_m: [-u[0], u[1]],
+            velocity_m_s: [-du[0], du[1]],
+            inner_speed_rad_s: speeds_rad_s[0],
+            outer_speed_rad_s: speeds_rad_s[1],
+        };
+        let c = self.params.damping_ns_m;
+        let linear_k = self.params.linear_stiffness_n_m;
+        let element = if self.linear_override {
+            &mut Element::Linear { k: linear_k }
+        } else {
+            &mut self.element
+        };
+        let force = match element {
+            Element::Linear { k } => {
+                let f = [-*k * u[0] - c * du[0], -*k * u[1] - c * du[1]];
+                // Roller loads of the equivalent quasi-static distribution are not modelled for
+                // the linear spring: use the resultant on a single roller line for L–P.
+                let p = (f[0] * f[0] + f[1] * f[1]).sqrt();
+                self.radial_loads.iter_mut().for_each(|q| *q = 0.0);
+                self.radial_loads[0] = p;
+                f
+            }
+            Element::Roller(b) => {
+                let rf = if dt_s > 0.0 {
+                    b.advance(dt_s, substeps, &self.previous, &motion)?
+                } else {
+                    b.forces_at(&motion)
+                };
+                for (q, &l) in self.radial_loads.iter_mut().zip(b.inner_loads_n()) {
+                    *q = l;
+                }
+                [
+                    -rf.inner_force_n[0] - c * du[0],
+                    rf.inner_force_n[1] - c * du[1],
+                ]
+            }
+        };
+        self.previous = motion;
+        self.force_on_rotor_n = force;
+        if let Some(distance_m) = accumulate {
+            let revs =
+                (speeds_rad_s[0] - speeds_rad_s[1]).abs() * dt_s / (2.0 * std::f64::consts::PI);
+            let p = (force[0] * force[0] + force[1] * force[1]).sqrt();
+            let before = [
+                self.damage.lundberg_palmgren.damage(),
+                self.damage.iso281.damage(),
+            ];
+            self.damage
+                .step(&self.life, &self.radial_loads, p, revs, distance_m, dt_s);
+            self.last_damage_ratio = [
+                self.damage.lundberg_palmgren.damage() - before[0],
+                self.damage.iso281.damage() - before[1],
+            ];
+        }
+        Ok(force)
+    }
+}
