@@ -53,14 +53,37 @@
 //!
 //! # Integration
 //! The roller spin and orbit are stiff (traction slope ~30 s/m × kN loads / grams of mass gives
-//! eigenvalues ~10⁷ s⁻¹). Each bearing substep is one step of the two-stage linearly implicit
-//! Rosenbrock–W method ROS2 (Verwer, Spee, Blom & Hundsdorfer, SIAM J. Sci. Comput. 20, 1999):
-//! second order for any Jacobian approximation, L-stable with the exact one, γ = 1 + 1/√2. The
-//! Jacobian holds the analytic friction slopes dμ/dΔV, the pocket stiffness and damping and the
-//! pocket-friction regularisation; it couples every roller's (offset, orbit, spin) block with the
-//! cage speed and is solved exactly by block elimination (3×3 per roller + a scalar Schur
-//! complement for the cage), so one step costs O(Z). The slow dependence of the loads on the
-//! roller position is left out of the Jacobian, which a W-method tolerates.
+//! eigenvalues ~10⁷ s⁻¹, far beyond explicit RK4 at 10⁻⁵ s). Each bearing substep is one step
+//! of the two-stage linearly implicit Rosenbrock–W method ROS2 (Verwer, Spee, Blom &
+//! Hundsdorfer, SIAM J. Sci. Comput. 20, 1999): second order for any Jacobian approximation,
+//! L-stable with the exact one, γ = 1 + 1/√2.
+//! * The Jacobian holds the friction slopes, the pocket stiffness and damping, the centrifugal
+//!   load term and the pocket-friction regularisation. It couples every roller's (offset, orbit,
+//!   spin) block with the cage speed and is solved exactly by block elimination (a 2×2 inverse
+//!   per roller and a scalar Schur complement for the cage): O(Z) per solve.
+//! * Friction slopes are secants μ(ΔV)/ΔV, not tangents: positive on the falling branch of the
+//!   traction curve (no singular W), equal to the tangent at zero slip, and a roller that starts
+//!   a substep far out on the saturated branch relaxes towards rolling without overshooting
+//!   (with the tangent, whose slope is ~0 there, it did, and rollers spun up from rest or
+//!   entering the load zone went unstable).
+//! * The stages carry ∂f/∂t (the non-autonomous form of the method), including the roller
+//!   moving through the load field at its orbital speed (the position dependence J leaves out).
+//!   Without it ROS2 drops to first order on such stiff forced problems (shown on the stiff
+//!   Prothero–Robinson problem in the tests) and the traction forces converged only linearly.
+//! * The second stage uses the first-order expansion of the elastic loads about the prepared
+//!   point (exact whenever a roller enters or leaves the load zone): an O(h²) change of a stage
+//!   value, which keeps the order, and saves one power per loaded roller.
+//! * The ring motion is interpolated linearly over the vehicle step. The evaluation at the end
+//!   of a step is also the first of the next one when the next step starts where this one
+//!   ended: two evaluations per substep.
+//!
+//! Choosing the substeps: with Δt_v = 5·10⁻⁵ s, 5 substeps reproduce the paper's 10⁻⁵ s; the
+//! convergence tests show that roller loads, the equivalent (damage) load and the mean cage
+//! speed are converged to 10⁻⁴ or better already at 1–2 substeps, and only the short traction
+//! transients of rollers entering the load zone gain from more. The method is stable at one
+//! substep per vehicle step (tested from rest at 30 kN). Cost (criterion bench
+//! `benches/bearing.rs`, NU 214, 17 rollers): about 2.5 µs per substep on the development
+//! machine.
 
 use super::geometry::BearingGeometry;
 use super::traction::{TractionCurve, exp_fast, ln_fast};
@@ -409,8 +432,10 @@ mod ros2 {
     }
 }
 
-/// Precomputed constants of the model.
-#[derive(Debug, Clone)]
+/// Precomputed constants of the model. `Copy`, so that the hot functions take a local copy
+/// the optimiser can keep in registers (a reference into the model could alias the arrays
+/// written in the loops).
+#[derive(Debug, Clone, Copy)]
 struct Consts {
     z: usize,
     rows: f64,
@@ -441,8 +466,6 @@ struct Consts {
     /// unphysical, m.
     max_approach: f64,
     max_pocket_penetration: f64,
-    pocket_cos: Vec<f64>,
-    pocket_sin: Vec<f64>,
 }
 
 /// Declares the per-roller arrays (struct of arrays, each of length Z) of the model.
@@ -465,6 +488,8 @@ macro_rules! roller_arrays {
 }
 
 roller_arrays! {
+    /// cos and sin of the pocket angles 2πj/Z.
+    pocket_cos, pocket_sin,
     /// Inner and outer normal loads N_i, N_o, N.
     q_inner, q_outer,
     /// Traction forces on the roller at the inner and outer contact (along t), N.
@@ -583,7 +608,7 @@ impl Model {
     /// ∂f/∂t from the stored pieces and the rates of the current step's ring motion (the
     /// motion is linear in time over the step).
     fn refresh_time_derivative(&mut self) {
-        let c = &self.c;
+        let c = self.c;
         let z = c.z;
         let inv_dt = 1.0 / self.dt_vehicle;
         let (a, b) = (&self.start, &self.end);
@@ -644,7 +669,7 @@ impl Model {
     /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller at the point just
     /// evaluated (see the module docs for the equations), then the cage Schur complement.
     fn prepare(&mut self, g: f64, y: &[f64], motion: &RingMotion) {
-        let c = &self.c;
+        let c = self.c;
         let z = c.z;
         let vel = &y[2 + z..2 + 2 * z];
         let r = &mut self.r;
@@ -800,7 +825,7 @@ impl Model {
 impl ros2::LinearlyImplicit for Model {
     fn eval(&mut self, tau: f64, y: &[f64], f: &mut [f64], stage: ros2::Stage) {
         let m = self.motion(tau);
-        let c = &self.c;
+        let c = self.c;
         let z = c.z;
         let (prepare, second) = match stage {
             ros2::Stage::Prepare(g) => (Some(g), false),
@@ -826,7 +851,7 @@ impl ros2::LinearlyImplicit for Model {
         // Pass 1 — azimuths σ_j = σ_c + 2πj/Z + φ_j by rotations, and radial approaches.
         let mut large_offset = false;
         {
-            let (pc, ps) = (&c.pocket_cos[..z], &c.pocket_sin[..z]);
+            let (pc, ps) = (&r.pocket_cos[..z], &r.pocket_sin[..z]);
             let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
             for j in 0..z {
                 let cb = cc * pc[j] - sc * ps[j];
@@ -1132,11 +1157,11 @@ impl RollerBearing {
             cage_inertia: p.cage_inertia_kg_m2,
             max_approach: 0.02 * geometry.roller_diameter_m,
             max_pocket_penetration: 0.05 * geometry.roller_diameter_m,
-            pocket_cos,
-            pocket_sin,
         };
         let n = 2 + 3 * z;
-        let model = Model::new(c);
+        let mut model = Model::new(c);
+        model.r.pocket_cos = pocket_cos;
+        model.r.pocket_sin = pocket_sin;
         Ok(Self {
             model,
             state: vec![0.0; n],
@@ -1207,7 +1232,8 @@ impl RollerBearing {
     ///
     /// Allocation-free. If `start` equals the previous call's `end` (and the substep length is
     /// unchanged) the previous end evaluation is reused, so a step costs 2 model evaluations per
-    /// substep.
+    /// substep. Substeps: see the module documentation (1–2 suffice for the loads at
+    /// Δt_v = 5·10⁻⁵ s; 5 reproduce the paper's 10⁻⁵ s).
     pub fn advance(
         &mut self,
         dt_vehicle_s: f64,
@@ -1322,8 +1348,11 @@ impl RollerBearing {
         self.model.forces
     }
 
-    /// Forces averaged over the last vehicle step (trapezoidal rule over the substep ends), i.e.
-    /// impulse / Δt to second order.
+    /// Forces averaged over the last vehicle step (trapezoidal rule over the substep ends):
+    /// impulse / Δt to second order for the smooth normal loads. Traction transients shorter
+    /// than a substep (a roller entering the load zone, a pocket impact) are not resolved in
+    /// this mean; at 10⁻⁵ s substeps it can miss a few per cent of the friction-torque impulse
+    /// (see the angular-momentum test).
     pub fn mean_forces(&self) -> RingForces {
         self.mean
     }

@@ -26,7 +26,7 @@ impl TractionCurve {
     ///
     /// **Unverified**: recalled from memory of Tu, Shao & Mechefske (J. Mech. Sci. Technol. 2012)
     /// and Liu, Chen et al. (MSSP 2021), not checked against the originals (`bearing.md` §4.5,
-    /// tag [M]). It gives μ(0) = 0, a slope 29.7 s/m at zero slip, a peak μ ≈ 0.174 at
+    /// tag \[M\]). It gives μ(0) = 0, a slope 29.7 s/m at zero slip, a peak μ ≈ 0.174 at
     /// ΔV ≈ 0.018 m/s and μ → 0.1 at large slip. Replace it by measured values when available.
     pub fn placeholder() -> Self {
         Self {
@@ -128,7 +128,7 @@ impl TractionCurve {
         self.coefficient_and_slope(slip_m_s).0
     }
 
-    /// μ(ΔV) and dμ/dΔV (s/m) together; one exponential per call (the inlined [`exp_fast`]).
+    /// μ(ΔV) and dμ/dΔV (s/m) together; one exponential per call (inlined, branch-free).
     #[inline]
     pub fn coefficient_and_slope(&self, slip_m_s: f64) -> (f64, f64) {
         let s = slip_m_s.abs();
