@@ -26,6 +26,7 @@ fn bearing_step(c: &mut Criterion) {
     let dt = 5e-5;
     for &(name, substeps) in &[
         ("bearing_vehicle_step_5_substeps", 5usize),
+        ("bearing_vehicle_step_2_substeps", 2),
         ("bearing_vehicle_step_1_substep", 1),
     ] {
         let mut b = RollerBearing::new(&geometry, &params).expect("valid bearing");

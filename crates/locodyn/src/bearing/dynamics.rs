@@ -82,8 +82,9 @@
 //! speed are converged to 10⁻⁴ or better already at 1–2 substeps, and only the short traction
 //! transients of rollers entering the load zone gain from more. The method is stable at one
 //! substep per vehicle step (tested from rest at 30 kN). Cost (criterion bench
-//! `benches/bearing.rs`, NU 214, 17 rollers): about 2.5 µs per substep on the development
-//! machine.
+//! `benches/bearing.rs`, NU 214, 17 rollers, one vehicle step): ≈ 1.0·10⁵ instructions with
+//! 5 substeps, 6.6–10 µs on the (shared, 2-core) development machine; 4.5–5 µs with 2 and
+//! 2.0–2.7 µs with 1.
 
 use super::geometry::BearingGeometry;
 use super::traction::{TractionCurve, exp_fast, ln_fast};
@@ -785,10 +786,16 @@ impl Model {
             gk1[j] = g * k1;
             gk2[j] = g * k2;
             gk3[j] = g * k3;
-
-            // ∂f/∂t, split into the roller moving through the load field at its orbital speed
-            // (the position dependence J leaves out; "base") and terms linear in the rates of
-            // the ring motion, applied by `refresh_time_derivative`.
+            tsi[j] = dfi_ds;
+            tso[j] = dfo_ds;
+        }
+        // ∂f/∂t, split into the roller moving through the load field at its orbital speed (the
+        // position dependence J leaves out; "base") and terms linear in the rates of the ring
+        // motion, applied by `refresh_time_derivative`.
+        for j in 0..z {
+            let v = vel[j];
+            let outward = fb[j] >= 0.0;
+            let dfi_ds = tsi[j];
             let (cj, sj) = (cs[j], sn[j]);
             let dq_pos = lin_dq[j] * (dz * cj - dx * sj) * v;
             let dfb = (gz * cj - gx * sj) * v;
@@ -803,8 +810,6 @@ impl Model {
             let dgrav = -(gx * cj + gz * sj) * v;
             tli[j] = mu_i[j] * lin_dq[j];
             tlo[j] = mu_o[j] * lin_dq[j];
-            tsi[j] = dfi_ds;
-            tso[j] = dfo_ds;
             tcs[j] = cj;
             tsn[j] = sj;
             tbv[j] = (dfi + dfo + dgrav) * c.inv_m_rm;
@@ -992,50 +997,51 @@ impl ros2::LinearlyImplicit for Model {
             }
         }
 
-        // Pass 4 — resultants on the rings and the cage (scalar reductions).
+        // Pass 4 — cage torque (scalar reduction); the ring resultants only where they are
+        // outputs (not in the second stage, whose values are intermediate).
         {
             let wo = m.outer_speed_rad_s;
-            let (r_m, r_r) = (c.r_m, c.r_r);
-            let fric = r_r * c.mu_c;
-            let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
-            let (qi, qo, fin, fout, pk) = (
-                &r.q_inner[..z],
-                &r.q_outer[..z],
-                &r.f_inner[..z],
-                &r.f_outer[..z],
-                &r.pocket[..z],
-            );
-            let (ncv, rhov) = (&r.nc[..z], &r.rho[..z]);
-            let (mut fxi, mut fzi, mut fxo, mut fzo, mut ti, mut to, mut cage_torque) =
-                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-            let mut max_pen = f64::NEG_INFINITY;
+            let fric = c.r_r * c.mu_c;
+            let (pk, ncv, rhov) = (&r.pocket[..z], &r.nc[..z], &r.rho[..z]);
+            let mut cage_torque = 0.0;
             for j in 0..z {
-                let (cj, sj) = (cs[j], sn[j]);
-                let (ni, no, fi, fo) = (qi[j], qo[j], fin[j], fout[j]);
-                let f_drag = -c.roller_drag * r_m * (vel[j] - wo);
-                fxi += fi * sj - ni * cj;
-                fzi -= ni * sj + fi * cj;
-                let fot = fo + f_drag;
-                fxo += no * cj + fot * sj;
-                fzo += no * sj - fot * cj;
-                ti -= fi * c.r_i;
-                to -= fo * c.r_o + f_drag * r_m;
-                cage_torque -= pk[j] * r_m - fric * ncv[j] * rhov[j];
-                max_pen = max_pen.max((r_m * phi[j]).abs() - c.pocket_half);
+                cage_torque -= pk[j] * c.r_m - fric * ncv[j] * rhov[j];
             }
             let cage_drag = -c.cage_drag * (om_c - wo);
             f_head[0] = om_c;
             f_head[1] = (c.rows * cage_torque + cage_drag) * c.inv_ic;
-            let rows = c.rows;
-            self.forces = RingForces {
-                inner_force_n: [rows * fxi, rows * fzi],
-                outer_force_n: [rows * fxo, rows * fzo],
-                inner_torque_n_m: rows * ti,
-                outer_torque_n_m: rows * to - cage_drag,
-            };
-            self.max_penetration = max_pen;
+            if !second {
+                let r_m = c.r_m;
+                let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
+                let (qi, qo) = (&r.q_inner[..z], &r.q_outer[..z]);
+                let (fin, fout) = (&r.f_inner[..z], &r.f_outer[..z]);
+                let (mut fxi, mut fzi, mut fxo, mut fzo, mut ti, mut to) =
+                    (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+                let mut max_pen = f64::NEG_INFINITY;
+                for j in 0..z {
+                    let (cj, sj) = (cs[j], sn[j]);
+                    let (ni, no, fi, fo) = (qi[j], qo[j], fin[j], fout[j]);
+                    let f_drag = -c.roller_drag * r_m * (vel[j] - wo);
+                    fxi += fi * sj - ni * cj;
+                    fzi -= ni * sj + fi * cj;
+                    let fot = fo + f_drag;
+                    fxo += no * cj + fot * sj;
+                    fzo += no * sj - fot * cj;
+                    ti -= fi * c.r_i;
+                    to -= fo * c.r_o + f_drag * r_m;
+                    max_pen = max_pen.max((r_m * phi[j]).abs() - c.pocket_half);
+                }
+                let rows = c.rows;
+                self.forces = RingForces {
+                    inner_force_n: [rows * fxi, rows * fzi],
+                    outer_force_n: [rows * fxo, rows * fzo],
+                    inner_torque_n_m: rows * ti,
+                    outer_torque_n_m: rows * to - cage_drag,
+                };
+                self.max_penetration = max_pen;
+                self.max_approach = max_approach;
+            }
         }
-        self.max_approach = max_approach;
         if let Some(g) = prepare {
             self.prepare(g, y, &m);
         }
