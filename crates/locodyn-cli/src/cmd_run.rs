@@ -261,6 +261,7 @@ fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
     let mut cols: Vec<&[f64]> = vec![&freq];
     cols.extend(spectra.iter().map(|s| s.amplitude.as_slice()));
     write_columns(&dir.path("spectra.csv"), &header, &cols).context("writing spectra.csv")?;
+    write_duty_cycles(dir, case, out)?;
     // Plots: a time history and a spectrum per channel.
     std::fs::create_dir_all(dir.path("plots"))?;
     let fw = out.wheel_rotation_hz;
@@ -325,6 +326,48 @@ fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
     Ok(())
 }
 
+/// Duty cycle of every motor bearing (radial load bins × time fraction × mean speed) from the
+/// recorded histories, as CSV that bearing tools import (one file per bearing).
+fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
+    let find = |n: &str| out.channel_names.iter().position(|c| c == n);
+    let dt = case.run.output_interval_s;
+    for b in &out.bearings {
+        let (motor, end) = b.id.split_once('-').unwrap_or((&b.id, ""));
+        let (Some(ix), Some(iz), Some(ir)) = (
+            find(&format!("bearing_{motor}_{end}_fx_n")),
+            find(&format!("bearing_{motor}_{end}_fz_n")),
+            find(&format!("rotor_{motor}_speed_rad_s")),
+        ) else {
+            continue;
+        };
+        let loads: Vec<f64> = out.data[ix]
+            .iter()
+            .zip(&out.data[iz])
+            .map(|(x, z)| x.hypot(*z))
+            .collect();
+        let max = loads.iter().cloned().fold(0.0_f64, f64::max).max(1.0);
+        let mut duty = locodyn::life::miner::DutyCycle::uniform(max * 1.0001, 20)?;
+        for (p, w) in loads.iter().zip(&out.data[ir]) {
+            duty.add(*p, w.abs() * 60.0 / (2.0 * std::f64::consts::PI), dt);
+        }
+        let mut text =
+            String::from("load_min_n,load_max_n,load_n,time_fraction,mean_speed_rpm,revolutions\n");
+        for bin in duty.bins() {
+            text.push_str(&format!(
+                "{:.1},{:.1},{:.1},{:.6e},{:.2},{:.6e}\n",
+                bin.load_min_n,
+                bin.load_max_n,
+                bin.load_n,
+                bin.time_fraction,
+                bin.mean_speed_rpm,
+                bin.revolutions
+            ));
+        }
+        std::fs::write(dir.path(&format!("duty_cycle_bearing_{}.csv", b.id)), text)?;
+    }
+    Ok(())
+}
+
 fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64) {
     println!(
         "locodyn {} — case `{}`: {} km/h, {} s ({:.1} m), {} steps",
@@ -351,6 +394,17 @@ fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64) {
             s.rms(),
             s.max,
             s.min
+        );
+    }
+    for b in &out.bearings {
+        println!(
+            "bearing {:<6} {:<12} life L-P {:>10.4e} km, ISO 281 {:>10.4e} km (mean damage ratio {:.3e} / {:.3e})",
+            b.id,
+            b.designation,
+            b.damage.lundberg_palmgren.life_km(),
+            b.damage.iso281.life_km(),
+            b.damage.lundberg_palmgren.mean_damage_ratio(),
+            b.damage.iso281.mean_damage_ratio()
         );
     }
     println!(

@@ -143,7 +143,7 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.motor_bearings.linear_stiffness_n_m", "N/m", "Radial stiffness of each bearing in the linear model", "estimate: NU 2xx near 10 kN (bearing.md §4)", > 1e5, <= 1e11),
     p!("vehicle.locomotive.motor_bearings.damping_ns_m", "N*s/m", "Radial damping of each bearing (film and housing), both models", "estimate", >= 0.0, <= 1e7),
     p!("vehicle.locomotive.motor_bearings.rotor_tilt_inertia_kg_m2", "kg*m^2", "Rotor moment of inertia about a transverse axis through its centre of gravity", "estimate: a 0.9 m, 500 kg rotor", > 0.01, <= 1e4),
-    p!("vehicle.locomotive.motor_bearings.substeps", "-", "Bearing substeps per vehicle step (paper: 1e-5 s inside 5e-5 s)", "paper §2.4", >= 1.0, <= 1000.0),
+    p!("vehicle.locomotive.motor_bearings.substeps", "-", "Bearing substeps per vehicle step (paper: 1e-5 s inside 5e-5 s)", "2: damage within 0.1 % of 10 substeps, docs/convergence.md", >= 1.0, <= 1000.0),
     p!("vehicle.locomotive.motor_bearings.viscosity_mm2_s", "mm^2/s", "Base-oil viscosity of the grease at operating temperature (ISO 281 kappa)", "estimate", > 1.0, <= 10000.0),
     p!("vehicle.locomotive.motor_bearings.contamination_factor", "-", "ISO 281 contamination factor e_C", "estimate: sealed, greased for life, normal cleanliness (ISO 281 guide, bearing.md §1.10)", >= 0.0, <= 1.0),
     p!("vehicle.locomotive.motor_bearings.reliability_percent", "%", "Reliability of the lives (90 gives a_1 = 1)", "ISO 281", >= 90.0, <= 99.95),

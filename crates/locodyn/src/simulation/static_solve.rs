@@ -49,10 +49,10 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             for k in 0..m {
                 j[(k, k)] -= mu * scale;
             }
-            if let Some(dx) = j.lu().solve(&rhs) {
-                if dx.iter().all(|d| d.is_finite()) {
-                    break dx;
-                }
+            if let Some(dx) = j.lu().solve(&rhs)
+                && dx.iter().all(|d| d.is_finite())
+            {
+                break dx;
             }
             mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
             if mu > 1.0 {

@@ -118,7 +118,8 @@ pub struct LocomotiveParams {
     /// Rotor moment of inertia about a transverse axis through its centre of gravity, kg·m²
     /// (estimate: a 0.9 m long 500 kg rotor).
     pub rotor_tilt_inertia_kg_m2: f64,
-    /// Bearing substeps per vehicle step (paper: 1e-5 s inside 5e-5 s).
+    /// Bearing substeps per vehicle step: 2 (2.5e-5 s; the paper uses 1e-5 s). Mean damage
+    /// ratios agree within 0.1 % from 1 to 10 substeps (docs/convergence.md).
     pub bearing_substeps: usize,
     /// Lubrication and life settings of the motor bearings.
     pub bearing_life: BearingLifeSettings,
@@ -192,7 +193,7 @@ impl Default for LocomotiveParams {
             non_drive_end_bearing: default_bearing("NU214EG15", -0.45),
             pinion_axial_position_m: 0.60,
             rotor_tilt_inertia_kg_m2: 35.0,
-            bearing_substeps: 5,
+            bearing_substeps: 2,
             bearing_life: BearingLifeSettings::default(),
             gear: GearPairParams::hxd1c_estimate(),
             gear_half_backlash_m: 0.1e-3,
