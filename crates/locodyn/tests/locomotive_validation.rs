@@ -231,3 +231,31 @@ fn mesh_force_rms_converges() {
         "rail modes: {r_dt} vs {r_modes}"
     );
 }
+
+/// Another axle layout is a case edit, not new code: the Bo′Bo′ example case builds, carries
+/// its weight on its four wheelsets and runs (issue 3).
+#[test]
+fn bobo_layout_is_a_case_edit() {
+    let text = include_str!("../../../cases/bobo-locomotive.toml");
+    let mut case = Case::from_toml_str(
+        text,
+        &["run.duration_s=0.6".into(), "run.settle_time_s=0.2".into()],
+    )
+    .unwrap();
+    case.vehicle.locomotive.motor_bearings.model =
+        locodyn::vehicle::motor_bearings::MotorBearingModel::Linear;
+    let sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+    assert_eq!(sim.static_wheel_forces_n.len(), 4);
+    let p = case
+        .vehicle
+        .locomotive
+        .to_params(case.run.speed_kmh / 3.6)
+        .unwrap();
+    let total: f64 = 2.0 * sim.static_wheel_forces_n.iter().sum::<f64>();
+    assert!((total / (p.total_mass_kg() * GRAVITY_M_S2) - 1.0).abs() < 1e-3);
+    let out = run(&case);
+    assert!(
+        rms(&out, "wheel_1_rail_force_n") > 0.0
+            && out.channel_names.iter().any(|n| n == "gear_4_mesh_force_n")
+    );
+}
