@@ -196,7 +196,8 @@ fn label(name: &str) -> (String, &'static str) {
     (name.replace('_', " "), "-")
 }
 
-fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
+/// Writes the files of a run (summary, resolved case, time histories, spectra, plots, report).
+pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
     let summary = summary_json(case, out);
     std::fs::write(
         dir.path("summary.json"),

@@ -4,11 +4,13 @@ mod cmd_bearing;
 mod cmd_gear;
 mod cmd_init;
 mod cmd_run;
+mod cmd_study;
 mod cmd_track;
 mod exit;
 mod output;
 mod plot;
 mod report;
+mod study;
 
 use clap::{Parser, Subcommand};
 
@@ -32,6 +34,11 @@ enum Command {
     Gear(cmd_gear::GearArgs),
     /// Track tools: irregularity samples and spectra.
     Track(cmd_track::TrackArgs),
+    /// Parameter study (`paper`, `flat-length`, `speed` or a study file): many cases in
+    /// parallel, resumable, in shards; tables, plots and a report.
+    Study(cmd_study::StudyArgs),
+    /// Join the output folders of the shards of one study into one study table and report.
+    Merge(cmd_study::MergeArgs),
 }
 
 fn main() {
@@ -42,6 +49,8 @@ fn main() {
         Command::Bearing(args) => cmd_bearing::run(args),
         Command::Gear(args) => cmd_gear::run(args),
         Command::Track(args) => cmd_track::run(args),
+        Command::Study(args) => cmd_study::run(args),
+        Command::Merge(args) => cmd_study::run_merge(args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");
