@@ -989,10 +989,17 @@ pub fn expand(spec: &StudySpec, cli_set: &[String], seeds: Option<u32>) -> Resul
         info.case_hash = case_hash(case);
         let value = toml::Value::try_from(&*case).unwrap_or(toml::Value::Table(toml::Table::new()));
         for k in &keys {
-            if !info.values.contains_key(k)
-                && let Some(v) = resolved_value(&value, k)
-            {
-                info.values.insert(k.clone(), toml_to_json(&v));
+            let resolved = resolved_value(&value, k);
+            match (info.values.get_mut(k), resolved) {
+                // An integer grid value of a real-valued key reads as that real number.
+                (Some(v), Some(toml::Value::Float(_))) if v.is_i64() => {
+                    *v = json!(v.as_f64());
+                }
+                (Some(_), _) => {}
+                (None, Some(r)) => {
+                    info.values.insert(k.clone(), toml_to_json(&r));
+                }
+                (None, None) => {}
             }
         }
     }
