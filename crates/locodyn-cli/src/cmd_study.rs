@@ -107,6 +107,14 @@ pub fn run(args: StudyArgs) -> Result<()> {
     }
     let mut plan = study::expand(&spec, &args.set, args.seeds)?;
     plan.full_output |= args.full;
+    if plan.manifest.seeds.is_some_and(|n| n > 1)
+        && !plan.manifest.cases.iter().any(|c| c.irregularity)
+        && !args.quiet
+    {
+        eprintln!(
+            "note: the cases have no track irregularity (irregularity.kind = \"none\"), so their seed samples are the same computation; set irregularity.kind=spectrum for a spread"
+        );
+    }
     let shard = match &args.shard {
         Some(s) => Some(Shard::parse(s)?),
         None => Shard::from_env(|k| std::env::var(k).ok())?,
