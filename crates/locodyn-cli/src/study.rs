@@ -502,6 +502,12 @@ fn flatten_grid(
                 ));
             }
         };
+        if path == "name" {
+            return Err(bad(
+                &at,
+                "the study names its cases (<study>_<index>); allowed: any other case key".into(),
+            ));
+        }
         if path.split('.').any(|p| p.is_empty()) || !is_case_key(&path) {
             return Err(bad(
                 &at,
@@ -1979,11 +1985,29 @@ pub struct Figure {
     pub title: String,
 }
 
+/// Superscript digits of an exponent, e.g. `⁻¹³`.
+fn superscript(e: i32) -> String {
+    e.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
+                [d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect()
+}
+
 struct MetricPlot {
     name: &'static str,
     title: &'static str,
+    /// Quantity on the y axis.
     y_label: &'static str,
+    /// Unit of the plotted values ("" for ratios).
+    unit: &'static str,
+    /// Factor from the table's SI value to the plotted unit.
     scale: f64,
+    /// Show the values in a power-of-ten unit when they are very large or small.
+    power_of_ten: bool,
     y_scale: Scale,
     methods: &'static [(&'static str, Pick)],
 }
@@ -1992,33 +2016,41 @@ const PLOTS: &[MetricPlot] = &[
     MetricPlot {
         name: "wheel_force_rms",
         title: "RMS of the wheel–rail force",
-        y_label: "wheel–rail force RMS, kN",
+        y_label: "wheel–rail force RMS",
+        unit: "kN",
         scale: 1e-3,
+        power_of_ten: false,
         y_scale: Scale::Linear,
         methods: &[("", |m| m.wheel_force_rms_n)],
     },
     MetricPlot {
         name: "mesh_force_rms",
         title: "RMS of the gear mesh force",
-        y_label: "mesh force RMS, kN",
+        y_label: "mesh force RMS",
+        unit: "kN",
         scale: 1e-3,
+        power_of_ten: false,
         y_scale: Scale::Linear,
         methods: &[("", |m| m.mesh_force_rms_n)],
     },
     MetricPlot {
         name: "wheel_force_max",
         title: "Maximum wheel–rail force",
-        y_label: "wheel–rail force max, kN",
+        y_label: "wheel–rail force max",
+        unit: "kN",
         scale: 1e-3,
+        power_of_ten: false,
         y_scale: Scale::Linear,
         methods: &[("", |m| m.wheel_force_max_n)],
     },
     MetricPlot {
         name: "damage_ratio",
         title: "Mean fatigue damage ratio of the motor bearing",
-        y_label: "mean damage ratio per step, -",
+        y_label: "mean damage ratio per step",
+        unit: "",
         scale: 1.0,
-        y_scale: Scale::Log,
+        power_of_ten: true,
+        y_scale: Scale::Linear,
         methods: &[
             ("L–P", |m| m.lp.mean_damage_ratio),
             ("ISO 281", |m| m.iso.mean_damage_ratio),
@@ -2027,8 +2059,10 @@ const PLOTS: &[MetricPlot] = &[
     MetricPlot {
         name: "life_km",
         title: "Life mileage of the motor bearing",
-        y_label: "life mileage, km",
+        y_label: "life mileage",
+        unit: "km",
         scale: 1.0,
+        power_of_ten: true,
         y_scale: Scale::Linear,
         methods: &[("L–P", |m| m.lp.life_km), ("ISO 281", |m| m.iso.life_km)],
     },
@@ -2085,6 +2119,26 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
             if lines.is_empty() || lines.iter().all(|l| l.1.len() < 2) {
                 continue;
             }
+            // Large or tiny numbers (damage ratios, life in km) get a power-of-ten unit.
+            let peak = lines
+                .iter()
+                .flat_map(|l| l.2.iter())
+                .fold(0.0_f64, |m, y| m.max(y.abs()));
+            let e = if peak > 0.0 {
+                peak.log10().floor() as i32
+            } else {
+                0
+            };
+            let y_label = if mp.power_of_ten && !(-2..=4).contains(&e) {
+                let f = 10f64.powi(-e);
+                for l in &mut lines {
+                    l.2.iter_mut().for_each(|y| *y *= f);
+                }
+                format!("{}, 10{} {}", mp.y_label, superscript(e), mp.unit)
+            } else {
+                format!("{}, {}", mp.y_label, mp.unit)
+            };
+            let y_label = y_label.trim_end().to_string();
             let stem = format!("{}_{}", safe_stem(&sweep.label), mp.name);
             let title = format!(
                 "{} versus {}",
@@ -2100,7 +2154,7 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
                 &PlotSpec {
                     title: &format!("{title} — {}", manifest.study),
                     x_label: &axis_label(xk),
-                    y_label: mp.y_label,
+                    y_label: &y_label,
                     x_scale: Scale::Linear,
                     y_scale: mp.y_scale,
                     markers: &[],
