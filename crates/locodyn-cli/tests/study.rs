@@ -39,7 +39,7 @@ fn write_study(dir: &Path, n_lengths: usize, duration: f64) -> PathBuf {
     let lengths: Vec<String> = (0..n_lengths).map(|i| (10 * i).to_string()).collect();
     let text = format!(
         "name = \"tiny\"\n\
-         set = [\"run.duration_s={duration}\", \"run.settle_time_s=0.1\"]\n\
+         set = [\"run.duration_s={duration}\", \"run.settle_time_s=0.1\", \"run.output_interval_s=0.001\"]\n\
          [[sweep]]\nlabel = \"flat-length\"\nx = \"defects.0.length_mm\"\n\
          grid.\"defects.0.length_mm\" = [{}]\n\
          grid.\"run.speed_kmh\" = [60, 80]\n",
@@ -78,7 +78,7 @@ fn hidden_entries(dir: &Path) -> Vec<String> {
 }
 
 #[test]
-fn table_has_one_row_per_case_and_the_physics_of_a_plain_run() {
+fn table_has_one_row_per_case() {
     let dir = tempfile::tempdir().unwrap();
     let study = write_study(dir.path(), 2, 0.2);
     let out = dir.path().join("out");
@@ -133,42 +133,12 @@ fn table_has_one_row_per_case_and_the_physics_of_a_plain_run() {
         report.contains("<svg") && report.contains("+6.45 kN"),
         "figures and the paper's values"
     );
-    // The 10 mm, 80 km/h case is the same computation as `locodyn run` with those keys.
-    let case_dir = out.join("cases/tiny_0003");
     for f in ["summary.json", "case.toml", "log.txt"] {
-        assert!(case_dir.join(f).is_file(), "{f} missing in the case folder");
+        assert!(
+            out.join("cases/tiny_0003").join(f).is_file(),
+            "{f} missing in the case folder"
+        );
     }
-    let run_out = dir.path().join("run");
-    let (code, _, stderr) = locodyn(
-        &[
-            "run",
-            "-q",
-            "--out",
-            run_out.to_str().unwrap(),
-            "--set",
-            "run.duration_s=0.2",
-            "--set",
-            "run.settle_time_s=0.1",
-            "--set",
-            "defects.0.length_mm=10",
-            "--set",
-            "run.speed_kmh=80",
-        ],
-        dir.path(),
-    );
-    assert_eq!(code, 0, "{stderr}");
-    let a: serde_json::Value =
-        serde_json::from_slice(&read(&case_dir.join("summary.json"))).unwrap();
-    let b: serde_json::Value =
-        serde_json::from_slice(&read(&run_out.join("summary.json"))).unwrap();
-    assert_eq!(
-        a["wheels"], b["wheels"],
-        "same wheel–rail forces as a plain run"
-    );
-    assert_eq!(
-        a["channels"], b["channels"],
-        "same channel statistics as a plain run"
-    );
     // The healthy point (0 mm) has no defect at all.
     let healthy = std::fs::read_to_string(out.join("cases/tiny_0000/case.toml")).unwrap();
     assert!(
@@ -500,12 +470,12 @@ fn bad_study_files_exit_2_naming_the_key() {
 }
 
 #[test]
-fn full_case_folders_hold_the_files_of_a_plain_run() {
+fn full_case_folders_are_a_plain_run() {
     let dir = tempfile::tempdir().unwrap();
     let study = dir.path().join("one.toml");
     std::fs::write(
         &study,
-        "name = \"one\"\nset = [\"run.duration_s=0.2\", \"run.settle_time_s=0.1\"]\n[grid]\n\"run.speed_kmh\" = [70]\n",
+        "name = \"one\"\nset = [\"vehicle.model=single-wheel\", \"run.duration_s=0.2\", \"run.settle_time_s=0.1\", \"run.output_interval_s=0.001\"]\n[grid]\n\"run.speed_kmh\" = [70]\n",
     )
     .unwrap();
     let out = dir.path().join("out");
@@ -533,7 +503,11 @@ fn full_case_folders_hold_the_files_of_a_plain_run() {
             "--set",
             "run.settle_time_s=0.1",
             "--set",
+            "run.output_interval_s=0.001",
+            "--set",
             "run.speed_kmh=70",
+            "--set",
+            "vehicle.model=single-wheel",
         ],
         dir.path(),
     );
@@ -556,6 +530,12 @@ fn full_case_folders_hold_the_files_of_a_plain_run() {
         "a --full case folder has the files of `locodyn run` (plus log.txt)"
     );
     assert!(case.join("log.txt").is_file());
+    // The same computation: the same statistics and time histories as the plain run.
+    let a: serde_json::Value = serde_json::from_slice(&read(&case.join("summary.json"))).unwrap();
+    let b: serde_json::Value =
+        serde_json::from_slice(&read(&run_out.join("summary.json"))).unwrap();
+    assert_eq!(a["wheels"], b["wheels"], "same wheel–rail forces");
+    assert_eq!(a["channels"], b["channels"], "same channel statistics");
     assert_eq!(
         read(&case.join("timeseries.csv")),
         read(&run_out.join("timeseries.csv")),
