@@ -138,7 +138,7 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
 }
 
 fn stats_json(s: &locodyn::simulation::ChannelStats) -> serde_json::Value {
-    json!({"mean": s.mean(), "rms": s.rms(), "max": s.max, "min": s.min})
+    json!({"mean": s.mean(), "rms": s.rms(), "std": s.std(), "max": s.max, "min": s.min})
 }
 
 /// The summary.json document (DESIGN.md schema).
@@ -153,6 +153,15 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
         force["static"] = json!(f);
         wheels.push(json!({"id": format!("{}", j + 1), "force_n": force}));
     }
+    let gears: Vec<serde_json::Value> = out
+        .channel_names
+        .iter()
+        .zip(&out.stats)
+        .filter_map(|(n, s)| {
+            let id = n.strip_prefix("gear_")?.strip_suffix("_mesh_force_n")?;
+            Some(json!({"id": id, "mesh_force_n": stats_json(s)}))
+        })
+        .collect();
     json!({
         "locodyn_version": locodyn::VERSION,
         "case": case.name,
@@ -162,10 +171,24 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
         "statistics_from_s": case.run.settle_time_s,
         "distance_m": out.distance_m,
         "wheel_rotation_hz": out.wheel_rotation_hz,
-        "mesh_frequency_hz": serde_json::Value::Null,
+        "mesh_frequency_hz": out.mesh_frequency_hz,
         "wheels": wheels,
-        "gears": [],
-        "bearings": [],
+        "gears": gears,
+        "bearings": out.bearings.iter().map(|b| {
+            let method = |d: &locodyn::life::miner::DamageAccumulator| json!({
+                "damage": d.damage(),
+                "mean_damage_ratio": d.mean_damage_ratio(),
+                "max_damage_ratio": d.max_damage_ratio(),
+                "life_km": d.life_km(),
+                "life_revolutions": d.life_revolutions(),
+            });
+            json!({
+                "id": b.id,
+                "designation": b.designation,
+                "lundberg_palmgren": method(&b.damage.lundberg_palmgren),
+                "iso281": method(&b.damage.iso281),
+            })
+        }).collect::<Vec<_>>(),
         "channels": out.channel_names.iter().zip(&out.stats).map(|(n, s)| {
             let mut v = stats_json(s);
             v["name"] = json!(n);
@@ -177,6 +200,16 @@ pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
             "vehicle_steps": out.performance.steps,
         },
     })
+}
+
+/// Channels that get figures (the paper's Figures 5–9 set; every channel is in the CSV files):
+/// everything of wheel, wheelset, gear, motor and bearing 1, bogie 1, the car body, the
+/// single-wheel sprung mass, and the motor torque.
+fn plotted(name: &str) -> bool {
+    (name.contains("_1_") && !name.contains("excitation"))
+        || name.starts_with("car_body_acc")
+        || name.starts_with("sprung_mass")
+        || name == "motor_torque_nm"
 }
 
 /// Human-readable label and unit of a channel name like `wheel_1_rail_force_n`.
@@ -229,12 +262,19 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
     let mut cols: Vec<&[f64]> = vec![&freq];
     cols.extend(spectra.iter().map(|s| s.amplitude.as_slice()));
     write_columns(&dir.path("spectra.csv"), &header, &cols).context("writing spectra.csv")?;
+    write_duty_cycles(dir, case, out)?;
     // Plots: a time history and a spectrum per channel.
     std::fs::create_dir_all(dir.path("plots"))?;
     let fw = out.wheel_rotation_hz;
-    let markers = [(fw, "fw"), (2.0 * fw, "2fw"), (3.0 * fw, "3fw")];
+    let mut markers = vec![(fw, "fw"), (2.0 * fw, "2fw"), (3.0 * fw, "3fw")];
+    if let Some(fm) = out.mesh_frequency_hz {
+        markers.push((fm, "fm"));
+    }
     let mut figures = Vec::new();
     for (i, name) in out.channel_names.iter().enumerate() {
+        if !plotted(name) {
+            continue;
+        }
         let (what, unit) = label(name);
         let (t, y) = decimate_min_max(&out.time_s, &out.data[i], 4000)?;
         let stem = dir.path(&format!("plots/{name}_time"));
@@ -287,6 +327,48 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
     Ok(())
 }
 
+/// Duty cycle of every motor bearing (radial load bins × time fraction × mean speed) from the
+/// recorded histories, as CSV that bearing tools import (one file per bearing).
+fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
+    let find = |n: &str| out.channel_names.iter().position(|c| c == n);
+    let dt = case.run.output_interval_s;
+    for b in &out.bearings {
+        let (motor, end) = b.id.split_once('-').unwrap_or((&b.id, ""));
+        let (Some(ix), Some(iz), Some(ir)) = (
+            find(&format!("bearing_{motor}_{end}_fx_n")),
+            find(&format!("bearing_{motor}_{end}_fz_n")),
+            find(&format!("rotor_{motor}_speed_rad_s")),
+        ) else {
+            continue;
+        };
+        let loads: Vec<f64> = out.data[ix]
+            .iter()
+            .zip(&out.data[iz])
+            .map(|(x, z)| x.hypot(*z))
+            .collect();
+        let max = loads.iter().cloned().fold(0.0_f64, f64::max).max(1.0);
+        let mut duty = locodyn::life::miner::DutyCycle::uniform(max * 1.0001, 20)?;
+        for (p, w) in loads.iter().zip(&out.data[ir]) {
+            duty.add(*p, w.abs() * 60.0 / (2.0 * std::f64::consts::PI), dt);
+        }
+        let mut text =
+            String::from("load_min_n,load_max_n,load_n,time_fraction,mean_speed_rpm,revolutions\n");
+        for bin in duty.bins() {
+            text.push_str(&format!(
+                "{:.1},{:.1},{:.1},{:.6e},{:.2},{:.6e}\n",
+                bin.load_min_n,
+                bin.load_max_n,
+                bin.load_n,
+                bin.time_fraction,
+                bin.mean_speed_rpm,
+                bin.revolutions
+            ));
+        }
+        std::fs::write(dir.path(&format!("duty_cycle_bearing_{}.csv", b.id)), text)?;
+    }
+    Ok(())
+}
+
 fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64) {
     println!(
         "locodyn {} — case `{}`: {} km/h, {} s ({:.1} m), {} steps",
@@ -313,6 +395,17 @@ fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64) {
             s.rms(),
             s.max,
             s.min
+        );
+    }
+    for b in &out.bearings {
+        println!(
+            "bearing {:<6} {:<12} life L-P {:>10.4e} km, ISO 281 {:>10.4e} km (mean damage ratio {:.3e} / {:.3e})",
+            b.id,
+            b.designation,
+            b.damage.lundberg_palmgren.life_km(),
+            b.damage.iso281.life_km(),
+            b.damage.lundberg_palmgren.mean_damage_ratio(),
+            b.damage.iso281.mean_damage_ratio()
         );
     }
     println!(

@@ -1,6 +1,6 @@
 //! Track, contact and wheel-flat checks of VALIDATION.md against closed forms.
 
-use locodyn::case::{Case, DefectCase, DefectKind, VehicleModel};
+use locodyn::case::{Case, DefectCase, DefectKind, IrregularityKind, VehicleModel};
 use locodyn::simulation::{ExternalInputs, Simulation};
 use locodyn::solver::SecondOrderModel;
 use locodyn::solver::zhai::{State, Zhai};
@@ -10,6 +10,7 @@ use locodyn::track::{BallastedTrack, TrackParams};
 fn single_wheel_case() -> Case {
     let mut c = Case::default();
     c.vehicle.model = VehicleModel::SingleWheel;
+    c.irregularity.kind = IrregularityKind::None; // the flat alone
     c
 }
 
@@ -35,6 +36,7 @@ fn beam_on_elastic_foundation_static_deflection() {
     let mut case = healthy_case();
     case.track.ballast_shear_stiffness_n_m = 0.0;
     case.track.rail_min_wavelength_m = 0.3;
+    case.run.time_step_s = 1e-5; // Zhai stability with modes up to 23 kHz
     let p = case.track.to_params();
     let k = p.foundation_modulus_n_m2();
     let beta = (k / (4.0 * p.bending_stiffness_n_m2())).powf(0.25);
@@ -59,6 +61,7 @@ fn static_deflection_converges_in_modes() {
     for lmin in [2.18, 1.09, 0.545] {
         let mut case = healthy_case();
         case.track.rail_min_wavelength_m = lmin;
+        case.run.time_step_s = 1e-5;
         w.push(static_rail_deflection(&case).0);
     }
     let d1 = (w[1] - w[0]).abs();
@@ -255,12 +258,22 @@ fn flat_impact_versus_speed() {
     }
     let p0 = 12500.0 * 9.80665;
     for (i, (a, b)) in table.iter().enumerate() {
-        assert!(b.1 > a.1 && b.0 < a.0, "at {} km/h the 60 mm flat is harsher", speeds[i]);
+        assert!(
+            b.1 > a.1 && b.0 < a.0,
+            "at {} km/h the 60 mm flat is harsher",
+            speeds[i]
+        );
         assert!(a.1 > p0 && a.0 < p0);
     }
     for w in table.windows(2) {
-        assert!(w[1].0.1 > w[0].0.1 && w[1].1.1 > w[0].1.1, "peaks rise with speed");
-        assert!(w[1].0.0 < w[0].0.0 || w[1].0.0 == 0.0, "minima fall with speed");
+        assert!(
+            w[1].0.1 > w[0].0.1 && w[1].1.1 > w[0].1.1,
+            "peaks rise with speed"
+        );
+        assert!(
+            w[1].0.0 < w[0].0.0 || w[1].0.0 == 0.0,
+            "minima fall with speed"
+        );
     }
     let last = table[table.len() - 1];
     assert_eq!(last.1.0, 0.0, "the 60 mm flat loses contact at 140 km/h");

@@ -1,10 +1,12 @@
 //! Rolling bearings: geometry, ratings (ISO 281, ISO 76), kinematics, static load distribution,
 //! and the roller–cage dynamics model of the traction motor bearing.
 
+pub mod dynamics;
 pub mod geometry;
 pub mod kinematics;
 pub mod load_distribution;
 pub mod presets;
 pub mod rating;
+pub mod traction;
 
 pub use geometry::BearingGeometry;

@@ -71,7 +71,7 @@ impl Default for RunCase {
             duration_s: 10.0,
             speed_kmh: 80.0,
             time_step_s: 5e-5,
-            output_interval_s: 1e-4,
+            output_interval_s: 2e-4,
             settle_time_s: 0.5,
         }
     }
@@ -109,7 +109,7 @@ pub enum VehicleModel {
     SingleWheel,
 }
 
-pub use locomotive_case::{GearCase, LocomotiveCase, TractionCase};
+pub use locomotive_case::{GearCase, LocomotiveCase, MotorBearingsCase, TractionCase};
 
 /// Parameters of the single-wheel vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -273,7 +273,7 @@ pub struct IrregularityCase {
 impl Default for IrregularityCase {
     fn default() -> Self {
         IrregularityCase {
-            kind: IrregularityKind::None,
+            kind: IrregularityKind::Spectrum,
             spectrum: "fra-6".into(),
             min_wavelength_m: 1.0,
             max_wavelength_m: 50.0,
@@ -374,12 +374,12 @@ impl Case {
         let value = toml::Value::try_from(self)
             .map_err(|e| Error::Parse(format!("case cannot be represented: {e}")))?;
         params::check_ranges(&value)?;
-        if !(self
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-            && !self.name.is_empty())
-        {
+        let name_ok = !self.name.is_empty()
+            && self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+        if !name_ok {
             return Err(Error::invalid(
                 "name",
                 &self.name,
@@ -461,9 +461,13 @@ impl Case {
     pub fn wheel_count(&self) -> usize {
         match self.vehicle.model {
             VehicleModel::SingleWheel => 1,
-            VehicleModel::Locomotive => {
-                self.vehicle.locomotive.wheelset_positions_m.iter().map(Vec::len).sum()
-            }
+            VehicleModel::Locomotive => self
+                .vehicle
+                .locomotive
+                .wheelset_positions_m
+                .iter()
+                .map(Vec::len)
+                .sum(),
         }
     }
 

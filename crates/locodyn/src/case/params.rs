@@ -77,9 +77,14 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("run.duration_s", "s", "Simulated duration", "paper Figures 5-9 show 10 s windows (estimate)", > 0.0, <= 3600.0),
     p!("run.speed_kmh", "km/h", "Forward speed", "paper §3: 80 km/h", > 0.0, <= 400.0),
     p!("run.time_step_s", "s", "Vehicle-track time step (Zhai explicit, stable for omega_max*dt < 2)", "paper §2.4: 5e-5 s", > 1e-7, <= 1e-3),
-    p!("run.output_interval_s", "s", "Interval of the recorded time histories (a multiple of the time step)", "estimate: 10 kHz sampling", > 0.0, <= 1.0),
+    p!("run.output_interval_s", "s", "Interval of the recorded time histories (a multiple of the time step)", "estimate: 5 kHz sampling, above 3 f_m", > 0.0, <= 1.0),
     p!("run.settle_time_s", "s", "Start-up time excluded from statistics and spectra", "estimate", >= 0.0, <= 3600.0),
-    p!("vehicle.model", "-", "Vehicle model: locomotive (planar Co'Co' with traction drives) or single-wheel", "-"),
+    p!(
+        "vehicle.model",
+        "-",
+        "Vehicle model: locomotive (planar Co'Co' with traction drives) or single-wheel",
+        "-"
+    ),
     p!("vehicle.locomotive.car_body_mass_kg", "kg", "Car body mass", "estimate: 150 t service mass (dynamics.md §3.1 [C]) minus bogies, wheelsets, motors", > 1000.0, <= 1e6),
     p!("vehicle.locomotive.car_body_pitch_inertia_kg_m2", "kg*m^2", "Car body pitch inertia", "estimate (dynamics.md §3.4)", > 1.0, <= 1e9),
     p!("vehicle.locomotive.car_body_cg_height_m", "m", "Height of the car body centre of gravity above the rail", "estimate", >= 0.0, <= 5.0),
@@ -113,8 +118,36 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.motor_hanger_damping_ns_m", "N*s/m", "Motor hanger rod damping", "estimate", >= 0.0, <= 1e8),
     p!("vehicle.locomotive.motor_axle_bearing_stiffness_n_m", "N/m", "Motor suspension (motor-axle) bearing stiffness, both directions", "estimate (dynamics.md §3.4)", > 1e5, <= 1e11),
     p!("vehicle.locomotive.motor_axle_bearing_damping_ns_m", "N*s/m", "Motor suspension bearing damping", "estimate", >= 0.0, <= 1e8),
-    p!("vehicle.locomotive.motor_bearing_stiffness_n_m", "N/m", "Radial stiffness of the two motor bearings together (linear placeholder model)", "estimate: two NU 2xx bearings near 10 kN (bearing.md §4)", > 1e5, <= 1e11),
-    p!("vehicle.locomotive.motor_bearing_damping_ns_m", "N*s/m", "Radial damping of the motor bearings", "estimate", >= 0.0, <= 1e8),
+    p!(
+        "vehicle.locomotive.motor_bearings.model",
+        "-",
+        "Motor bearing model: roller (roller-cage dynamics, MODEL.md §5) or linear (radial springs)",
+        "-"
+    ),
+    p!(
+        "vehicle.locomotive.motor_bearings.drive_end_preset",
+        "-",
+        "Drive-end (pinion side) bearing: NU214EG15, NU2214EG15, NU2316-EST, NU318-EST",
+        "NTN EG15 catalogue geometry (bearing.md §3) [V]; -EST presets are estimates"
+    ),
+    p!(
+        "vehicle.locomotive.motor_bearings.non_drive_end_preset",
+        "-",
+        "Non-drive-end bearing preset",
+        "NTN EG15 catalogue geometry (bearing.md §3) [V]"
+    ),
+    p!("vehicle.locomotive.motor_bearings.drive_end_axial_position_m", "m", "Axial position of the drive-end bearing from the rotor centre of gravity (towards the pinion positive)", "estimate", >= -2.0, <= 2.0),
+    p!("vehicle.locomotive.motor_bearings.non_drive_end_axial_position_m", "m", "Axial position of the non-drive-end bearing from the rotor centre of gravity", "estimate", >= -2.0, <= 2.0),
+    p!("vehicle.locomotive.motor_bearings.pinion_axial_position_m", "m", "Axial position of the pinion from the rotor centre of gravity", "estimate", >= -3.0, <= 3.0),
+    p!("vehicle.locomotive.motor_bearings.operating_clearance_um", "um", "Diametral operating clearance of both bearings", "estimate: C3 class after fits and temperature, 20-50 um typical (bearing.md §3)", >= 0.0, <= 500.0),
+    p!("vehicle.locomotive.motor_bearings.linear_stiffness_n_m", "N/m", "Radial stiffness of each bearing in the linear model", "estimate: NU 2xx near 10 kN (bearing.md §4)", > 1e5, <= 1e11),
+    p!("vehicle.locomotive.motor_bearings.damping_ns_m", "N*s/m", "Radial damping of each bearing (film and housing), both models", "estimate", >= 0.0, <= 1e7),
+    p!("vehicle.locomotive.motor_bearings.rotor_tilt_inertia_kg_m2", "kg*m^2", "Rotor moment of inertia about a transverse axis through its centre of gravity", "estimate: a 0.9 m, 500 kg rotor", > 0.01, <= 1e4),
+    p!("vehicle.locomotive.motor_bearings.substeps", "-", "Bearing substeps per vehicle step (paper: 1e-5 s inside 5e-5 s)", "2: damage within 0.1 % of 10 substeps, docs/convergence.md", >= 1.0, <= 1000.0),
+    p!("vehicle.locomotive.motor_bearings.viscosity_mm2_s", "mm^2/s", "Base-oil viscosity of the grease at operating temperature (ISO 281 kappa)", "estimate", > 1.0, <= 10000.0),
+    p!("vehicle.locomotive.motor_bearings.contamination_factor", "-", "ISO 281 contamination factor e_C", "estimate: sealed, greased for life, normal cleanliness (ISO 281 guide, bearing.md §1.10)", >= 0.0, <= 1.0),
+    p!("vehicle.locomotive.motor_bearings.reliability_percent", "%", "Reliability of the lives (90 gives a_1 = 1)", "ISO 281", >= 90.0, <= 99.95),
+    p!("vehicle.locomotive.motor_bearings.lundberg_palmgren_lambda", "-", "Lundberg-Palmgren reduction factor lambda", "b_m x lambda_nu = 1.1 x 0.83 (bearing.md §5.3)", > 0.1, <= 2.0),
     p!("vehicle.locomotive.gear.module_mm", "mm", "Gear module", "estimate: gear-case clearance of a 1.25 m wheel (dynamics.md §3.4)", > 1.0, <= 30.0),
     p!("vehicle.locomotive.gear.teeth_pinion", "-", "Pinion teeth", "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)", >= 8.0, <= 200.0),
     p!("vehicle.locomotive.gear.teeth_gear", "-", "Gear wheel teeth", "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)", >= 8.0, <= 400.0),
@@ -128,7 +161,12 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.gear.poisson_ratio", "-", "Poisson ratio of the gears", "typical gear steel", > 0.0, <= 0.5),
     p!("vehicle.locomotive.gear.half_backlash_mm", "mm", "Half backlash along the line of action", "estimate", >= 0.0, <= 2.0),
     p!("vehicle.locomotive.gear.mesh_damping_ratio", "-", "Mesh damping ratio", "dynamics.md §4.4 [M]: 0.07-0.1 typical", >= 0.0, <= 1.0),
-    p!("vehicle.locomotive.traction.creep_law", "-", "Creep law: kalker-she, polach-dry, polach-wet", "dynamics.md §6"),
+    p!(
+        "vehicle.locomotive.traction.creep_law",
+        "-",
+        "Creep law: kalker-she, polach-dry, polach-wet",
+        "dynamics.md §6"
+    ),
     p!("vehicle.locomotive.traction.friction_coefficient", "-", "Friction coefficient of the Kalker + Shen-Hedrick-Elkins law", "estimate: locomotive adhesion level", > 0.0, <= 1.0),
     p!("vehicle.locomotive.traction.rail_crown_radius_m", "m", "Rail head crown radius (contact ellipse)", "CN60 (dynamics.md §6.2) [M]", > 0.01, <= 10.0),
     p!("vehicle.locomotive.traction.locomotive_resistance_a_n_kn", "N/kN", "Locomotive running resistance w = a + b v + c v^2: a", "[M] TB/T 1407 as commonly quoted; verify", >= 0.0, <= 20.0),
@@ -174,13 +212,13 @@ pub const PARAMS: &[ParamDoc] = &[
         "irregularity.kind",
         "-",
         "Track irregularity: none, spectrum (random sample of a PSD) or measured (CSV file)",
-        "-"
+        "the paper runs on a measured irregularity; an FRA class-6 sample stands in (estimate)"
     ),
     p!(
         "irregularity.spectrum",
         "-",
-        "PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk",
-        "dynamics.md §5"
+        "PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk, chinese-trunk-right, chinese-cwr60-left, chinese-cwr60-right",
+        "FRA class 6 (dynamics.md §5.1 [C])"
     ),
     p!("irregularity.min_wavelength_m", "m", "Shortest wavelength of the random sample", "dynamics.md §5.4: 0.5-50 m or 1-50 m common", > 0.01, <= 1000.0),
     p!("irregularity.max_wavelength_m", "m", "Longest wavelength of the random sample", "dynamics.md §5.4", > 0.01, <= 1000.0),
@@ -314,7 +352,8 @@ mod tests {
         }
         for p in PARAMS {
             assert!(
-                keys.iter().any(|k| k.trim_end_matches("[]") == p.key || k == p.key),
+                keys.iter()
+                    .any(|k| k.trim_end_matches("[]") == p.key || k == p.key),
                 "documented key {} not in the case",
                 p.key
             );

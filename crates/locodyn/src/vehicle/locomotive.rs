@@ -22,7 +22,12 @@
 //! couples rotor and wheelset; the electromagnetic torque acts on the rotor and its reaction on
 //! the motor housing; creep forces act at the contact, running resistance on the car body.
 
+use super::BearingReport;
+use super::motor_bearings::{
+    BearingLifeSettings, MotorBearing, MotorBearingModel, MotorBearingParams,
+};
 use super::{Vehicle, WheelForce, WheelKinematics};
+use crate::bearing::presets::preset;
 use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
 use crate::gear::geometry::{GearPair, GearPairParams};
@@ -102,11 +107,22 @@ pub struct LocomotiveParams {
     pub motor_axle_bearing_stiffness_n_m: f64,
     /// Motor suspension bearing damping, N·s/m (estimate).
     pub motor_axle_bearing_damping_ns_m: f64,
-    /// Radial stiffness of the two motor bearings together (rotor–motor), N/m (estimate:
-    /// two NU 2xx bearings of about 5e8 N/m each near 10 kN, bearing.md §4).
-    pub motor_bearing_stiffness_n_m: f64,
-    /// Radial damping of the motor bearings, N·s/m (estimate).
-    pub motor_bearing_damping_ns_m: f64,
+    /// Motor bearing model: roller dynamics or linear springs.
+    pub motor_bearing_model: MotorBearingModel,
+    /// Drive-end bearing (next to the pinion).
+    pub drive_end_bearing: MotorBearingParams,
+    /// Non-drive-end bearing.
+    pub non_drive_end_bearing: MotorBearingParams,
+    /// Axial position of the pinion from the rotor centre of gravity, m (estimate).
+    pub pinion_axial_position_m: f64,
+    /// Rotor moment of inertia about a transverse axis through its centre of gravity, kg·m²
+    /// (estimate: a 0.9 m long 500 kg rotor).
+    pub rotor_tilt_inertia_kg_m2: f64,
+    /// Bearing substeps per vehicle step: 2 (2.5e-5 s; the paper uses 1e-5 s). Mean damage
+    /// ratios agree within 0.1 % from 1 to 10 substeps (docs/convergence.md).
+    pub bearing_substeps: usize,
+    /// Lubrication and life settings of the motor bearings.
+    pub bearing_life: BearingLifeSettings,
     /// Gear pair.
     pub gear: GearPairParams,
     /// Half backlash along the line of action, m (estimate).
@@ -172,8 +188,13 @@ impl Default for LocomotiveParams {
             motor_hanger_damping_ns_m: 2.0e4,
             motor_axle_bearing_stiffness_n_m: 5.0e8,
             motor_axle_bearing_damping_ns_m: 5.0e4,
-            motor_bearing_stiffness_n_m: 1.0e9,
-            motor_bearing_damping_ns_m: 2.0e3,
+            motor_bearing_model: MotorBearingModel::Roller,
+            drive_end_bearing: default_bearing("NU2214EG15", 0.40),
+            non_drive_end_bearing: default_bearing("NU214EG15", -0.45),
+            pinion_axial_position_m: 0.60,
+            rotor_tilt_inertia_kg_m2: 35.0,
+            bearing_substeps: 2,
+            bearing_life: BearingLifeSettings::default(),
             gear: GearPairParams::hxd1c_estimate(),
             gear_half_backlash_m: 0.1e-3,
             gear_mesh_damping_ratio: 0.07,
@@ -186,6 +207,22 @@ impl Default for LocomotiveParams {
             speed_integral_gain_nm_m: 1500.0,
             torque_ramp_s: 0.0,
         }
+    }
+}
+
+/// A catalogue bearing at an axial station: C3-class bearing with an operating clearance of
+/// 30 µm after fits and temperature (estimate, bearing.md §3: 20–50 µm typical), linear
+/// stiffness 5e8 N/m (estimate: NU 2xx near 10 kN, bearing.md §4), damping 1 kN·s/m (estimate).
+pub fn default_bearing(name: &str, axial_position_m: f64) -> MotorBearingParams {
+    let p = preset(name).expect("built-in preset");
+    MotorBearingParams {
+        designation: p.designation.to_string(),
+        geometry: p
+            .geometry_with_clearance_m(30e-6)
+            .expect("valid preset geometry"),
+        axial_position_m,
+        linear_stiffness_n_m: 5.0e8,
+        damping_ns_m: 1.0e3,
     }
 }
 
@@ -209,7 +246,8 @@ impl LocomotiveParams {
         let davis = |c: &[f64; 3]| c[0] + c[1] * v + c[2] * v * v;
         let w_loco_kn = self.total_mass_kg() * GRAVITY_M_S2 / 1e3;
         let w_train_kn = self.trailing_mass_kg * GRAVITY_M_S2 / 1e3;
-        davis(&self.locomotive_resistance_n_kn) * w_loco_kn + davis(&self.trailing_resistance_n_kn) * w_train_kn
+        davis(&self.locomotive_resistance_n_kn) * w_loco_kn
+            + davis(&self.trailing_resistance_n_kn) * w_train_kn
     }
 }
 
@@ -239,9 +277,6 @@ struct Link {
     cz: f64,
 }
 
-/// Kinds of link, for output channels.
-const LINK_MOTOR_BEARING: usize = 5;
-
 /// The locomotive model.
 pub struct Locomotive {
     p: LocomotiveParams,
@@ -256,6 +291,10 @@ pub struct Locomotive {
     rotors: Vec<usize>,
     wheelset_x0_m: Vec<f64>,
     mesh: GearMesh,
+    /// The same mesh without backlash, for the static solve (the loaded flank's equilibrium is
+    /// the same with the pinion turned on by b/r_b1), so Newton never meets the open backlash.
+    mesh_static: GearMesh,
+    static_mode: bool,
     stiffness: MeshStiffness,
     gear_ratio: f64,
     creep: CreepModel,
@@ -267,12 +306,20 @@ pub struct Locomotive {
     torque_nm: f64,
     mesh_force_n: Vec<f64>,
     creep_force_n: Vec<f64>,
-    bearing_force_n: Vec<[f64; 2]>,
+    /// Bearing seat on each motor housing: (forward, downward) offset from the motor CG, m.
+    seats: Vec<(f64, f64)>,
+    /// Drive-end and non-drive-end bearing of each motor.
+    bearings: Vec<[MotorBearing; 2]>,
+    /// First DOF of the rotor tilts (two per rotor: dx/ds, dz/ds).
+    tilt0: usize,
+    damage_from_s: f64,
 }
 
 impl std::fmt::Debug for Locomotive {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Locomotive").field("wheelsets", &self.wheelsets.len()).finish()
+        f.debug_struct("Locomotive")
+            .field("wheelsets", &self.wheelsets.len())
+            .finish()
     }
 }
 
@@ -284,7 +331,10 @@ impl Locomotive {
             return Err(Error::invalid(
                 format!("{key}.wheelset_positions_m"),
                 format!("{:?}", p.wheelset_positions_m),
-                format!("allowed: one non-empty list per bogie ({} bogies)", p.bogie_positions_m.len()),
+                format!(
+                    "allowed: one non-empty list per bogie ({} bogies)",
+                    p.bogie_positions_m.len()
+                ),
             ));
         }
         if p.motor_sides.len() != nw || p.motor_sides.iter().any(|s| *s != 1.0 && *s != -1.0) {
@@ -299,54 +349,154 @@ impl Locomotive {
         let rb1 = pair.pinion.base_radius_m;
         let rb2 = pair.gear.base_radius_m;
         let centre_distance = pair.centre_distance_m;
-        let m_e = equivalent_mass(p.rotor_polar_inertia_kg_m2, p.wheelset_polar_inertia_kg_m2, rb1, rb2)?;
+        let m_e = equivalent_mass(
+            p.rotor_polar_inertia_kg_m2,
+            p.wheelset_polar_inertia_kg_m2,
+            rb1,
+            rb2,
+        )?;
         let c_m = mesh_damping(p.gear_mesh_damping_ratio, stiffness.mean_n_m(), m_e)?;
 
         let mut bodies = Vec::new();
         let mut masses = Vec::new();
         let mut add = |m: f64, i: f64, pitching: bool, bodies: &mut Vec<Body>| {
             let k = bodies.len();
-            bodies.push(Body { x: 3 * k, z: 3 * k + 1, r: 3 * k + 2, pitching });
+            bodies.push(Body {
+                x: 3 * k,
+                z: 3 * k + 1,
+                r: 3 * k + 2,
+                pitching,
+            });
             masses.push((m, i));
             k
         };
-        let car = add(p.car_body_mass_kg, p.car_body_pitch_inertia_kg_m2, true, &mut bodies);
+        let car = add(
+            p.car_body_mass_kg,
+            p.car_body_pitch_inertia_kg_m2,
+            true,
+            &mut bodies,
+        );
         let bogies: Vec<usize> = p
             .bogie_positions_m
             .iter()
-            .map(|_| add(p.bogie_mass_kg, p.bogie_pitch_inertia_kg_m2, true, &mut bodies))
+            .map(|_| {
+                add(
+                    p.bogie_mass_kg,
+                    p.bogie_pitch_inertia_kg_m2,
+                    true,
+                    &mut bodies,
+                )
+            })
             .collect();
-        let wheelsets: Vec<usize> =
-            (0..nw).map(|_| add(p.wheelset_mass_kg, p.wheelset_polar_inertia_kg_m2, false, &mut bodies)).collect();
-        let motors: Vec<usize> =
-            (0..nw).map(|_| add(p.motor_mass_kg, p.motor_pitch_inertia_kg_m2, true, &mut bodies)).collect();
-        let rotors: Vec<usize> =
-            (0..nw).map(|_| add(p.rotor_mass_kg, p.rotor_polar_inertia_kg_m2, false, &mut bodies)).collect();
+        let wheelsets: Vec<usize> = (0..nw)
+            .map(|_| {
+                add(
+                    p.wheelset_mass_kg,
+                    p.wheelset_polar_inertia_kg_m2,
+                    false,
+                    &mut bodies,
+                )
+            })
+            .collect();
+        let motors: Vec<usize> = (0..nw)
+            .map(|_| {
+                add(
+                    p.motor_mass_kg,
+                    p.motor_pitch_inertia_kg_m2,
+                    true,
+                    &mut bodies,
+                )
+            })
+            .collect();
+        let rotors: Vec<usize> = (0..nw)
+            .map(|_| {
+                add(
+                    p.rotor_mass_kg,
+                    p.rotor_polar_inertia_kg_m2,
+                    false,
+                    &mut bodies,
+                )
+            })
+            .collect();
 
         // Nominal geometry: (forward position from the car body CG, height above rail).
         let r = p.wheel_radius_m;
         let mut links = Vec::new();
-        let link = |a, la, ha, b, lb, hb, kx, cx, kz, cz| Link { a, la, ha, b, lb, hb, kx, cx, kz, cz };
+        let link = |a, la, ha, b, lb, hb, kx, cx, kz, cz| Link {
+            a,
+            la,
+            ha,
+            b,
+            lb,
+            hb,
+            kx,
+            cx,
+            kz,
+            cz,
+        };
         let mut wheelset_x0_m = Vec::with_capacity(nw);
+        let mut seats = Vec::with_capacity(nw);
         let mut w = 0;
-        for (bi, (&xb, list)) in p.bogie_positions_m.iter().zip(&p.wheelset_positions_m).enumerate() {
+        for (bi, (&xb, list)) in p
+            .bogie_positions_m
+            .iter()
+            .zip(&p.wheelset_positions_m)
+            .enumerate()
+        {
             let bogie = bogies[bi];
             let hc = p.car_body_cg_height_m;
             let hb = p.bogie_cg_height_m;
-            links.push((0, link(car, xb, hc - p.secondary_height_m, bogie, 0.0, hb - p.secondary_height_m,
-                0.0, 0.0, p.secondary_vertical_stiffness_n_m, p.secondary_vertical_damping_ns_m)));
-            links.push((1, link(car, xb, hc - p.traction_rod_height_m, bogie, 0.0, hb - p.traction_rod_height_m,
-                p.traction_rod_stiffness_n_m, p.traction_rod_damping_ns_m, 0.0, 0.0)));
+            links.push((
+                0,
+                link(
+                    car,
+                    xb,
+                    hc - p.secondary_height_m,
+                    bogie,
+                    0.0,
+                    hb - p.secondary_height_m,
+                    0.0,
+                    0.0,
+                    p.secondary_vertical_stiffness_n_m,
+                    p.secondary_vertical_damping_ns_m,
+                ),
+            ));
+            links.push((
+                1,
+                link(
+                    car,
+                    xb,
+                    hc - p.traction_rod_height_m,
+                    bogie,
+                    0.0,
+                    hb - p.traction_rod_height_m,
+                    p.traction_rod_stiffness_n_m,
+                    p.traction_rod_damping_ns_m,
+                    0.0,
+                    0.0,
+                ),
+            ));
             for &aw in list {
                 let xw = xb + aw;
                 wheelset_x0_m.push(xw);
                 let ws = wheelsets[w];
                 let motor = motors[w];
-                let rotor = rotors[w];
                 let side = p.motor_sides[w];
-                links.push((2, link(bogie, aw, hb - r, ws, 0.0, 0.0,
-                    p.primary_longitudinal_stiffness_n_m, p.primary_longitudinal_damping_ns_m,
-                    p.primary_vertical_stiffness_n_m, p.primary_vertical_damping_ns_m)));
+                links.push((
+                    2,
+                    link(
+                        bogie,
+                        aw,
+                        hb - r,
+                        ws,
+                        0.0,
+                        0.0,
+                        p.primary_longitudinal_stiffness_n_m,
+                        p.primary_longitudinal_damping_ns_m,
+                        p.primary_vertical_stiffness_n_m,
+                        p.primary_vertical_damping_ns_m,
+                    ),
+                ));
                 // Motor CG at axle height, offset to its side; pinion axis at the centre distance.
                 let (xm, hm) = (xw + side * p.motor_cg_offset_m, r);
                 let (xp, hp) = (
@@ -354,14 +504,37 @@ impl Locomotive {
                     r + centre_distance * p.pinion_elevation_rad.sin(),
                 );
                 let xn = xw + side * p.motor_nose_offset_m;
-                links.push((3, link(motor, xw - xm, hm - r, ws, 0.0, 0.0,
-                    p.motor_axle_bearing_stiffness_n_m, p.motor_axle_bearing_damping_ns_m,
-                    p.motor_axle_bearing_stiffness_n_m, p.motor_axle_bearing_damping_ns_m)));
-                links.push((4, link(motor, xn - xm, 0.0, bogie, xn - xb, hb - hm,
-                    0.0, 0.0, p.motor_hanger_stiffness_n_m, p.motor_hanger_damping_ns_m)));
-                links.push((LINK_MOTOR_BEARING, link(rotor, 0.0, 0.0, motor, xp - xm, hm - hp,
-                    p.motor_bearing_stiffness_n_m, p.motor_bearing_damping_ns_m,
-                    p.motor_bearing_stiffness_n_m, p.motor_bearing_damping_ns_m)));
+                links.push((
+                    3,
+                    link(
+                        motor,
+                        xw - xm,
+                        hm - r,
+                        ws,
+                        0.0,
+                        0.0,
+                        p.motor_axle_bearing_stiffness_n_m,
+                        p.motor_axle_bearing_damping_ns_m,
+                        p.motor_axle_bearing_stiffness_n_m,
+                        p.motor_axle_bearing_damping_ns_m,
+                    ),
+                ));
+                links.push((
+                    4,
+                    link(
+                        motor,
+                        xn - xm,
+                        0.0,
+                        bogie,
+                        xn - xb,
+                        hb - hm,
+                        0.0,
+                        0.0,
+                        p.motor_hanger_stiffness_n_m,
+                        p.motor_hanger_damping_ns_m,
+                    ),
+                ));
+                seats.push((xp - xm, hm - hp));
                 w += 1;
             }
         }
@@ -373,10 +546,26 @@ impl Locomotive {
             // Motors on both sides: the mesh element is evaluated with the side's centre line.
         }
         let mesh = GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?;
+        let mesh_static = GearMesh::new(&pair, gamma, 0.0, c_m)?;
         let gear_ratio = rb2 / rb1;
-        let creep = CreepModel::new(CreepParams { wheel_radius_m: p.wheel_radius_m, ..p.creep });
-        let feed_forward_nm = p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
-        let dof = 3 * bodies.len();
+        let creep = CreepModel::new(CreepParams {
+            wheel_radius_m: p.wheel_radius_m,
+            ..p.creep
+        });
+        let feed_forward_nm =
+            p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
+        let tilt0 = 3 * bodies.len();
+        let dof = tilt0 + 2 * nw;
+        let rotor_speed = p.speed_m_s / p.wheel_radius_m * (rb2 / rb1);
+        let mut bearings = Vec::with_capacity(nw);
+        for _ in 0..nw {
+            let life = &p.bearing_life;
+            let model = p.motor_bearing_model;
+            bearings.push([
+                MotorBearing::new(p.drive_end_bearing.clone(), model, life, rotor_speed)?,
+                MotorBearing::new(p.non_drive_end_bearing.clone(), model, life, rotor_speed)?,
+            ]);
+        }
         Ok(Locomotive {
             bodies,
             masses,
@@ -388,6 +577,8 @@ impl Locomotive {
             rotors,
             wheelset_x0_m,
             mesh,
+            mesh_static,
+            static_mode: true,
             stiffness,
             gear_ratio,
             creep,
@@ -398,7 +589,10 @@ impl Locomotive {
             torque_nm: 0.0,
             mesh_force_n: vec![0.0; nw],
             creep_force_n: vec![0.0; nw],
-            bearing_force_n: vec![[0.0; 2]; nw],
+            seats,
+            bearings,
+            tilt0,
+            damage_from_s: 0.0,
             p,
         })
     }
@@ -498,7 +692,7 @@ impl Vehicle for Locomotive {
         }
         // Spring–damper links.
         for k in 0..self.links.len() {
-            let (kind, l) = self.links[k];
+            let (_kind, l) = self.links[k];
             let (xa, za) = self.point(l.a, l.la, l.ha, x);
             let (xb, zb) = self.point(l.b, l.lb, l.hb, x);
             let (vxa, vza) = self.point(l.a, l.la, l.ha, v);
@@ -507,11 +701,6 @@ impl Vehicle for Locomotive {
             let fz = -l.kz * (za - zb) - l.cz * (vza - vzb);
             self.apply(l.a, l.la, l.ha, fx, fz, a);
             self.apply(l.b, l.lb, l.hb, -fx, -fz, a);
-            if kind == LINK_MOTOR_BEARING {
-                let w = self.rotors.iter().position(|&r| r == l.a).unwrap_or(0);
-                // Force of the rotor on the motor housing through the bearings, N.
-                self.bearing_force_n[w] = [-fx, -fz];
-            }
         }
         // Speed control: feed-forward torque ramped in, plus PI on the car body speed error.
         let dt = t_s - self.last_t_s;
@@ -520,11 +709,45 @@ impl Vehicle for Locomotive {
             self.integral_m += err * dt;
             self.last_t_s = t_s;
         }
-        let ramp = if self.p.torque_ramp_s > 0.0 { (t_s / self.p.torque_ramp_s).min(1.0) } else { 1.0 };
+        let ramp = if self.p.torque_ramp_s > 0.0 {
+            (t_s / self.p.torque_ramp_s).min(1.0)
+        } else {
+            1.0
+        };
         let torque = ramp * self.feed_forward_nm
             + self.p.speed_gain_nm_s_m * err
             + self.p.speed_integral_gain_nm_m * self.integral_m;
         self.torque_nm = torque;
+        // Motor bearings at their axial stations of the rotor; reactions on the housing seat.
+        let accumulate = dt > 0.0 && t_s + 1e-12 >= self.damage_from_s;
+        let distance = self.p.speed_m_s * dt;
+        for j in 0..self.rotors.len() {
+            let ro = self.bodies[self.rotors[j]];
+            let mo = self.bodies[self.motors[j]];
+            let (ls, hs) = self.seats[j];
+            let (sx, sz) = self.point(self.motors[j], ls, hs, x);
+            let (svx, svz) = self.point(self.motors[j], ls, hs, v);
+            let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+            let speeds = [v[ro.r], -v[mo.r]];
+            for e in 0..2 {
+                let s_ax = self.bearings[j][e].params.axial_position_m;
+                let u = [x[ro.x] + s_ax * x[tx] - sx, x[ro.z] + s_ax * x[tz] - sz];
+                let du = [v[ro.x] + s_ax * v[tx] - svx, v[ro.z] + s_ax * v[tz] - svz];
+                let f = self.bearings[j][e].update(
+                    dt,
+                    self.p.bearing_substeps,
+                    u,
+                    du,
+                    speeds,
+                    accumulate.then_some(distance),
+                )?;
+                a[ro.x] += f[0];
+                a[ro.z] += f[1];
+                a[tx] += s_ax * f[0];
+                a[tz] += s_ax * f[1];
+                self.apply(self.motors[j], ls, hs, -f[0], -f[1], a);
+            }
+        }
         // Running resistance on the car body (forward speed = reference + perturbation).
         let car = self.bodies[self.car];
         a[car.x] -= self.p.resistance_n(self.p.speed_m_s + v[car.x]);
@@ -535,15 +758,20 @@ impl Vehicle for Locomotive {
             let ro = self.bodies[self.rotors[j]];
             let motor = self.motors[j];
             let side = self.p.motor_sides[j];
-            // Mesh (mirror the longitudinal axis for motors behind their axle).
+            // Mesh (mirror the longitudinal axis for motors behind their axle); the pinion sits
+            // at its axial station of the tilting rotor.
+            let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+            let sp = self.p.pinion_axial_position_m;
+            let pin = [x[ro.x] + sp * x[tx], x[ro.z] + sp * x[tz]];
+            let pin_v = [v[ro.x] + sp * v[tx], v[ro.z] + sp * v[tz]];
             let state = MeshState {
                 pinion_angle_rad: x[ro.r],
                 gear_angle_rad: x[ws.r],
                 pinion_rate_rad_s: v[ro.r],
                 gear_rate_rad_s: v[ws.r],
-                pinion_displacement_m: [side * x[ro.x], x[ro.z]],
+                pinion_displacement_m: [side * pin[0], pin[1]],
                 gear_displacement_m: [side * x[ws.x], x[ws.z]],
-                pinion_velocity_m_s: [side * v[ro.x], v[ro.z]],
+                pinion_velocity_m_s: [side * pin_v[0], pin_v[1]],
                 gear_velocity_m_s: [side * v[ws.x], v[ws.z]],
             };
             let exc = MeshExcitation {
@@ -552,10 +780,16 @@ impl Vehicle for Locomotive {
                 error_m: 0.0,
                 error_rate_m_s: 0.0,
             };
-            let mf = self.mesh.evaluate(&state, &exc);
+            let mf = if self.static_mode {
+                self.mesh_static.evaluate(&state, &exc)
+            } else {
+                self.mesh.evaluate(&state, &exc)
+            };
             self.mesh_force_n[j] = mf.line_force_n;
             a[ro.x] += side * mf.pinion_force_n[0];
             a[ro.z] += mf.pinion_force_n[1];
+            a[tx] += sp * side * mf.pinion_force_n[0];
+            a[tz] += sp * mf.pinion_force_n[1];
             a[ro.r] += mf.pinion_torque_nm + torque;
             a[ws.x] += side * mf.gear_force_n[0];
             a[ws.z] += mf.gear_force_n[1];
@@ -565,7 +799,9 @@ impl Vehicle for Locomotive {
             a[self.bodies[motor].r] += torque;
             // Two identical wheels per wheelset.
             let normal = wheel_forces[j].normal_n;
-            let fx = self.creep.force_n(normal, self.p.speed_m_s + v[ws.x], r * v[ws.r]);
+            let fx = self
+                .creep
+                .force_n(normal, self.p.speed_m_s + v[ws.x], r * v[ws.r]);
             self.creep_force_n[j] = fx;
             a[ws.z] -= 2.0 * normal;
             a[ws.x] += 2.0 * fx;
@@ -575,6 +811,9 @@ impl Vehicle for Locomotive {
             a[b.x] /= m;
             a[b.z] /= m;
             a[b.r] /= i;
+        }
+        for t in &mut a[self.tilt0..] {
+            *t /= self.p.rotor_tilt_inertia_kg_m2;
         }
         Ok(())
     }
@@ -603,12 +842,17 @@ impl Vehicle for Locomotive {
         }
         let omega = speed * (1.0 + 0.5 * (lo + hi)) / self.p.wheel_radius_m;
         let rb1 = self.mesh.pinion_base_radius_m();
-        let lead = self.mesh.half_backlash_m()
-            + self.feed_forward_nm / rb1 / self.stiffness.mean_n_m();
+        // Backlash, mesh deflection, and 50 µm more so the flanks start closed whatever the
+        // rotor's offset in its bearings; the static solve takes the surplus back.
+        let lead = self.feed_forward_nm / rb1 / self.stiffness.mean_n_m() + 50e-6;
         for j in 0..self.wheelsets.len() {
             v[self.bodies[self.wheelsets[j]].r] = omega;
             v[self.bodies[self.rotors[j]].r] = omega * self.gear_ratio;
             x[self.bodies[self.rotors[j]].r] = lead / rb1;
+            // The rotor rests on the lower rollers: half the clearance plus a little contact
+            // deflection, so the static solve starts with closed roller contacts.
+            let e = self.p.drive_end_bearing.geometry.diametral_clearance_m;
+            x[self.bodies[self.rotors[j]].z] = 0.5 * e + 5e-6;
         }
         (x, v)
     }
@@ -634,6 +878,90 @@ impl Vehicle for Locomotive {
         self.p.speed_m_s
     }
 
+    /// Stage 0 solves with linear bearings (always in contact); stage 1 places every bearing
+    /// end just outside its clearance in the direction of its stage-0 load and solves with the
+    /// roller model, whose contacts are then closed.
+    fn static_stages(&self) -> usize {
+        if self.p.motor_bearing_model == MotorBearingModel::Roller {
+            2
+        } else {
+            1
+        }
+    }
+
+    fn set_static_stage(&mut self, stage: usize, x: &mut [f64]) {
+        if stage == self.static_stages() {
+            // Running: open the backlash behind the loaded flanks.
+            self.static_mode = false;
+            let turn = self.mesh.half_backlash_m() / self.mesh.pinion_base_radius_m();
+            for &r in &self.rotors {
+                x[self.bodies[r].r] += turn;
+            }
+            for pair in &mut self.bearings {
+                for b in pair.iter_mut() {
+                    b.linear_override = false;
+                }
+            }
+            return;
+        }
+        self.static_mode = true;
+        let linear = stage == 0 && self.static_stages() == 2;
+        for pair in &mut self.bearings {
+            for b in pair.iter_mut() {
+                b.linear_override = linear;
+            }
+        }
+        if stage != 1 {
+            return;
+        }
+        for j in 0..self.rotors.len() {
+            let ro = self.bodies[self.rotors[j]];
+            let (ls, hs) = self.seats[j];
+            let (sx, sz) = self.point(self.motors[j], ls, hs, x);
+            let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+            let s = [
+                self.bearings[j][0].params.axial_position_m,
+                self.bearings[j][1].params.axial_position_m,
+            ];
+            let mut target = [[0.0; 2]; 2];
+            for e in 0..2 {
+                let u = [x[ro.x] + s[e] * x[tx] - sx, x[ro.z] + s[e] * x[tz] - sz];
+                let norm = (u[0] * u[0] + u[1] * u[1]).sqrt().max(1e-12);
+                let gap = 0.5 * self.bearings[j][e].params.geometry.diametral_clearance_m + 5e-6;
+                target[e] = [u[0] / norm * gap, u[1] / norm * gap];
+            }
+            // Rotor translation and tilt that put both ends at their targets.
+            for (d, (i_t, i_x, seat)) in [(tx, ro.x, sx), (tz, ro.z, sz)].into_iter().enumerate() {
+                let tilt = (target[0][d] - target[1][d]) / (s[0] - s[1]);
+                x[i_t] = tilt;
+                x[i_x] = seat + target[0][d] - s[0] * tilt;
+            }
+        }
+    }
+
+    fn set_damage_start(&mut self, t_s: f64) {
+        self.damage_from_s = t_s;
+    }
+
+    fn bearing_reports(&self) -> Vec<BearingReport> {
+        let mut out = Vec::new();
+        for (j, pair) in self.bearings.iter().enumerate() {
+            for (b, end) in pair.iter().zip(["de", "nde"]) {
+                out.push(BearingReport {
+                    id: format!("{}-{end}", j + 1),
+                    designation: b.params.designation.clone(),
+                    damage: b.damage,
+                });
+            }
+        }
+        out
+    }
+
+    fn mesh_frequency_hz(&self) -> Option<f64> {
+        let fw = self.p.speed_m_s / (2.0 * std::f64::consts::PI * self.p.wheel_radius_m);
+        Some(self.p.gear.teeth_gear as f64 * fw)
+    }
+
     fn channel_names(&self) -> Vec<String> {
         let mut n = vec![
             "car_body_z_m".to_string(),
@@ -653,8 +981,15 @@ impl Vehicle for Locomotive {
             n.push(format!("motor_{w}_z_m"));
             n.push(format!("motor_{w}_acceleration_m_s2"));
             n.push(format!("rotor_{w}_speed_rad_s"));
-            n.push(format!("motor_bearing_{w}_fx_n"));
-            n.push(format!("motor_bearing_{w}_fz_n"));
+            for end in ["de", "nde"] {
+                n.push(format!("bearing_{w}_{end}_fx_n"));
+                n.push(format!("bearing_{w}_{end}_fz_n"));
+                n.push(format!("bearing_{w}_{end}_roller_1_load_n"));
+                n.push(format!("bearing_{w}_{end}_roller_1_friction_n"));
+                n.push(format!("bearing_{w}_{end}_cage_speed_rad_s"));
+                n.push(format!("bearing_{w}_{end}_damage_ratio_lp"));
+                n.push(format!("bearing_{w}_{end}_damage_ratio_iso"));
+            }
         }
         n
     }
@@ -682,9 +1017,26 @@ impl Vehicle for Locomotive {
             out[k + 4] = x[mo.z];
             out[k + 5] = a[mo.z];
             out[k + 6] = v[ro.r];
-            out[k + 7] = self.bearing_force_n[j][0];
-            out[k + 8] = self.bearing_force_n[j][1];
-            k += 9;
+            k += 7;
+            for b in &self.bearings[j] {
+                // Force of the rotor on the housing through the bearing, N.
+                out[k] = -b.force_on_rotor_n[0];
+                out[k + 1] = -b.force_on_rotor_n[1];
+                let (q, f, cage) = match b.roller() {
+                    Some(r) => (
+                        r.inner_loads_n()[0],
+                        r.inner_friction_n()[0],
+                        r.cage_speed_rad_s(),
+                    ),
+                    None => (0.0, 0.0, 0.0),
+                };
+                out[k + 2] = q;
+                out[k + 3] = f;
+                out[k + 4] = cage;
+                out[k + 5] = b.last_damage_ratio[0];
+                out[k + 6] = b.last_damage_ratio[1];
+                k += 7;
+            }
         }
     }
 }
