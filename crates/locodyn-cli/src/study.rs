@@ -2204,16 +2204,21 @@ fn signed(v: f64) -> String {
     }
 }
 
+/// Five significant digits for the report (positional from 1e-3 to 1e6).
 fn sig(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if (1e-3..1e6).contains(&v.abs()) {
-        format!("{v:.4}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if (1e-3..1e6).contains(&v.abs()) {
+        let decimals = (4 - v.abs().log10().floor() as i32).max(0) as usize;
+        let t = format!("{v:.decimals$}");
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        }
     } else {
-        format!("{v:.3e}")
+        format!("{v:.4e}")
     }
 }
 

@@ -34,12 +34,16 @@ fn locodyn_env(args: &[&str], cwd: &Path, env: &[(&str, &str)]) -> (i32, String,
     )
 }
 
-/// A small study: flat length × speed, `n_lengths` × 2 cases of `duration` s.
-fn write_study(dir: &Path, n_lengths: usize, duration: f64) -> PathBuf {
+/// A small study: flat length × speed, `n_lengths` × 2 cases of `duration` s. With `fast`, the
+/// motor bearings are linear springs (ten times faster than the roller model; the tables still
+/// hold bearing damage and life).
+fn write_study(dir: &Path, n_lengths: usize, duration: f64, fast: bool) -> PathBuf {
     let lengths: Vec<String> = (0..n_lengths).map(|i| (10 * i).to_string()).collect();
+    let model = if fast { "linear" } else { "roller" };
     let text = format!(
         "name = \"tiny\"\n\
-         set = [\"run.duration_s={duration}\", \"run.settle_time_s=0.1\", \"run.output_interval_s=0.001\"]\n\
+         set = [\"run.duration_s={duration}\", \"run.settle_time_s=0.1\", \"run.output_interval_s=0.001\", \
+                \"vehicle.locomotive.motor_bearings.model={model}\"]\n\
          [[sweep]]\nlabel = \"flat-length\"\nx = \"defects.0.length_mm\"\n\
          grid.\"defects.0.length_mm\" = [{}]\n\
          grid.\"run.speed_kmh\" = [60, 80]\n",
@@ -80,7 +84,7 @@ fn hidden_entries(dir: &Path) -> Vec<String> {
 #[test]
 fn table_has_one_row_per_case() {
     let dir = tempfile::tempdir().unwrap();
-    let study = write_study(dir.path(), 2, 0.2);
+    let study = write_study(dir.path(), 2, 0.2, false);
     let out = dir.path().join("out");
     let (code, stdout, stderr) = locodyn(
         &[
@@ -105,6 +109,17 @@ fn table_has_one_row_per_case() {
         assert_eq!(cells[col("status")], "ok");
         assert!(cells[col("wheel_force_rms_n")].parse::<f64>().unwrap() > 1e4);
         assert!(cells[col("mesh_force_rms_n")].parse::<f64>().unwrap() > 0.0);
+        // The reference locomotive reports its motor bearings: the drive end of motor 1 is
+        // the most damaged bearing of wheelset 1.
+        assert_eq!(cells[col("bearing")], "1-de");
+        for c in [
+            "lp_life_km",
+            "iso_life_km",
+            "lp_mean_damage_ratio",
+            "iso_mean_damage_ratio",
+        ] {
+            assert!(cells[col(c)].parse::<f64>().unwrap() > 0.0, "{c}: {line}");
+        }
     }
     // Case order: the last grid key varies fastest.
     let flat: Vec<&str> = lines[1..]
@@ -150,7 +165,7 @@ fn table_has_one_row_per_case() {
 #[test]
 fn killed_study_resumes_to_the_uninterrupted_table() {
     let dir = tempfile::tempdir().unwrap();
-    let study = write_study(dir.path(), 4, 0.6);
+    let study = write_study(dir.path(), 4, 0.6, true);
     let reference = dir.path().join("reference");
     let (code, _, stderr) = locodyn(
         &[
@@ -264,7 +279,7 @@ fn killed_study_resumes_to_the_uninterrupted_table() {
 #[test]
 fn shards_merged_equal_the_single_run() {
     let dir = tempfile::tempdir().unwrap();
-    let study = write_study(dir.path(), 3, 0.2);
+    let study = write_study(dir.path(), 3, 0.2, true);
     let s = study.to_str().unwrap();
     let single = dir.path().join("single");
     let (code, _, stderr) = locodyn(
@@ -338,7 +353,7 @@ fn shards_merged_equal_the_single_run() {
     // Folders of different studies do not merge.
     let other_dir = dir.path().join("other-study");
     std::fs::create_dir_all(&other_dir).unwrap();
-    let other_study = write_study(&other_dir, 1, 0.2);
+    let other_study = write_study(&other_dir, 1, 0.2, true);
     let other = dir.path().join("other");
     let (code, _, stderr) = locodyn(
         &[
