@@ -259,3 +259,28 @@ fn bobo_layout_is_a_case_edit() {
             && out.channel_names.iter().any(|n| n == "gear_4_mesh_force_n")
     );
 }
+
+/// Tooth profile deviations (load sharing) and a manufacturing error enter the mesh force:
+/// the mean force stays the torque's (within 0.5 %) while its fluctuation grows (issue 3).
+#[test]
+fn profile_deviation_and_manufacturing_error_excite_the_mesh() {
+    let mut base = short(healthy(), 1.0);
+    base.irregularity.kind = locodyn::case::IrregularityKind::None;
+    let ideal = run(&base);
+    let mut wavy = base.clone();
+    wavy.vehicle.locomotive.gear.profile_waviness_um = 2.0;
+    let wavy = run(&wavy);
+    let mut ecc = base.clone();
+    ecc.vehicle.locomotive.gear.eccentricity_error_um = 50.0;
+    let ecc = run(&ecc);
+    let s = |o: &RunOutput| o.stats[channel(o, "gear_1_mesh_force_n")];
+    for o in [&wavy, &ecc] {
+        assert!((s(o).mean() / s(&ideal).mean() - 1.0).abs() < 5e-3);
+        assert!(
+            s(o).std() > s(&ideal).std(),
+            "{} vs {}",
+            s(o).std(),
+            s(&ideal).std()
+        );
+    }
+}

@@ -74,6 +74,9 @@ pub struct GearCase {
     pub poisson_ratio: f64,
     pub half_backlash_mm: f64,
     pub mesh_damping_ratio: f64,
+    pub profile_waviness_um: f64,
+    pub profile_waviness_wavelength_mm: f64,
+    pub eccentricity_error_um: f64,
 }
 
 /// Creep, running resistance and speed control.
@@ -165,6 +168,9 @@ impl Default for LocomotiveCase {
                 poisson_ratio: g.poisson_ratio,
                 half_backlash_mm: p.gear_half_backlash_m * 1e3,
                 mesh_damping_ratio: p.gear_mesh_damping_ratio,
+                profile_waviness_um: p.gear_profile_waviness_m * 1e6,
+                profile_waviness_wavelength_mm: p.gear_profile_waviness_wavelength_m * 1e3,
+                eccentricity_error_um: p.gear_eccentricity_error_m * 1e6,
             },
             traction: TractionCase {
                 creep_law: p.creep.law,
@@ -266,6 +272,9 @@ impl LocomotiveCase {
             },
             gear_half_backlash_m: g.half_backlash_mm * 1e-3,
             gear_mesh_damping_ratio: g.mesh_damping_ratio,
+            gear_profile_waviness_m: g.profile_waviness_um * 1e-6,
+            gear_profile_waviness_wavelength_m: g.profile_waviness_wavelength_mm * 1e-3,
+            gear_eccentricity_error_m: g.eccentricity_error_um * 1e-6,
             creep: CreepParams {
                 law: t.creep_law,
                 friction: t.friction_coefficient,

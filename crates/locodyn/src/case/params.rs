@@ -161,6 +161,9 @@ pub const PARAMS: &[ParamDoc] = &[
     p!("vehicle.locomotive.gear.poisson_ratio", "-", "Poisson ratio of the gears", "typical gear steel", > 0.0, <= 0.5),
     p!("vehicle.locomotive.gear.half_backlash_mm", "mm", "Half backlash along the line of action", "estimate", >= 0.0, <= 2.0),
     p!("vehicle.locomotive.gear.mesh_damping_ratio", "-", "Mesh damping ratio", "dynamics.md §4.4 [M]: 0.07-0.1 typical", >= 0.0, <= 1.0),
+    p!("vehicle.locomotive.gear.profile_waviness_um", "um", "Tooth profile waviness amplitude of every pinion tooth (load sharing, Chen et al. 2020); 0 = ideal involutes", "-", >= -50.0, <= 50.0),
+    p!("vehicle.locomotive.gear.profile_waviness_wavelength_mm", "mm", "Wavelength of the profile waviness along the line of action", "estimate", > 0.1, <= 100.0),
+    p!("vehicle.locomotive.gear.eccentricity_error_um", "um", "Manufacturing/assembly error: amplitude of a once-per-pinion-revolution error along the line of action", "-", >= 0.0, <= 200.0),
     p!(
         "vehicle.locomotive.traction.creep_law",
         "-",

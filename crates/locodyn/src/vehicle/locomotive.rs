@@ -32,7 +32,7 @@ use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
 use crate::gear::geometry::{GearPair, GearPairParams};
 use crate::gear::mesh::{GearMesh, MeshExcitation, MeshState, equivalent_mass, mesh_damping};
-use crate::gear::tvms::{MeshStiffness, TvmsOptions};
+use crate::gear::tvms::{LoadedMeshTable, MeshStiffness, ProfileDeviation, TvmsOptions};
 use crate::{Error, Result};
 
 /// Parameters of the locomotive, SI. Defaults: an HXD1C-class Co′Co′ heavy-haul locomotive;
@@ -129,6 +129,15 @@ pub struct LocomotiveParams {
     pub gear_half_backlash_m: f64,
     /// Mesh damping ratio ζ (dynamics.md §4.4 [M]: 0.07–0.1 typical).
     pub gear_mesh_damping_ratio: f64,
+    /// Tooth profile waviness of every pinion tooth along the line of action: amplitude, m
+    /// (0: ideal involutes). Enters through load sharing among the pairs that could be in
+    /// contact (Chen et al. 2020 approach, dynamics.md §4.4), tabulated at the feed-forward load.
+    pub gear_profile_waviness_m: f64,
+    /// Wavelength of the profile waviness along the line of action, m.
+    pub gear_profile_waviness_wavelength_m: f64,
+    /// Manufacturing/assembly error along the line of action: amplitude of a once-per-pinion-
+    /// revolution (eccentricity) error, m.
+    pub gear_eccentricity_error_m: f64,
     /// Creep force model.
     pub creep: CreepParams,
     /// Davis running resistance of the locomotive w = a + b·v + c·v², N per kN of weight, v in
@@ -198,6 +207,9 @@ impl Default for LocomotiveParams {
             gear: GearPairParams::hxd1c_estimate(),
             gear_half_backlash_m: 0.1e-3,
             gear_mesh_damping_ratio: 0.07,
+            gear_profile_waviness_m: 0.0,
+            gear_profile_waviness_wavelength_m: 5e-3,
+            gear_eccentricity_error_m: 0.0,
             creep: CreepParams::default(),
             locomotive_resistance_n_kn: [1.20, 0.0065, 0.000279],
             trailing_mass_kg: 5.0e6,
@@ -296,6 +308,8 @@ pub struct Locomotive {
     mesh_static: GearMesh,
     static_mode: bool,
     stiffness: MeshStiffness,
+    /// Loaded mesh stiffness and excitation with tooth profile deviations, if any.
+    loaded: Option<LoadedMeshTable>,
     gear_ratio: f64,
     creep: CreepModel,
     dof: usize,
@@ -554,6 +568,21 @@ impl Locomotive {
         });
         let feed_forward_nm =
             p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
+        let loaded = if p.gear_profile_waviness_m != 0.0 {
+            let dev = ProfileDeviation::Sinusoidal {
+                offset_m: 0.0,
+                amplitude_m: p.gear_profile_waviness_m,
+                wavelength_m: p.gear_profile_waviness_wavelength_m,
+                phase_rad: 0.0,
+            };
+            Some(LoadedMeshTable::new(
+                &stiffness,
+                &[dev],
+                (feed_forward_nm / rb1).max(1.0),
+            )?)
+        } else {
+            None
+        };
         let tilt0 = 3 * bodies.len();
         let dof = tilt0 + 2 * nw;
         let rotor_speed = p.speed_m_s / p.wheel_radius_m * (rb2 / rb1);
@@ -580,6 +609,7 @@ impl Locomotive {
             mesh_static,
             static_mode: true,
             stiffness,
+            loaded,
             gear_ratio,
             creep,
             dof,
@@ -774,11 +804,26 @@ impl Vehicle for Locomotive {
                 pinion_velocity_m_s: [side * pin_v[0], pin_v[1]],
                 gear_velocity_m_s: [side * v[ws.x], v[ws.z]],
             };
+            let (theta, rate) = (x[ro.r], v[ro.r]);
+            let ecc = self.p.gear_eccentricity_error_m;
+            let mut k_f = self.stiffness.at_pinion_angle(theta);
+            let mut err = ecc * theta.sin();
+            let mut err_rate = ecc * theta.cos() * rate;
+            if let Some(t) = &self.loaded {
+                let (k, e) = t.at_pinion_angle(theta);
+                k_f = k;
+                err += e;
+                // Rate of the tabulated excitation by a central difference over a small angle.
+                let h = 1e-4;
+                let slope =
+                    (t.at_pinion_angle(theta + h).1 - t.at_pinion_angle(theta - h).1) / (2.0 * h);
+                err_rate += slope * rate;
+            }
             let exc = MeshExcitation {
-                forward_stiffness_n_m: self.stiffness.at_pinion_angle(x[ro.r]),
-                backward_stiffness_n_m: self.stiffness.back_flank_at_pinion_angle(x[ro.r]),
-                error_m: 0.0,
-                error_rate_m_s: 0.0,
+                forward_stiffness_n_m: k_f,
+                backward_stiffness_n_m: self.stiffness.back_flank_at_pinion_angle(theta),
+                error_m: err,
+                error_rate_m_s: err_rate,
             };
             let mf = if self.static_mode {
                 self.mesh_static.evaluate(&state, &exc)
