@@ -140,95 +140,9 @@ impl Default for SingleWheelCase {
     }
 }
 
-/// The ballasted track, per rail seat (see [`crate::track::TrackParams`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TrackCase {
-    /// Rail Young's modulus, Pa.
-    pub rail_youngs_modulus_pa: f64,
-    /// Rail second moment of area, m⁴.
-    pub rail_second_moment_m4: f64,
-    /// Rail mass per metre, kg/m.
-    pub rail_mass_kg_m: f64,
-    /// Modal damping ratio of the rail bending modes.
-    pub rail_modal_damping_ratio: f64,
-    /// Shortest rail mode wavelength kept, m.
-    pub rail_min_wavelength_m: f64,
-    /// Rail pad stiffness, N/m.
-    pub pad_stiffness_n_m: f64,
-    /// Rail pad damping, N·s/m.
-    pub pad_damping_ns_m: f64,
-    /// Half-sleeper mass, kg.
-    pub sleeper_mass_kg: f64,
-    /// Sleeper spacing, m.
-    pub sleeper_spacing_m: f64,
-    /// Sleeper bays of the periodic track.
-    pub sleeper_count: usize,
-    /// Ballast mass per rail seat, kg.
-    pub ballast_mass_kg: f64,
-    /// Ballast stiffness, N/m.
-    pub ballast_stiffness_n_m: f64,
-    /// Ballast damping, N·s/m.
-    pub ballast_damping_ns_m: f64,
-    /// Ballast shear stiffness, N/m.
-    pub ballast_shear_stiffness_n_m: f64,
-    /// Ballast shear damping, N·s/m.
-    pub ballast_shear_damping_ns_m: f64,
-    /// Subgrade stiffness, N/m.
-    pub subgrade_stiffness_n_m: f64,
-    /// Subgrade damping, N·s/m.
-    pub subgrade_damping_ns_m: f64,
-}
-
-impl Default for TrackCase {
-    fn default() -> Self {
-        let p = crate::track::TrackParams::default();
-        TrackCase {
-            rail_youngs_modulus_pa: p.rail_youngs_modulus_pa,
-            rail_second_moment_m4: p.rail_second_moment_m4,
-            rail_mass_kg_m: p.rail_mass_kg_m,
-            rail_modal_damping_ratio: p.rail_modal_damping_ratio,
-            rail_min_wavelength_m: p.rail_min_wavelength_m,
-            pad_stiffness_n_m: p.pad_stiffness_n_m,
-            pad_damping_ns_m: p.pad_damping_ns_m,
-            sleeper_mass_kg: p.sleeper_mass_kg,
-            sleeper_spacing_m: p.sleeper_spacing_m,
-            sleeper_count: p.sleeper_count,
-            ballast_mass_kg: p.ballast_mass_kg,
-            ballast_stiffness_n_m: p.ballast_stiffness_n_m,
-            ballast_damping_ns_m: p.ballast_damping_ns_m,
-            ballast_shear_stiffness_n_m: p.ballast_shear_stiffness_n_m,
-            ballast_shear_damping_ns_m: p.ballast_shear_damping_ns_m,
-            subgrade_stiffness_n_m: p.subgrade_stiffness_n_m,
-            subgrade_damping_ns_m: p.subgrade_damping_ns_m,
-        }
-    }
-}
-
-impl TrackCase {
-    /// The track parameters in SI.
-    pub fn to_params(&self) -> crate::track::TrackParams {
-        crate::track::TrackParams {
-            rail_youngs_modulus_pa: self.rail_youngs_modulus_pa,
-            rail_second_moment_m4: self.rail_second_moment_m4,
-            rail_mass_kg_m: self.rail_mass_kg_m,
-            rail_modal_damping_ratio: self.rail_modal_damping_ratio,
-            rail_min_wavelength_m: self.rail_min_wavelength_m,
-            pad_stiffness_n_m: self.pad_stiffness_n_m,
-            pad_damping_ns_m: self.pad_damping_ns_m,
-            sleeper_mass_kg: self.sleeper_mass_kg,
-            sleeper_spacing_m: self.sleeper_spacing_m,
-            sleeper_count: self.sleeper_count,
-            ballast_mass_kg: self.ballast_mass_kg,
-            ballast_stiffness_n_m: self.ballast_stiffness_n_m,
-            ballast_damping_ns_m: self.ballast_damping_ns_m,
-            ballast_shear_stiffness_n_m: self.ballast_shear_stiffness_n_m,
-            ballast_shear_damping_ns_m: self.ballast_shear_damping_ns_m,
-            subgrade_stiffness_n_m: self.subgrade_stiffness_n_m,
-            subgrade_damping_ns_m: self.subgrade_damping_ns_m,
-        }
-    }
-}
+/// The ballasted track, per rail seat: the library's own parameter struct, whose field names
+/// carry their units (`[track]` in the case file).
+pub type TrackCase = crate::track::TrackParams;
 
 /// Wheel–rail normal contact.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -407,7 +321,7 @@ impl Case {
                 ),
             ));
         }
-        self.track.to_params().validate("track")?;
+        self.track.validate("track")?;
         let wheels = self.wheel_count();
         for (i, d) in self.defects.iter().enumerate() {
             if d.wheel < 1 || d.wheel > wheels {

@@ -33,7 +33,8 @@ use crate::{Error, Result};
 /// Parameters of the ballasted track, SI, per rail seat.
 ///
 /// Defaults: CN60 rail and Zhai, Wang & Lin (2004) Table 1 (dynamics.md §2.1).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct TrackParams {
     /// Rail Young's modulus E, Pa.
     pub rail_youngs_modulus_pa: f64,
@@ -96,6 +97,11 @@ impl Default for TrackParams {
 }
 
 impl TrackParams {
+    /// The parameters themselves (the case's `[track]` table is this struct).
+    pub fn to_params(&self) -> TrackParams {
+        self.clone()
+    }
+
     /// Length of the periodic track L = N·l_s, m.
     pub fn length_m(&self) -> f64 {
         self.sleeper_count as f64 * self.sleeper_spacing_m
