@@ -1,7 +1,7 @@
 //! `locodyn gear` subcommands: `tvms` (time-varying mesh stiffness of a spur pair).
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use locodyn::gear::tvms::{MAX_PAIRS, iso6336_stiffness};
@@ -516,7 +516,7 @@ fn tvms(a: TvmsArgs) -> Result<()> {
         "out_dir": a.out.display().to_string(),
     });
 
-    write_dir_atomically(&a.out, |dir| {
+    crate::output::write_dir_atomically(&a.out, |dir| {
         let csv_path = dir.join("tvms.csv");
         let mut w = csv::Writer::from_path(&csv_path)
             .with_context(|| format!("creating {}", csv_path.display()))?;
@@ -629,58 +629,6 @@ fn tvms(a: TvmsArgs) -> Result<()> {
             "wrote {} (tvms.csv, tvms.svg, tvms.png, summary.json)",
             a.out.display()
         );
-    }
-    Ok(())
-}
-
-/// Writes a directory through `fill` into a temporary directory beside `out`, then renames it
-/// into place (replacing an existing `out`), so `out` is never left half-written.
-fn write_dir_atomically(out: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let name = out
-        .file_name()
-        .ok_or_else(|| {
-            user_error(format!(
-                "invalid --out = {}: not a directory name",
-                out.display()
-            ))
-        })?
-        .to_string_lossy()
-        .into_owned();
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    if out.exists() && !out.is_dir() {
-        return Err(user_error(format!(
-            "invalid --out = {}: exists and is not a directory",
-            out.display()
-        )));
-    }
-    fs::create_dir_all(&parent).with_context(|| format!("creating {}", parent.display()))?;
-    let pid = std::process::id();
-    let tmp = parent.join(format!(".{name}.tmp-{pid}"));
-    if tmp.exists() {
-        fs::remove_dir_all(&tmp)?;
-    }
-    fs::create_dir(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-    if let Err(e) = fill(&tmp) {
-        let _ = fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    if out.exists() {
-        let old = parent.join(format!(".{name}.old-{pid}"));
-        if old.exists() {
-            fs::remove_dir_all(&old)?;
-        }
-        fs::rename(out, &old).with_context(|| format!("moving aside {}", out.display()))?;
-        if let Err(e) = fs::rename(&tmp, out) {
-            let _ = fs::rename(&old, out);
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(e).with_context(|| format!("renaming into {}", out.display()));
-        }
-        fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?;
-    } else {
-        fs::rename(&tmp, out).with_context(|| format!("renaming into {}", out.display()))?;
     }
     Ok(())
 }

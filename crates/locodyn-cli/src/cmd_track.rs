@@ -2,9 +2,9 @@
 //! spectrum with its Welch PSD against the target.
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::builder::{PossibleValue, PossibleValuesParser};
 use clap::{Subcommand, ValueEnum};
 use serde_json::json;
@@ -234,7 +234,7 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
         },
     });
 
-    write_dir_atomically(&args.out, |dir| {
+    crate::output::write_dir_atomically(&args.out, |dir| {
         // sample.csv
         let mut w = csv::Writer::from_path(dir.join("sample.csv"))?;
         w.write_record(["x_m", "elevation_m"])?;
@@ -418,61 +418,6 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
     Ok(())
 }
 
-/// Writes a whole output directory atomically: `fill` writes into a fresh temporary directory
-/// beside `out`, which is then renamed to `out` (an existing `out` is moved aside first and
-/// removed after). On any error the temporary directory is removed and `out` is untouched.
-fn write_dir_atomically(out: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let name = out
-        .file_name()
-        .ok_or_else(|| {
-            user_error(format!(
-                "invalid value for `--out` = {}: must name a directory",
-                out.display()
-            ))
-        })?
-        .to_string_lossy()
-        .into_owned();
-    if out.exists() && !out.is_dir() {
-        return Err(user_error(format!(
-            "invalid value for `--out` = {}: exists and is not a directory",
-            out.display()
-        )));
-    }
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    fs::create_dir_all(&parent).with_context(|| format!("creating {}", parent.display()))?;
-    let stamp = format!(
-        "{}-{}",
-        std::process::id(),
-        std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_nanos())
-            .unwrap_or(0)
-    );
-    let tmp = parent.join(format!(".{name}.tmp-{stamp}"));
-    fs::create_dir(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-    if let Err(e) = fill(&tmp) {
-        let _ = fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    if out.exists() {
-        let old = parent.join(format!(".{name}.old-{stamp}"));
-        fs::rename(out, &old).with_context(|| format!("moving aside {}", out.display()))?;
-        if let Err(e) = fs::rename(&tmp, out) {
-            let _ = fs::rename(&old, out);
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(e).with_context(|| format!("renaming into {}", out.display()));
-        }
-        let _ = fs::remove_dir_all(&old);
-    } else if let Err(e) = fs::rename(&tmp, out) {
-        let _ = fs::remove_dir_all(&tmp);
-        return Err(e).with_context(|| format!("renaming into {}", out.display()));
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -481,10 +426,11 @@ mod tests {
     fn atomic_write_replaces_and_cleans_up() {
         let root = tempfile::tempdir().unwrap();
         let out = root.path().join("irr");
-        write_dir_atomically(&out, |d| Ok(fs::write(d.join("a.txt"), "1")?)).unwrap();
+        crate::output::write_dir_atomically(&out, |d| Ok(fs::write(d.join("a.txt"), "1")?))
+            .unwrap();
         assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
         // A failing fill leaves the old directory as it was and no temporary behind.
-        let err = write_dir_atomically(&out, |d| {
+        let err = crate::output::write_dir_atomically(&out, |d| {
             fs::write(d.join("b.txt"), "2")?;
             anyhow::bail!("boom")
         });
@@ -492,7 +438,8 @@ mod tests {
         assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
         assert!(!out.join("b.txt").exists());
         // A successful fill replaces the whole directory.
-        write_dir_atomically(&out, |d| Ok(fs::write(d.join("c.txt"), "3")?)).unwrap();
+        crate::output::write_dir_atomically(&out, |d| Ok(fs::write(d.join("c.txt"), "3")?))
+            .unwrap();
         assert!(!out.join("a.txt").exists() && out.join("c.txt").exists());
         let leftovers = fs::read_dir(root.path()).unwrap().count();
         assert_eq!(leftovers, 1);

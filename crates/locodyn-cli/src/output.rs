@@ -92,6 +92,22 @@ impl Drop for StagedDir {
     }
 }
 
+/// Writes a whole output directory atomically: `fill` writes into a [`StagedDir`] beside `out`,
+/// which replaces `out` only when `fill` succeeds; on any error `out` is untouched and nothing
+/// is left behind.
+pub fn write_dir_atomically(out: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    if out.file_name().is_none() {
+        return Err(crate::exit::user_error(format!(
+            "invalid value for `--out` = {}: must name a directory",
+            out.display()
+        )));
+    }
+    let staged = StagedDir::new(out)?;
+    fill(&staged.path(""))?;
+    staged.commit()?;
+    Ok(())
+}
+
 /// Writes a CSV table: a header and columns of equal length (shorter columns leave blanks).
 pub fn write_columns(path: &Path, header: &[String], columns: &[&[f64]]) -> Result<()> {
     let mut w =
