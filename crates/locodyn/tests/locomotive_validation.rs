@@ -284,3 +284,40 @@ fn profile_deviation_and_manufacturing_error_excite_the_mesh() {
         );
     }
 }
+
+/// Statics of the spur pair in traction (the driving pinion pushes the gear's tooth along its
+/// motion, along the line of action at the pressure angle α = 20°): with the pinion ahead of the
+/// axle the gear is pushed down and the pinion up; behind the axle, the reverse. The motor
+/// bearings therefore carry rotor weight ± F·cos α vertically and ∓/± F·sin α horizontally,
+/// F the mean mesh force (within 2 % of F).
+#[test]
+fn mesh_force_direction_follows_the_motor_side() {
+    let mut c = short(healthy(), 1.0);
+    c.irregularity.kind = locodyn::case::IrregularityKind::None;
+    let out = run(&c);
+    let p = c
+        .vehicle
+        .locomotive
+        .to_params(c.run.speed_kmh / 3.6)
+        .unwrap();
+    let weight = p.rotor_mass_kg * GRAVITY_M_S2;
+    let alpha = 20f64.to_radians();
+    for (w, side) in p.motor_sides.iter().enumerate().map(|(i, s)| (i + 1, *s)) {
+        let f = mean(&out, &format!("gear_{w}_mesh_force_n"));
+        let fz = mean(&out, &format!("bearing_{w}_de_fz_n"))
+            + mean(&out, &format!("bearing_{w}_nde_fz_n"));
+        let fx = mean(&out, &format!("bearing_{w}_de_fx_n"))
+            + mean(&out, &format!("bearing_{w}_nde_fx_n"));
+        // Pinion ahead (side +1): pushed up (−z), so the bearings carry less than the weight.
+        let expected_z = weight - side * f * alpha.cos();
+        let expected_x = side * f * alpha.sin();
+        assert!(
+            (fz - expected_z).abs() < 0.02 * f,
+            "motor {w} (side {side}): fz {fz} vs {expected_z}"
+        );
+        assert!(
+            (fx - expected_x).abs() < 0.02 * f,
+            "motor {w} (side {side}): fx {fx} vs {expected_x}"
+        );
+    }
+}

@@ -81,17 +81,6 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             scale *= 0.5;
         }
         let step = dx.amax() * scale;
-        if std::env::var_os("LOCODYN_DEBUG_STATIC").is_some() {
-            let worst = idx
-                .iter()
-                .max_by(|&&p, &&q| a[p].abs().total_cmp(&a[q].abs()))
-                .copied()
-                .unwrap_or(0);
-            eprintln!(
-                "newton {iteration}: residual {r0:.3e} step {step:.3e} scale {scale} worst dof {worst} a {:.3e}",
-                a[worst]
-            );
-        }
         if step < 1e-13 || r0 < 1e-9 {
             return Ok(iteration);
         }

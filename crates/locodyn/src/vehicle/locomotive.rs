@@ -302,10 +302,11 @@ pub struct Locomotive {
     motors: Vec<usize>,
     rotors: Vec<usize>,
     wheelset_x0_m: Vec<f64>,
-    mesh: GearMesh,
+    /// Mesh element of each motor (its centre line points from the axle to its own pinion).
+    meshes: Vec<GearMesh>,
     /// The same mesh without backlash, for the static solve (the loaded flank's equilibrium is
     /// the same with the pinion turned on by b/r_b1), so Newton never meets the open backlash.
-    mesh_static: GearMesh,
+    meshes_static: Vec<GearMesh>,
     static_mode: bool,
     stiffness: MeshStiffness,
     /// Loaded mesh stiffness and excitation with tooth profile deviations, if any.
@@ -554,13 +555,15 @@ impl Locomotive {
         }
         // All motors share one mesh geometry up to the side: the centre line points from the
         // gear (axle) to the pinion, angle from +x towards +z (z down, so elevation is −).
-        let side0 = p.motor_sides[0];
-        let gamma = (-p.pinion_elevation_rad.sin()).atan2(side0 * p.pinion_elevation_rad.cos());
-        if p.motor_sides.iter().any(|s| *s != side0) {
-            // Motors on both sides: the mesh element is evaluated with the side's centre line.
+        // Centre line from the gear (axle) to the pinion, angle from +x towards +z (z down, so
+        // an elevation above the axle is a negative z component); per motor, by its side.
+        let mut meshes = Vec::with_capacity(nw);
+        let mut meshes_static = Vec::with_capacity(nw);
+        for &side in &p.motor_sides {
+            let gamma = (-p.pinion_elevation_rad.sin()).atan2(side * p.pinion_elevation_rad.cos());
+            meshes.push(GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?);
+            meshes_static.push(GearMesh::new(&pair, gamma, 0.0, c_m)?);
         }
-        let mesh = GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?;
-        let mesh_static = GearMesh::new(&pair, gamma, 0.0, c_m)?;
         let gear_ratio = rb2 / rb1;
         let creep = CreepModel::new(CreepParams {
             wheel_radius_m: p.wheel_radius_m,
@@ -605,8 +608,8 @@ impl Locomotive {
             motors,
             rotors,
             wheelset_x0_m,
-            mesh,
-            mesh_static,
+            meshes,
+            meshes_static,
             static_mode: true,
             stiffness,
             loaded,
@@ -644,7 +647,7 @@ impl Locomotive {
 
     /// Pinion base radius, m.
     pub fn pinion_base_radius_m(&self) -> f64 {
-        self.mesh.pinion_base_radius_m()
+        self.meshes[0].pinion_base_radius_m()
     }
 
     /// Number of gear (wheel) teeth.
@@ -787,9 +790,8 @@ impl Vehicle for Locomotive {
             let ws = self.bodies[self.wheelsets[j]];
             let ro = self.bodies[self.rotors[j]];
             let motor = self.motors[j];
-            let side = self.p.motor_sides[j];
-            // Mesh (mirror the longitudinal axis for motors behind their axle); the pinion sits
-            // at its axial station of the tilting rotor.
+            // Mesh (each motor's own centre line); the pinion sits at its axial station of the
+            // tilting rotor.
             let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
             let sp = self.p.pinion_axial_position_m;
             let pin = [x[ro.x] + sp * x[tx], x[ro.z] + sp * x[tz]];
@@ -799,10 +801,10 @@ impl Vehicle for Locomotive {
                 gear_angle_rad: x[ws.r],
                 pinion_rate_rad_s: v[ro.r],
                 gear_rate_rad_s: v[ws.r],
-                pinion_displacement_m: [side * pin[0], pin[1]],
-                gear_displacement_m: [side * x[ws.x], x[ws.z]],
-                pinion_velocity_m_s: [side * pin_v[0], pin_v[1]],
-                gear_velocity_m_s: [side * v[ws.x], v[ws.z]],
+                pinion_displacement_m: pin,
+                gear_displacement_m: [x[ws.x], x[ws.z]],
+                pinion_velocity_m_s: pin_v,
+                gear_velocity_m_s: [v[ws.x], v[ws.z]],
             };
             let (theta, rate) = (x[ro.r], v[ro.r]);
             let ecc = self.p.gear_eccentricity_error_m;
@@ -826,21 +828,20 @@ impl Vehicle for Locomotive {
                 error_rate_m_s: err_rate,
             };
             let mf = if self.static_mode {
-                self.mesh_static.evaluate(&state, &exc)
+                self.meshes_static[j].evaluate(&state, &exc)
             } else {
-                self.mesh.evaluate(&state, &exc)
+                self.meshes[j].evaluate(&state, &exc)
             };
             self.mesh_force_n[j] = mf.line_force_n;
-            a[ro.x] += side * mf.pinion_force_n[0];
+            a[ro.x] += mf.pinion_force_n[0];
             a[ro.z] += mf.pinion_force_n[1];
-            a[tx] += sp * side * mf.pinion_force_n[0];
+            a[tx] += sp * mf.pinion_force_n[0];
             a[tz] += sp * mf.pinion_force_n[1];
             a[ro.r] += mf.pinion_torque_nm + torque;
-            a[ws.x] += side * mf.gear_force_n[0];
+            a[ws.x] += mf.gear_force_n[0];
             a[ws.z] += mf.gear_force_n[1];
             a[ws.r] += mf.gear_torque_nm;
             // Stator reaction: −T in the rotor's sense is +T in the housing's pitch sense.
-            self.apply(motor, 0.0, 0.0, 0.0, 0.0, a);
             a[self.bodies[motor].r] += torque;
             // Two identical wheels per wheelset.
             let normal = wheel_forces[j].normal_n;
@@ -886,7 +887,7 @@ impl Vehicle for Locomotive {
             }
         }
         let omega = speed * (1.0 + 0.5 * (lo + hi)) / self.p.wheel_radius_m;
-        let rb1 = self.mesh.pinion_base_radius_m();
+        let rb1 = self.meshes[0].pinion_base_radius_m();
         // Backlash, mesh deflection, and 50 µm more so the flanks start closed whatever the
         // rotor's offset in its bearings; the static solve takes the surplus back.
         let lead = self.feed_forward_nm / rb1 / self.stiffness.mean_n_m() + 50e-6;
@@ -938,7 +939,7 @@ impl Vehicle for Locomotive {
         if stage == self.static_stages() {
             // Running: open the backlash behind the loaded flanks.
             self.static_mode = false;
-            let turn = self.mesh.half_backlash_m() / self.mesh.pinion_base_radius_m();
+            let turn = self.meshes[0].half_backlash_m() / self.meshes[0].pinion_base_radius_m();
             for &r in &self.rotors {
                 x[self.bodies[r].r] += turn;
             }
