@@ -1,13 +1,15 @@
 //! Assembly of the coupled vehicle–track model, its static equilibrium, and the time loop with
 //! its observers.
 
+pub mod damage;
 pub mod observer;
 pub mod scenario;
 pub mod static_solve;
 pub mod system;
 pub mod time_loop;
 
+pub use damage::MinerObserver;
 pub use observer::{ChannelStats, Observer, Recorder, StatsObserver};
 pub use scenario::{ExternalInputs, RunOutput, Simulation};
 pub use system::{System, SystemLayout};
-pub use time_loop::{RunSettings, RunStats, run};
+pub use time_loop::{Integrator, RunSettings, RunStats, run};

@@ -1,9 +1,10 @@
 //! From a case to a running simulation and its results.
 
+use super::damage::MinerObserver;
 use super::observer::{ChannelStats, Observer, Recorder, StatsObserver};
 use super::static_solve::static_equilibrium;
 use super::system::System;
-use super::time_loop::{RunSettings, RunStats, run};
+use super::time_loop::{Integrator, RunSettings, RunStats, run};
 use crate::case::{Case, DefectKind, IrregularityKind, VehicleModel};
 use crate::contact::defect::{chord_flat_depth_m, rounded_flat_depth_m};
 use crate::contact::{HertzContact, WheelDefect, WheelProfile};
@@ -13,6 +14,7 @@ use crate::track::BallastedTrack;
 use crate::track::irregularity::{
     FadeIn, FadeShape, IrregularityProfile, IrregularitySpectrum, SampleSettings,
 };
+use crate::vehicle::motor_bearings::BearingLifeSettings;
 use crate::vehicle::{
     Locomotive, SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics,
 };
@@ -40,6 +42,8 @@ pub struct Simulation {
     pub static_wheel_forces_n: Vec<f64>,
     /// Newton iterations of the static equilibrium.
     pub static_iterations: usize,
+    /// Lubrication and life settings of the motor bearings (for the Miner observer).
+    pub bearing_life: BearingLifeSettings,
 }
 
 /// Results of a run.
@@ -110,17 +114,23 @@ impl Vehicle for Box<dyn Vehicle> {
     fn mesh_frequency_hz(&self) -> Option<f64> {
         (**self).mesh_frequency_hz()
     }
-    fn set_damage_start(&mut self, t_s: f64) {
-        (**self).set_damage_start(t_s)
+    fn start_substates(&mut self, t_s: f64, x: &[f64], v: &[f64]) {
+        (**self).start_substates(t_s, x, v)
+    }
+    fn advance_substates(&mut self, t_s: f64, dt_s: f64, x: &[f64], v: &[f64]) -> Result<()> {
+        (**self).advance_substates(t_s, dt_s, x, v)
+    }
+    fn bearing_sites(&self) -> Vec<crate::vehicle::BearingSite> {
+        (**self).bearing_sites()
+    }
+    fn bearing_load(&self, i: usize) -> crate::vehicle::BearingLoad<'_> {
+        (**self).bearing_load(i)
     }
     fn static_stages(&self) -> usize {
         (**self).static_stages()
     }
     fn set_static_stage(&mut self, stage: usize, x: &mut [f64]) {
         (**self).set_static_stage(stage, x)
-    }
-    fn bearing_reports(&self) -> Vec<crate::vehicle::BearingReport> {
-        (**self).bearing_reports()
     }
     fn channel_names(&self) -> Vec<String> {
         (**self).channel_names()
@@ -193,6 +203,7 @@ impl Simulation {
                 "vehicle.locomotive",
             )?),
         };
+        let bearing_life = case.vehicle.locomotive.to_params(speed_m_s)?.bearing_life;
         let track = BallastedTrack::new(case.track.to_params())?;
         // Zhai's method is stable for ω·Δt < 2 (dynamics.md §1.2); keep a margin for damping.
         let omega_dt =
@@ -276,9 +287,11 @@ impl Simulation {
             settings: RunSettings {
                 duration_s: case.run.duration_s,
                 time_step_s: case.run.time_step_s,
+                integrator: Integrator::Zhai,
             },
             static_wheel_forces_n,
             static_iterations,
+            bearing_life,
         })
     }
 
@@ -293,13 +306,14 @@ impl Simulation {
             + 2;
         let mut recorder = Recorder::new(channels, every, capacity, settle);
         let mut stats = StatsObserver::new(channels, settle);
-        self.system.vehicle.set_damage_start(settle);
+        let mut damage = MinerObserver::new(&self.system.vehicle, &self.bearing_life, settle)?;
         let performance = {
             let mut observers: [&mut dyn Observer; 2] = [&mut recorder, &mut stats];
             run(
                 &mut self.system,
                 &mut self.state,
                 &self.settings,
+                &mut damage,
                 &mut observers,
                 progress,
             )?
@@ -316,7 +330,7 @@ impl Simulation {
             wheel_rotation_hz: speed_m_s
                 / (2.0 * std::f64::consts::PI * self.system.vehicle.wheel_radius_m(0)),
             mesh_frequency_hz: self.system.vehicle.mesh_frequency_hz(),
-            bearings: self.system.vehicle.bearing_reports(),
+            bearings: damage.reports(),
             performance,
         })
     }

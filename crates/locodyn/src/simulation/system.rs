@@ -211,4 +211,15 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
         }
         Ok(())
     }
+
+    fn start_substates(&mut self, t_s: f64, x: &[f64], v: &[f64]) {
+        let r = self.layout.vehicle.clone();
+        self.vehicle.start_substates(t_s, &x[r.clone()], &v[r]);
+    }
+
+    fn advance_substates(&mut self, t_s: f64, dt_s: f64, x: &[f64], v: &[f64]) -> Result<()> {
+        let r = self.layout.vehicle.clone();
+        self.vehicle
+            .advance_substates(t_s, dt_s, &x[r.clone()], &v[r])
+    }
 }

@@ -1,10 +1,14 @@
-//! The time loop: Zhai steps of a coupled system, observers after every step, a non-finite
-//! guard, and progress reporting.
+//! The time loop: steps of a coupled system (Zhai's method, or RK4 as a check), the sub-models
+//! advanced once per accepted step by the integrator (the multi-rate contract of
+//! [`crate::solver::SecondOrderModel`]), the Miner damage observer and the channel observers after
+//! every step, a non-finite guard, and progress reporting.
 
 use std::time::Instant;
 
+use super::damage::MinerObserver;
 use super::observer::Observer;
 use super::system::System;
+use crate::solver::rk4::Rk4Second;
 use crate::solver::zhai::{State, Zhai};
 use crate::vehicle::Vehicle;
 use crate::{Error, Result};
@@ -16,6 +20,52 @@ pub struct RunSettings {
     pub duration_s: f64,
     /// Vehicle–track time step, s.
     pub time_step_s: f64,
+    /// Time integrator.
+    pub integrator: Integrator,
+}
+
+/// Time integrators of the vehicle–track system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Zhai's explicit two-step method (one derivative per step; the production choice).
+    #[default]
+    Zhai,
+    /// Classical Runge–Kutta, four derivatives per step: a cross-check of Zhai's method.
+    Rk4,
+}
+
+enum Stepper {
+    Zhai(Zhai),
+    Rk4(Rk4Second),
+}
+
+impl Stepper {
+    fn step<V: Vehicle>(
+        &mut self,
+        system: &mut System<V>,
+        state: &mut State,
+        dt_s: f64,
+    ) -> Result<()> {
+        match self {
+            Stepper::Zhai(z) => z.step(system, state, dt_s),
+            Stepper::Rk4(r) => r.step(system, state, dt_s),
+        }
+    }
+}
+
+/// Where the Miner observer's per-step damage goes among the output channels.
+fn damage_channels<V: Vehicle>(system: &System<V>, damage: &MinerObserver) -> Vec<[usize; 2]> {
+    let names = system.channel_names();
+    let find = |name: String| names.iter().position(|n| *n == name);
+    damage
+        .sites()
+        .iter()
+        .filter_map(|s| {
+            let stem = format!("bearing_{}_{}_damage_ratio", s.motor, s.end.tag());
+            Some([find(format!("{stem}_lp"))?, find(format!("{stem}_iso"))?])
+        })
+        .collect()
 }
 
 /// Work and speed of one run.
@@ -29,27 +79,41 @@ pub struct RunStats {
     pub real_time_factor: f64,
 }
 
-/// Runs `system` from `state` for `settings.duration_s`, calling every observer after every
-/// step with the output channels, and `progress(fraction)` about a hundred times.
+/// Runs `system` from `state` for `settings.duration_s`: after every step the Miner observer
+/// `damage` adds the bearings' damage, then every observer sees the output channels;
+/// `progress(fraction)` is called about a hundred times.
 pub fn run<V: Vehicle>(
     system: &mut System<V>,
     state: &mut State,
     settings: &RunSettings,
+    damage: &mut MinerObserver,
     observers: &mut [&mut dyn Observer],
     progress: &mut dyn FnMut(f64),
 ) -> Result<RunStats> {
     let steps = (settings.duration_s / settings.time_step_s).round() as u64;
-    let mut zhai = Zhai::new(state.x.len());
+    let n = state.x.len();
+    let mut stepper = match settings.integrator {
+        Integrator::Zhai => Stepper::Zhai(Zhai::new(n)),
+        Integrator::Rk4 => Stepper::Rk4(Rk4Second::new(n)),
+    };
     let mut channels = vec![0.0; system.channel_count()];
+    let damage_at = damage_channels(system, damage);
     let started = Instant::now();
     let report_every = (steps / 100).max(1);
+    crate::solver::SecondOrderModel::start_substates(system, state.t_s, &state.x, &state.v);
     system.channels(&state.x, &state.v, &state.a, &mut channels);
     for o in observers.iter_mut() {
         o.observe(0, state.t_s, &channels);
     }
     for step in 1..=steps {
-        zhai.step(system, state, settings.time_step_s)?;
+        stepper.step(system, state, settings.time_step_s)?;
+        damage.observe(state.t_s, settings.time_step_s, &system.vehicle);
         system.channels(&state.x, &state.v, &state.a, &mut channels);
+        for (i, &[lp, iso]) in damage_at.iter().enumerate() {
+            let r = damage.last_ratio(i);
+            channels[lp] = r[0];
+            channels[iso] = r[1];
+        }
         if channels.iter().any(|c| !c.is_finite())
             || (step % 64 == 0 && state.x.iter().chain(&state.v).any(|c| !c.is_finite()))
         {

@@ -2,25 +2,43 @@
 //!
 //! - [`zhai`]: Zhai's explicit two-step method for second-order systems `M·a = F(x, v, t)` with a
 //!   diagonal mass matrix (the vehicle–track model).
-//! - [`rk4`]: classical fourth-order Runge–Kutta for first-order systems `y' = f(t, y)`.
+//! - [`rk4`]: classical fourth-order Runge–Kutta, for first-order systems `y' = f(t, y)` and,
+//!   through [`rk4::Rk4Second`], for second-order models (a check of Zhai's method).
+//!
+//! Both second-order integrators drive the sub-models of a [`SecondOrderModel`] through the one
+//! multi-rate mechanism of that trait: once per accepted step.
 
 pub mod rk4;
 pub mod zhai;
 
 use crate::Result;
 
-/// A second-order model `a = M⁻¹·F(t, x, v)` in flat state vectors.
+/// A second-order model `a = M⁻¹·F(t, x, v)` in flat state vectors, with sub-models that step
+/// on their own clock.
 ///
-/// Explicit integrators such as [`zhai::Zhai`] call [`SecondOrderModel::accelerations`] exactly
-/// once per step, in time order, so a model may advance internal sub-models (the roller bearings)
-/// inside that call.
+/// # The multi-rate contract
+/// [`SecondOrderModel::accelerations`] is the derivative and is pure: it may be called any number
+/// of times, on trial states too (Runge–Kutta stages, Newton perturbations of the static solve),
+/// and never advances anything. Sub-models with their own state and clock (the roller–cage
+/// dynamics of the bearings integrated in ROS2 substeps, the speed controller's integral) are
+/// advanced by [`SecondOrderModel::advance_substates`], which every integrator calls exactly
+/// once per accepted step, with the accepted end state, before it evaluates the derivative there.
+/// Over the step the sub-model states are held (explicit co-simulation of the fast sub-models).
 pub trait SecondOrderModel {
     /// Number of degrees of freedom.
     fn dof(&self) -> usize;
 
     /// Accelerations at time `t_s` (s) for displacements `x` and velocities `v` (SI units of each
-    /// DOF: m, rad; m/s, rad/s). Writes `a` (m/s², rad/s²).
+    /// DOF: m, rad; m/s, rad/s). Writes `a` (m/s², rad/s²). Pure (see the trait documentation).
     fn accelerations(&mut self, t_s: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()>;
+
+    /// Marks (x, v) at `t_s` as the accepted start state of the sub-models.
+    fn start_substates(&mut self, _t_s: f64, _x: &[f64], _v: &[f64]) {}
+
+    /// Advances the sub-models over the accepted step of `dt_s` (s) ending at (x, v) at `t_s`.
+    fn advance_substates(&mut self, _t_s: f64, _dt_s: f64, _x: &[f64], _v: &[f64]) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// A first-order system `y' = f(t, y)`.

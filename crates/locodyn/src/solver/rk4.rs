@@ -1,6 +1,8 @@
 //! Classical fourth-order Runge–Kutta with preallocated stages.
 
-use super::FirstOrderRhs;
+use super::zhai::State;
+use super::{FirstOrderRhs, SecondOrderModel};
+use crate::Result;
 
 /// Classical RK4 (Kutta 1901) for `y' = f(t, y)`; no allocation per step.
 #[derive(Debug, Clone)]
@@ -46,6 +48,63 @@ impl Rk4 {
     }
 }
 
+/// Classical RK4 for a second-order model, on the first-order form (x, v)' = (v, a(t, x, v)).
+/// The sub-models are held over the four stages and advanced once at the accepted end state,
+/// then the derivative there is evaluated for the state's accelerations (the multi-rate
+/// contract of [`SecondOrderModel`]). No allocation per step.
+#[derive(Debug, Clone)]
+pub struct Rk4Second {
+    kx: [Vec<f64>; 4],
+    kv: [Vec<f64>; 4],
+    x: Vec<f64>,
+    v: Vec<f64>,
+}
+
+impl Rk4Second {
+    /// Stepper for `n` DOFs.
+    pub fn new(n: usize) -> Self {
+        let z = || vec![0.0; n];
+        Rk4Second {
+            kx: [z(), z(), z(), z()],
+            kv: [z(), z(), z(), z()],
+            x: z(),
+            v: z(),
+        }
+    }
+
+    /// Advances `state` by `dt_s` seconds.
+    pub fn step<M: SecondOrderModel>(
+        &mut self,
+        model: &mut M,
+        state: &mut State,
+        dt_s: f64,
+    ) -> Result<()> {
+        let n = state.x.len();
+        let t0 = state.t_s;
+        // Stage 1 is the state's own derivative.
+        self.kx[0].copy_from_slice(&state.v);
+        self.kv[0].copy_from_slice(&state.a);
+        for (stage, c) in [(1, 0.5), (2, 0.5), (3, 1.0)] {
+            for i in 0..n {
+                self.x[i] = state.x[i] + c * dt_s * self.kx[stage - 1][i];
+                self.v[i] = state.v[i] + c * dt_s * self.kv[stage - 1][i];
+            }
+            let (kx, kv) = (&mut self.kx[stage], &mut self.kv[stage]);
+            kx.copy_from_slice(&self.v);
+            model.accelerations(t0 + c * dt_s, &self.x, &self.v, kv)?;
+        }
+        for i in 0..n {
+            let w = |k: &[Vec<f64>; 4]| k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i];
+            state.x[i] += dt_s / 6.0 * w(&self.kx);
+            state.v[i] += dt_s / 6.0 * w(&self.kv);
+        }
+        state.t_s = t0 + dt_s;
+        model.advance_substates(state.t_s, dt_s, &state.x, &state.v)?;
+        model.accelerations(state.t_s, &state.x, &state.v, &mut state.a)?;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,5 +138,47 @@ mod tests {
     fn rk4_fourth_order() {
         let r = error(0.1) / error(0.05);
         assert!((r - 16.0).abs() < 1.5, "ratio {r}");
+    }
+
+    /// x'' + 2ξω x' + ω² x = 0 as a second-order model.
+    struct Oscillator {
+        omega: f64,
+        xi: f64,
+    }
+
+    impl SecondOrderModel for Oscillator {
+        fn dof(&self) -> usize {
+            1
+        }
+        fn accelerations(&mut self, _t: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
+            a[0] = -2.0 * self.xi * self.omega * v[0] - self.omega * self.omega * x[0];
+            Ok(())
+        }
+    }
+
+    fn oscillator_error(dt: f64) -> f64 {
+        let (omega, xi) = (2.0 * std::f64::consts::PI, 0.05);
+        let mut m = Oscillator { omega, xi };
+        let mut s = State::new(&mut m, 0.0, vec![1.0], vec![0.0]).unwrap();
+        let mut rk = Rk4Second::new(1);
+        let wd = omega * (1.0 - xi * xi).sqrt();
+        let mut worst: f64 = 0.0;
+        for _ in 0..(2.0 / dt).round() as usize {
+            rk.step(&mut m, &mut s, dt).unwrap();
+            let t = s.t_s;
+            let exact =
+                (-xi * omega * t).exp() * ((wd * t).cos() + xi * omega / wd * (wd * t).sin());
+            worst = worst.max((s.x[0] - exact).abs());
+        }
+        worst
+    }
+
+    /// The second-order form is fourth-order accurate too: 16× per halving against the
+    /// closed-form damped free response (any dynamics textbook, e.g. Meirovitch, Elements of
+    /// Vibration Analysis, §2.4).
+    #[test]
+    fn rk4_second_order_model_fourth_order() {
+        let r = oscillator_error(1e-2) / oscillator_error(5e-3);
+        assert!((r - 16.0).abs() < 1.0, "ratio {r}");
     }
 }

@@ -95,6 +95,7 @@ impl Zhai {
             *v += cv_a * a - cv_p * ap;
         }
         state.t_s += dt_s;
+        model.advance_substates(state.t_s, dt_s, &state.x, &state.v)?;
         model.accelerations(state.t_s, &state.x, &state.v, &mut self.a_next)?;
         // a_{n-1} <- a_n, a_n <- a_{n+1}
         std::mem::swap(&mut self.a_prev, &mut state.a);

@@ -22,11 +22,10 @@
 //! couples rotor and wheelset; the electromagnetic torque acts on the rotor and its reaction on
 //! the motor housing; creep forces act at the contact, running resistance on the car body.
 
-use super::BearingReport;
 use super::motor_bearings::{
-    BearingLifeSettings, MotorBearing, MotorBearingModel, MotorBearingParams,
+    BearingLifeSettings, BearingLoad, MotorBearing, MotorBearingModel, MotorBearingParams,
 };
-use super::{Vehicle, WheelForce, WheelKinematics};
+use super::{BearingEnd, BearingSite, Vehicle, WheelForce, WheelKinematics};
 use crate::bearing::presets::preset;
 use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
@@ -315,8 +314,11 @@ pub struct Locomotive {
     creep: CreepModel,
     dof: usize,
     feed_forward_nm: f64,
+    /// State of the speed controller: integral of the speed error, m. Advanced once per
+    /// accepted step by [`Vehicle::advance_substates`], read by the derivative.
     integral_m: f64,
-    last_t_s: f64,
+    /// Nominal rotor speed, rad/s.
+    rotor_speed_rad_s: f64,
     // Per-step results for output channels (no allocation in the loop).
     torque_nm: f64,
     mesh_force_n: Vec<f64>,
@@ -327,7 +329,6 @@ pub struct Locomotive {
     bearings: Vec<[MotorBearing; 2]>,
     /// First DOF of the rotor tilts (two per rotor: dx/ds, dz/ds).
     tilt0: usize,
-    damage_from_s: f64,
 }
 
 impl std::fmt::Debug for Locomotive {
@@ -591,11 +592,10 @@ impl Locomotive {
         let rotor_speed = p.speed_m_s / p.wheel_radius_m * (rb2 / rb1);
         let mut bearings = Vec::with_capacity(nw);
         for _ in 0..nw {
-            let life = &p.bearing_life;
             let model = p.motor_bearing_model;
             bearings.push([
-                MotorBearing::new(p.drive_end_bearing.clone(), model, life, rotor_speed)?,
-                MotorBearing::new(p.non_drive_end_bearing.clone(), model, life, rotor_speed)?,
+                MotorBearing::new(p.drive_end_bearing.clone(), model, rotor_speed)?,
+                MotorBearing::new(p.non_drive_end_bearing.clone(), model, rotor_speed)?,
             ]);
         }
         Ok(Locomotive {
@@ -618,14 +618,13 @@ impl Locomotive {
             dof,
             feed_forward_nm,
             integral_m: 0.0,
-            last_t_s: 0.0,
+            rotor_speed_rad_s: rotor_speed,
             torque_nm: 0.0,
             mesh_force_n: vec![0.0; nw],
             creep_force_n: vec![0.0; nw],
             seats,
             bearings,
             tilt0,
-            damage_from_s: 0.0,
             p,
         })
     }
@@ -681,6 +680,32 @@ impl Locomotive {
     fn speed_error_m_s(&self, v: &[f64]) -> f64 {
         -v[self.bodies[self.car].x]
     }
+
+    /// Relative displacement and velocity (rotor minus housing seat, m and m/s, vehicle frame)
+    /// at bearing `end` (0 drive end, 1 non-drive end) of motor `j`, and the ring speeds (rad/s).
+    fn bearing_motion(
+        &self,
+        j: usize,
+        end: usize,
+        x: &[f64],
+        v: &[f64],
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let ro = self.bodies[self.rotors[j]];
+        let mo = self.bodies[self.motors[j]];
+        let (ls, hs) = self.seats[j];
+        let (sx, sz) = self.point(self.motors[j], ls, hs, x);
+        let (svx, svz) = self.point(self.motors[j], ls, hs, v);
+        let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
+        let s_ax = self.bearings[j][end].params.axial_position_m;
+        let u = [x[ro.x] + s_ax * x[tx] - sx, x[ro.z] + s_ax * x[tz] - sz];
+        let du = [v[ro.x] + s_ax * v[tx] - svx, v[ro.z] + s_ax * v[tz] - svz];
+        (u, du, [v[ro.r], -v[mo.r]])
+    }
+
+    /// Lubrication and life settings of the motor bearings.
+    pub fn bearing_life_settings(&self) -> &BearingLifeSettings {
+        &self.p.bearing_life
+    }
 }
 
 impl Vehicle for Locomotive {
@@ -735,13 +760,9 @@ impl Vehicle for Locomotive {
             self.apply(l.a, l.la, l.ha, fx, fz, a);
             self.apply(l.b, l.lb, l.hb, -fx, -fz, a);
         }
-        // Speed control: feed-forward torque ramped in, plus PI on the car body speed error.
-        let dt = t_s - self.last_t_s;
+        // Speed control: feed-forward torque ramped in, plus PI on the car body speed error (the
+        // integral is a sub-state, advanced by `advance_substates`).
         let err = self.speed_error_m_s(v);
-        if dt > 0.0 {
-            self.integral_m += err * dt;
-            self.last_t_s = t_s;
-        }
         let ramp = if self.p.torque_ramp_s > 0.0 {
             (t_s / self.p.torque_ramp_s).min(1.0)
         } else {
@@ -752,28 +773,14 @@ impl Vehicle for Locomotive {
             + self.p.speed_integral_gain_nm_m * self.integral_m;
         self.torque_nm = torque;
         // Motor bearings at their axial stations of the rotor; reactions on the housing seat.
-        let accumulate = dt > 0.0 && t_s + 1e-12 >= self.damage_from_s;
-        let distance = self.p.speed_m_s * dt;
         for j in 0..self.rotors.len() {
             let ro = self.bodies[self.rotors[j]];
-            let mo = self.bodies[self.motors[j]];
-            let (ls, hs) = self.seats[j];
-            let (sx, sz) = self.point(self.motors[j], ls, hs, x);
-            let (svx, svz) = self.point(self.motors[j], ls, hs, v);
             let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
-            let speeds = [v[ro.r], -v[mo.r]];
+            let (ls, hs) = self.seats[j];
             for e in 0..2 {
                 let s_ax = self.bearings[j][e].params.axial_position_m;
-                let u = [x[ro.x] + s_ax * x[tx] - sx, x[ro.z] + s_ax * x[tz] - sz];
-                let du = [v[ro.x] + s_ax * v[tx] - svx, v[ro.z] + s_ax * v[tz] - svz];
-                let f = self.bearings[j][e].update(
-                    dt,
-                    self.p.bearing_substeps,
-                    u,
-                    du,
-                    speeds,
-                    accumulate.then_some(distance),
-                )?;
+                let (u, du, speeds) = self.bearing_motion(j, e, x, v);
+                let f = self.bearings[j][e].force(u, du, speeds);
                 a[ro.x] += f[0];
                 a[ro.z] += f[1];
                 a[tx] += s_ax * f[0];
@@ -985,22 +992,52 @@ impl Vehicle for Locomotive {
         }
     }
 
-    fn set_damage_start(&mut self, t_s: f64) {
-        self.damage_from_s = t_s;
+    fn start_substates(&mut self, _t_s: f64, x: &[f64], v: &[f64]) {
+        for j in 0..self.rotors.len() {
+            for e in 0..2 {
+                let (u, du, speeds) = self.bearing_motion(j, e, x, v);
+                self.bearings[j][e].start(u, du, speeds);
+            }
+        }
     }
 
-    fn bearing_reports(&self) -> Vec<BearingReport> {
+    /// The speed controller's integral (rectangle rule with the end-of-step error) and the
+    /// roller–cage dynamics of every bearing, over the accepted step ending at (x, v).
+    fn advance_substates(&mut self, _t_s: f64, dt_s: f64, x: &[f64], v: &[f64]) -> Result<()> {
+        self.integral_m += self.speed_error_m_s(v) * dt_s;
+        let substeps = self.p.bearing_substeps;
+        for j in 0..self.rotors.len() {
+            for e in 0..2 {
+                let (u, du, speeds) = self.bearing_motion(j, e, x, v);
+                self.bearings[j][e]
+                    .advance(dt_s, substeps, u, du, speeds)
+                    .map_err(|err| locate_bearing_error(err, j, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn bearing_sites(&self) -> Vec<BearingSite> {
         let mut out = Vec::new();
         for (j, pair) in self.bearings.iter().enumerate() {
-            for (b, end) in pair.iter().zip(["de", "nde"]) {
-                out.push(BearingReport {
-                    id: format!("{}-{end}", j + 1),
+            for (b, end) in pair
+                .iter()
+                .zip([BearingEnd::DriveEnd, BearingEnd::NonDriveEnd])
+            {
+                out.push(BearingSite {
+                    motor: j + 1,
+                    end,
                     designation: b.params.designation.clone(),
-                    damage: b.damage,
+                    geometry: b.params.geometry.clone(),
+                    nominal_speed_rad_s: self.rotor_speed_rad_s,
                 });
             }
         }
         out
+    }
+
+    fn bearing_load(&self, i: usize) -> BearingLoad<'_> {
+        self.bearings[i / 2][i % 2].load()
     }
 
     fn mesh_frequency_hz(&self) -> Option<f64> {
@@ -1079,10 +1116,31 @@ impl Vehicle for Locomotive {
                 out[k + 2] = q;
                 out[k + 3] = f;
                 out[k + 4] = cage;
-                out[k + 5] = b.last_damage_ratio[0];
-                out[k + 6] = b.last_damage_ratio[1];
+                // Damage ratios: written by the Miner observer of the time loop.
+                out[k + 5] = 0.0;
+                out[k + 6] = 0.0;
                 k += 7;
             }
         }
+    }
+}
+
+/// Names the bearing in a numerical failure of its roller model.
+fn locate_bearing_error(err: Error, motor: usize, end: usize) -> Error {
+    match err {
+        Error::Numerical {
+            time_s,
+            what,
+            advice,
+        } => Error::Numerical {
+            time_s,
+            what: format!(
+                "motor {} {} bearing: {what}",
+                motor + 1,
+                ["drive-end", "non-drive-end"][end]
+            ),
+            advice,
+        },
+        other => other,
     }
 }

@@ -10,7 +10,7 @@ pub mod single_wheel;
 use crate::Result;
 use crate::life::miner::BearingDamage;
 
-/// Fatigue result of one motor bearing.
+/// Fatigue result of one motor bearing (made by the Miner observer of the time loop).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BearingReport {
     /// Identifier, e.g. `1-de` (motor 1, drive end).
@@ -22,6 +22,48 @@ pub struct BearingReport {
 }
 
 pub use locomotive::{Locomotive, LocomotiveParams};
+pub use motor_bearings::BearingLoad;
+
+/// Which end of its traction motor a bearing sits at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BearingEnd {
+    /// Drive end, next to the pinion.
+    DriveEnd,
+    /// Non-drive end.
+    NonDriveEnd,
+}
+
+impl BearingEnd {
+    /// Short tag used in identifiers and channel names: `de` or `nde`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            BearingEnd::DriveEnd => "de",
+            BearingEnd::NonDriveEnd => "nde",
+        }
+    }
+}
+
+/// A motor bearing of a vehicle, as observers need it (setup time only).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingSite {
+    /// Motor number, from 1.
+    pub motor: usize,
+    /// Which end.
+    pub end: BearingEnd,
+    /// Designation, e.g. `NU 2214 EG15`.
+    pub designation: String,
+    /// Internal geometry with the operating clearance.
+    pub geometry: crate::bearing::BearingGeometry,
+    /// Nominal speed of the inner ring relative to the outer ring, rad/s.
+    pub nominal_speed_rad_s: f64,
+}
+
+impl BearingSite {
+    /// Identifier `<motor>-<de|nde>`, e.g. `1-de`.
+    pub fn id(&self) -> String {
+        format!("{}-{}", self.motor, self.end.tag())
+    }
+}
 pub use single_wheel::{SingleWheel, SingleWheelParams};
 
 /// Kinematics of one wheel at its contact with the rail.
@@ -59,6 +101,11 @@ pub trait Vehicle {
     fn wheel_kinematics(&self, t_s: f64, x: &[f64], v: &[f64], j: usize) -> WheelKinematics;
 
     /// Vehicle accelerations for the given wheel–rail forces (one per wheel).
+    ///
+    /// The derivative is pure: it reads the state and the sub-model states (roller–cage states,
+    /// controller integrals) and changes nothing a later call depends on; it may keep the values
+    /// of this evaluation for the output channels and [`Vehicle::bearing_load`]. Calling it on
+    /// trial states (Runge–Kutta stages, Newton perturbations) is therefore safe.
     fn accelerations(
         &mut self,
         t_s: f64,
@@ -99,12 +146,30 @@ pub trait Vehicle {
     /// vehicle state `x` between stages.
     fn set_static_stage(&mut self, _stage: usize, _x: &mut [f64]) {}
 
-    /// Bearing damage is accumulated from this time on (s), like the statistics.
-    fn set_damage_start(&mut self, _t_s: f64) {}
+    /// Marks the state (x, v) at `t_s` as the start of a run for the sub-models that step on
+    /// their own clock (the multi-rate driver calls it once, before the first step).
+    fn start_substates(&mut self, _t_s: f64, _x: &[f64], _v: &[f64]) {}
 
-    /// Fatigue results of every motor bearing.
-    fn bearing_reports(&self) -> Vec<BearingReport> {
+    /// Advances the sub-models that step on their own clock (roller–cage dynamics, the speed
+    /// controller) over the accepted step of `dt_s` (s) that ends at (x, v) at time `t_s`. The
+    /// multi-rate driver calls it exactly once per accepted step, before the derivative at the
+    /// new state.
+    fn advance_substates(&mut self, _t_s: f64, _dt_s: f64, _x: &[f64], _v: &[f64]) -> Result<()> {
+        Ok(())
+    }
+
+    /// The motor bearings, in the order of [`Vehicle::bearing_load`].
+    fn bearing_sites(&self) -> Vec<BearingSite> {
         Vec::new()
+    }
+
+    /// Loads of bearing `i` at the last evaluation of the derivative.
+    fn bearing_load(&self, _i: usize) -> BearingLoad<'_> {
+        BearingLoad {
+            roller_loads_n: &[],
+            resultant_n: 0.0,
+            relative_speed_rad_s: 0.0,
+        }
     }
 
     /// Names (with unit suffix) of the vehicle's own output channels.

@@ -5,17 +5,20 @@
 //! (two tilt DOFs), so the pinion force and the rotor weight split between the two ends by
 //! their axial positions, the lever rule in the quasi-static limit (MODEL.md §5, last paragraph).
 //!
+//! Fatigue damage is not accumulated here: the Miner observer of the time loop reads each
+//! bearing's loads after every accepted step ([`MotorBearing::load`]).
+//!
 //! Frames: the roller model measures angles from +x towards +z while the rotor turns the other
 //! way when running forward; the bearing therefore works in the mirrored frame (−x, z), where the
 //! rotor speed is positive. Forces come back mirrored.
 
 use crate::Result;
 use crate::bearing::BearingGeometry;
-use crate::bearing::dynamics::{BearingDynamicsParams, RingMotion, RollerBearing};
+use crate::bearing::dynamics::{BearingDynamicsParams, RingForces, RingMotion, RollerBearing};
 use crate::bearing::rating::Ratings;
 use crate::life::iso281::{Contamination, Iso281Params, Lubrication};
 use crate::life::lundberg_palmgren::{LAMBDA_DEFAULT, LundbergPalmgren, RotatingRing};
-use crate::life::miner::{BearingDamage, BearingLifeModels};
+use crate::life::miner::BearingLifeModels;
 
 /// Which bearing model connects rotor and motor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -75,22 +78,47 @@ enum Element {
     Roller(Box<RollerBearing>),
 }
 
+/// Loads of one bearing at the last evaluated state, for observers (Miner damage, duty cycles).
+#[derive(Debug, Clone, Copy)]
+pub struct BearingLoad<'a> {
+    /// Inner-ring contact load of every roller, N (the linear model puts the resultant on the
+    /// first roller line and zero on the others).
+    pub roller_loads_n: &'a [f64],
+    /// Radial resultant of the bearing force on the rotor, N.
+    pub resultant_n: f64,
+    /// Speed of the inner ring relative to the outer ring, rad/s.
+    pub relative_speed_rad_s: f64,
+}
+
 /// One bearing in the running model.
+///
+/// Two calls, kept apart so the vehicle's derivative stays pure: [`MotorBearing::force`]
+/// evaluates the bearing force for a ring motion with the roller–cage state as it is, and
+/// [`MotorBearing::advance`] integrates the rollers and cage over an accepted vehicle step (the
+/// multi-rate driver calls it once per step, before the derivative at the new state).
 pub struct MotorBearing {
     /// Its parameters.
     pub params: MotorBearingParams,
     element: Element,
-    life: BearingLifeModels,
-    /// Miner sums from the start of the statistics on.
-    pub damage: BearingDamage,
+    /// Ring motion of the last accepted state (start of the next step).
     previous: RingMotion,
-    /// Force of the bearing on the rotor (x, z) in the vehicle frame, N.
+    /// Roller forces at the last accepted ring motion (the end of the last advance).
+    accepted: Option<(RingMotion, RingForces)>,
+    /// Force of the bearing on the rotor (x, z) in the vehicle frame at the last evaluation, N.
     pub force_on_rotor_n: [f64; 2],
-    /// Damage ratios of the last step (L–P, ISO 281).
-    pub last_damage_ratio: [f64; 2],
+    relative_speed_rad_s: f64,
     radial_loads: Vec<f64>,
     /// Use the linear spring whatever the model (first static stage).
     pub linear_override: bool,
+}
+
+fn ring_motion(u: [f64; 2], du: [f64; 2], speeds_rad_s: [f64; 2]) -> RingMotion {
+    RingMotion {
+        displacement_m: [-u[0], u[1]],
+        velocity_m_s: [-du[0], du[1]],
+        inner_speed_rad_s: speeds_rad_s[0],
+        outer_speed_rad_s: speeds_rad_s[1],
+    }
 }
 
 impl MotorBearing {
@@ -98,7 +126,6 @@ impl MotorBearing {
     pub fn new(
         params: MotorBearingParams,
         model: MotorBearingModel,
-        life: &BearingLifeSettings,
         rotor_speed_rad_s: f64,
     ) -> Result<Self> {
         let g = &params.geometry;
@@ -112,33 +139,14 @@ impl MotorBearing {
                 Element::Roller(Box::new(b))
             }
         };
-        let ratings = Ratings::from_geometry(g)?;
-        let rpm = rotor_speed_rad_s.abs() * 60.0 / (2.0 * std::f64::consts::PI);
-        let iso = Iso281Params {
-            dynamic_rating_n: ratings.dynamic_n,
-            fatigue_limit_n: ratings.fatigue_limit_n,
-            pitch_diameter_mm: g.pitch_diameter_m * 1e3,
-            reliability_percent: life.reliability_percent,
-            lubrication: Some(Lubrication {
-                viscosity_mm2_s: life.viscosity_mm2_s,
-                contamination: Contamination::Value(life.contamination_factor),
-                ep_additives: false,
-            }),
-        }
-        .at_speed(rpm.max(1.0))?;
-        let models = BearingLifeModels {
-            lundberg_palmgren: LundbergPalmgren::new(g, life.lp_lambda, RotatingRing::Inner)?,
-            iso281: iso,
-        };
         Ok(MotorBearing {
             radial_loads: vec![0.0; g.roller_count * g.rows.max(1)],
             params,
             element,
-            life: models,
-            damage: BearingDamage::default(),
             previous: RingMotion::default(),
+            accepted: None,
             force_on_rotor_n: [0.0; 2],
-            last_damage_ratio: [0.0; 2],
+            relative_speed_rad_s: 0.0,
             linear_override: false,
         })
     }
@@ -151,25 +159,13 @@ impl MotorBearing {
         }
     }
 
-    /// Evaluates the bearing for the relative displacement `u` (rotor minus housing, m) and
-    /// velocity `du` (m/s) in the vehicle frame, and the ring speeds (rad/s, rotor sense).
-    /// With `dt_s > 0` the roller model advances over the step from the previous motion; with
-    /// `dt_s = 0` (static solve, start) it only evaluates. `accumulate` adds the step's damage.
-    pub fn update(
-        &mut self,
-        dt_s: f64,
-        substeps: usize,
-        u: [f64; 2],
-        du: [f64; 2],
-        speeds_rad_s: [f64; 2],
-        accumulate: Option<f64>,
-    ) -> Result<[f64; 2]> {
-        let motion = RingMotion {
-            displacement_m: [-u[0], u[1]],
-            velocity_m_s: [-du[0], du[1]],
-            inner_speed_rad_s: speeds_rad_s[0],
-            outer_speed_rad_s: speeds_rad_s[1],
-        };
+    /// The force of the bearing on the rotor (x, z in the vehicle frame, N) for the relative
+    /// displacement `u` (rotor minus housing, m), velocity `du` (m/s) and ring speeds (rad/s,
+    /// rotor sense), with the roller–cage state as it is: nothing is integrated. At the state
+    /// the last [`MotorBearing::advance`] ended on, the forces of that advance are reused (the
+    /// same value, without a second evaluation). Keeps the loads for [`MotorBearing::load`].
+    pub fn force(&mut self, u: [f64; 2], du: [f64; 2], speeds_rad_s: [f64; 2]) -> [f64; 2] {
+        let motion = ring_motion(u, du, speeds_rad_s);
         let c = self.params.damping_ns_m;
         let linear_k = self.params.linear_stiffness_n_m;
         let element = if self.linear_override {
@@ -188,10 +184,9 @@ impl MotorBearing {
                 f
             }
             Element::Roller(b) => {
-                let rf = if dt_s > 0.0 {
-                    b.advance(dt_s, substeps, &self.previous, &motion)?
-                } else {
-                    b.forces_at(&motion)
+                let rf = match self.accepted {
+                    Some((m, rf)) if m == motion => rf,
+                    _ => b.forces_at(&motion),
                 };
                 for (q, &l) in self.radial_loads.iter_mut().zip(b.inner_loads_n()) {
                     *q = l;
@@ -202,23 +197,71 @@ impl MotorBearing {
                 ]
             }
         };
-        self.previous = motion;
         self.force_on_rotor_n = force;
-        if let Some(distance_m) = accumulate {
-            let revs =
-                (speeds_rad_s[0] - speeds_rad_s[1]).abs() * dt_s / (2.0 * std::f64::consts::PI);
-            let p = (force[0] * force[0] + force[1] * force[1]).sqrt();
-            let before = [
-                self.damage.lundberg_palmgren.damage(),
-                self.damage.iso281.damage(),
-            ];
-            self.damage
-                .step(&self.life, &self.radial_loads, p, revs, distance_m, dt_s);
-            self.last_damage_ratio = [
-                self.damage.lundberg_palmgren.damage() - before[0],
-                self.damage.iso281.damage() - before[1],
-            ];
-        }
-        Ok(force)
+        self.relative_speed_rad_s = speeds_rad_s[0] - speeds_rad_s[1];
+        force
     }
+
+    /// Marks the state (u, du, ring speeds) as accepted without integrating: the start of a run.
+    pub fn start(&mut self, u: [f64; 2], du: [f64; 2], speeds_rad_s: [f64; 2]) {
+        self.previous = ring_motion(u, du, speeds_rad_s);
+        self.accepted = None;
+    }
+
+    /// Integrates the rollers and cage over an accepted vehicle step of `dt_s` (s) in
+    /// `substeps` substeps, from the previous accepted ring motion to the one of (u, du, ring
+    /// speeds). The linear model has no state and only records the motion.
+    pub fn advance(
+        &mut self,
+        dt_s: f64,
+        substeps: usize,
+        u: [f64; 2],
+        du: [f64; 2],
+        speeds_rad_s: [f64; 2],
+    ) -> Result<()> {
+        let motion = ring_motion(u, du, speeds_rad_s);
+        if let Element::Roller(b) = &mut self.element {
+            let rf = b.advance(dt_s, substeps, &self.previous, &motion)?;
+            self.accepted = Some((motion, rf));
+        }
+        self.previous = motion;
+        Ok(())
+    }
+
+    /// Loads at the last evaluation (after the derivative at an accepted state: that state's).
+    pub fn load(&self) -> BearingLoad<'_> {
+        let f = self.force_on_rotor_n;
+        BearingLoad {
+            roller_loads_n: &self.radial_loads,
+            resultant_n: (f[0] * f[0] + f[1] * f[1]).sqrt(),
+            relative_speed_rad_s: self.relative_speed_rad_s,
+        }
+    }
+}
+
+/// The two life methods of the paper for one motor bearing, at its nominal speed: Lundberg–
+/// Palmgren from the roller loads, ISO 281 modified life with the lubrication of `life`.
+pub fn life_models(
+    geometry: &BearingGeometry,
+    life: &BearingLifeSettings,
+    rotor_speed_rad_s: f64,
+) -> Result<BearingLifeModels> {
+    let ratings = Ratings::from_geometry(geometry)?;
+    let rpm = rotor_speed_rad_s.abs() * 60.0 / (2.0 * std::f64::consts::PI);
+    let iso = Iso281Params {
+        dynamic_rating_n: ratings.dynamic_n,
+        fatigue_limit_n: ratings.fatigue_limit_n,
+        pitch_diameter_mm: geometry.pitch_diameter_m * 1e3,
+        reliability_percent: life.reliability_percent,
+        lubrication: Some(Lubrication {
+            viscosity_mm2_s: life.viscosity_mm2_s,
+            contamination: Contamination::Value(life.contamination_factor),
+            ep_additives: false,
+        }),
+    }
+    .at_speed(rpm.max(1.0))?;
+    Ok(BearingLifeModels {
+        lundberg_palmgren: LundbergPalmgren::new(geometry, life.lp_lambda, RotatingRing::Inner)?,
+        iso281: iso,
+    })
 }

@@ -1,0 +1,97 @@
+//! Miner damage of every motor bearing as an observer of the time loop: after each accepted
+//! step it reads the bearings' loads from the vehicle and adds the step's damage by both life
+//! methods (Lundberg–Palmgren from the roller loads, ISO 281 from the radial resultant). The
+//! vehicle knows nothing of damage, so the same loads can be re-evaluated with other life
+//! settings from a stored run.
+
+use crate::Result;
+use crate::life::miner::{BearingDamage, BearingLifeModels};
+use crate::vehicle::motor_bearings::{BearingLifeSettings, life_models};
+use crate::vehicle::{BearingReport, BearingSite, Vehicle};
+
+/// Miner sums of every bearing of a vehicle, from `start_s` on.
+#[derive(Debug, Clone)]
+pub struct MinerObserver {
+    sites: Vec<BearingSite>,
+    models: Vec<BearingLifeModels>,
+    damage: Vec<BearingDamage>,
+    /// Damage of the last step per bearing: [Lundberg–Palmgren, ISO 281].
+    last_ratio: Vec<[f64; 2]>,
+    start_s: f64,
+    speed_m_s: f64,
+}
+
+impl MinerObserver {
+    /// Observer of every bearing of `vehicle` with the lubrication and life settings `life`,
+    /// accumulating from `start_s` (s) on; `speed_m_s` converts time to distance.
+    pub fn new<V: Vehicle + ?Sized>(
+        vehicle: &V,
+        life: &BearingLifeSettings,
+        start_s: f64,
+    ) -> Result<Self> {
+        let sites = vehicle.bearing_sites();
+        let models = sites
+            .iter()
+            .map(|s| life_models(&s.geometry, life, s.nominal_speed_rad_s))
+            .collect::<Result<Vec<_>>>()?;
+        let n = sites.len();
+        Ok(MinerObserver {
+            sites,
+            models,
+            damage: vec![BearingDamage::default(); n],
+            last_ratio: vec![[0.0; 2]; n],
+            start_s,
+            speed_m_s: vehicle.speed_m_s(),
+        })
+    }
+
+    /// The bearings observed, in order.
+    pub fn sites(&self) -> &[BearingSite] {
+        &self.sites
+    }
+
+    /// Adds the accepted step of `dt_s` (s) ending at `t_s` (s), with the loads of the vehicle's
+    /// last derivative evaluation (that of the accepted state). Allocation-free.
+    pub fn observe<V: Vehicle + ?Sized>(&mut self, t_s: f64, dt_s: f64, vehicle: &V) {
+        if t_s + 1e-12 < self.start_s {
+            return;
+        }
+        let distance_m = self.speed_m_s * dt_s;
+        for i in 0..self.sites.len() {
+            let load = vehicle.bearing_load(i);
+            let revs = load.relative_speed_rad_s.abs() * dt_s / (2.0 * std::f64::consts::PI);
+            let d = &mut self.damage[i];
+            let before = [d.lundberg_palmgren.damage(), d.iso281.damage()];
+            d.step(
+                &self.models[i],
+                load.roller_loads_n,
+                load.resultant_n,
+                revs,
+                distance_m,
+                dt_s,
+            );
+            self.last_ratio[i] = [
+                d.lundberg_palmgren.damage() - before[0],
+                d.iso281.damage() - before[1],
+            ];
+        }
+    }
+
+    /// Damage of the last observed step of bearing `i`: [Lundberg–Palmgren, ISO 281].
+    pub fn last_ratio(&self, i: usize) -> [f64; 2] {
+        self.last_ratio[i]
+    }
+
+    /// Fatigue results of every bearing.
+    pub fn reports(&self) -> Vec<BearingReport> {
+        self.sites
+            .iter()
+            .zip(&self.damage)
+            .map(|(s, d)| BearingReport {
+                id: s.id(),
+                designation: s.designation.clone(),
+                damage: *d,
+            })
+            .collect()
+    }
+}
