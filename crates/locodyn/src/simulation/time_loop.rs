@@ -105,9 +105,12 @@ pub fn run<V: Vehicle>(
     for o in observers.iter_mut() {
         o.observe(0, state.t_s, &channels);
     }
+    let mut t_prev = state.t_s;
     for step in 1..=steps {
         stepper.step(system, state, settings.time_step_s)?;
-        damage.observe(state.t_s, settings.time_step_s, &system.vehicle);
+        // The accepted interval as the clock represents it (the sub-models step over the same).
+        damage.observe(state.t_s, state.t_s - t_prev, &system.vehicle);
+        t_prev = state.t_s;
         system.channels(&state.x, &state.v, &state.a, &mut channels);
         for (i, &[lp, iso]) in damage_at.iter().enumerate() {
             let r = damage.last_ratio(i);

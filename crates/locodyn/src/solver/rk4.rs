@@ -99,7 +99,7 @@ impl Rk4Second {
             state.v[i] += dt_s / 6.0 * w(&self.kv);
         }
         state.t_s = t0 + dt_s;
-        model.advance_substates(state.t_s, dt_s, &state.x, &state.v)?;
+        model.advance_substates(state.t_s, state.t_s - t0, &state.x, &state.v)?;
         model.accelerations(state.t_s, &state.x, &state.v, &mut state.a)?;
         Ok(())
     }

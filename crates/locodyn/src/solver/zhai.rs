@@ -94,8 +94,10 @@ impl Zhai {
             *x += *v * dt_s + cx_a * a - cx_p * ap;
             *v += cv_a * a - cv_p * ap;
         }
+        let t0 = state.t_s;
         state.t_s += dt_s;
-        model.advance_substates(state.t_s, dt_s, &state.x, &state.v)?;
+        // The sub-models step over the accepted interval as the clock represents it.
+        model.advance_substates(state.t_s, state.t_s - t0, &state.x, &state.v)?;
         model.accelerations(state.t_s, &state.x, &state.v, &mut self.a_next)?;
         // a_{n-1} <- a_n, a_n <- a_{n+1}
         std::mem::swap(&mut self.a_prev, &mut state.a);
