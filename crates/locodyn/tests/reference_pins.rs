@@ -1,0 +1,81 @@
+//! The reference case's key results, pinned to release 0.1.0's output (the values of
+//! `locodyn run` with no case, 10 s, before the library was restructured): the restructuring of
+//! parameters, derivative, damage observer and results must not move them. Relative tolerance
+//! 1e-9: the restructured code is bit-identical in practice; the margin only absorbs a
+//! different summation order, never a model change.
+//!
+//! The full 10 s reference case takes about 20 s in the test profile.
+
+use locodyn::case::Case;
+use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
+
+fn run(case: &Case) -> RunOutput {
+    Simulation::from_case(case, &ExternalInputs::default())
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap()
+}
+
+fn stat(out: &RunOutput, name: &str) -> locodyn::simulation::ChannelStats {
+    out.stats[out.channel_names.iter().position(|n| n == name).unwrap()]
+}
+
+fn close(what: &str, got: f64, pinned: f64) {
+    assert!(
+        ((got - pinned) / pinned).abs() < 1e-9,
+        "{what}: {got:.12e}, pinned {pinned:.12e}"
+    );
+}
+
+/// Reference case: wheel-1 peak and RMS force, mesh-force RMS, and both lives of all twelve
+/// bearings (Lundberg–Palmgren and ISO 281, km).
+#[test]
+fn reference_case_results_are_pinned() {
+    let out = run(&Case::default());
+    let w = stat(&out, "wheel_1_rail_force_n");
+    close("wheel 1 peak force", w.max, 183510.98936260046);
+    close("wheel 1 force RMS", w.rms(), 120457.89276046946);
+    close(
+        "gear 1 mesh force RMS",
+        stat(&out, "gear_1_mesh_force_n").rms(),
+        25894.639602868094,
+    );
+    let pinned = [
+        ("1-de", 255651.93967999428, 319200.7865692082),
+        ("1-nde", 143934287.0425612, 2618926115.3177752),
+        ("2-de", 255263.96020394884, 318406.311489143),
+        ("2-nde", 151664360.3523466, 2793854406.1298127),
+        ("3-de", 453873.7179537678, 691361.1644022351),
+        ("3-nde", 13426012.811500438, 93351555.64336179),
+        ("4-de", 256220.58886812246, 320409.1398982288),
+        ("4-nde", 152780610.96617955, 2814587403.018374),
+        ("5-de", 450835.90254685405, 682615.4137133968),
+        ("5-nde", 13407078.141534824, 92914363.22244166),
+        ("6-de", 446923.1170387699, 671144.1816289069),
+        ("6-nde", 13364805.813458398, 91857180.8276107),
+    ];
+    assert_eq!(out.bearings.len(), pinned.len());
+    for (b, (id, lp_km, iso_km)) in out.bearings.iter().zip(pinned) {
+        assert_eq!(b.id, id);
+        close(
+            &format!("{id} L–P life"),
+            b.damage.lundberg_palmgren.life_km(),
+            lp_km,
+        );
+        close(
+            &format!("{id} ISO 281 life"),
+            b.damage.iso281.life_km(),
+            iso_km,
+        );
+    }
+}
+
+/// Single-wheel model with the reference track and flat: peak and RMS wheel–rail force.
+#[test]
+fn single_wheel_results_are_pinned() {
+    let case = Case::from_toml_str("[vehicle]\nmodel = \"single-wheel\"\n", &[]).unwrap();
+    let out = run(&case);
+    let w = stat(&out, "wheel_1_rail_force_n");
+    close("wheel 1 peak force", w.max, 184736.63237822783);
+    close("wheel 1 force RMS", w.rms(), 122777.47372871928);
+}
