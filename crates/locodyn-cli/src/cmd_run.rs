@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use locodyn::case::{Case, IrregularityKind};
+use locodyn::channels::{ChannelDesc, Entity, Quantity};
 use locodyn::signal::{SpectrumOptions, Window, amplitude_spectrum, decimate_min_max};
 use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
-use serde_json::json;
+use locodyn::summary::Summary;
 
 use crate::exit::user_error;
 use crate::output::{StagedDir, write_columns};
@@ -137,101 +138,25 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-fn stats_json(s: &locodyn::simulation::ChannelStats) -> serde_json::Value {
-    json!({"mean": s.mean(), "rms": s.rms(), "std": s.std(), "max": s.max, "min": s.min})
-}
-
-/// The summary.json document (DESIGN.md schema).
-pub fn summary_json(case: &Case, out: &RunOutput) -> serde_json::Value {
-    let mut wheels = Vec::new();
-    for (j, f) in out.static_wheel_forces_n.iter().enumerate() {
-        let idx = out
-            .channel_names
-            .iter()
-            .position(|n| *n == format!("wheel_{}_rail_force_n", j + 1));
-        let mut force = idx.map(|i| stats_json(&out.stats[i])).unwrap_or(json!({}));
-        force["static"] = json!(f);
-        wheels.push(json!({"id": format!("{}", j + 1), "force_n": force}));
-    }
-    let gears: Vec<serde_json::Value> = out
-        .channel_names
-        .iter()
-        .zip(&out.stats)
-        .filter_map(|(n, s)| {
-            let id = n.strip_prefix("gear_")?.strip_suffix("_mesh_force_n")?;
-            Some(json!({"id": id, "mesh_force_n": stats_json(s)}))
-        })
-        .collect();
-    json!({
-        "locodyn_version": locodyn::VERSION,
-        "case": case.name,
-        "vehicle_model": case.vehicle.model,
-        "speed_kmh": case.run.speed_kmh,
-        "duration_s": case.run.duration_s,
-        "statistics_from_s": case.run.settle_time_s,
-        "distance_m": out.distance_m,
-        "wheel_rotation_hz": out.wheel_rotation_hz,
-        "mesh_frequency_hz": out.mesh_frequency_hz,
-        "wheels": wheels,
-        "gears": gears,
-        "bearings": out.bearings.iter().map(|b| {
-            let method = |d: &locodyn::life::miner::DamageAccumulator| json!({
-                "damage": d.damage(),
-                "mean_damage_ratio": d.mean_damage_ratio(),
-                "max_damage_ratio": d.max_damage_ratio(),
-                "life_km": d.life_km(),
-                "life_revolutions": d.life_revolutions(),
-            });
-            json!({
-                "id": b.id,
-                "designation": b.designation,
-                "lundberg_palmgren": method(&b.damage.lundberg_palmgren),
-                "iso281": method(&b.damage.iso281),
-            })
-        }).collect::<Vec<_>>(),
-        "channels": out.channel_names.iter().zip(&out.stats).map(|(n, s)| {
-            let mut v = stats_json(s);
-            v["name"] = json!(n);
-            v
-        }).collect::<Vec<_>>(),
-        "performance": {
-            "wall_s": out.performance.wall_s,
-            "real_time_factor": out.performance.real_time_factor,
-            "vehicle_steps": out.performance.steps,
-        },
-    })
+/// The summary.json document (DESIGN.md schema): the library's typed summary.
+pub fn summary(case: &Case, out: &RunOutput) -> Summary {
+    Summary::new(case, out)
 }
 
 /// Channels that get figures (the paper's Figures 5–9 set; every channel is in the CSV files):
-/// everything of wheel, wheelset, gear, motor and bearing 1, bogie 1, the car body, the
-/// single-wheel sprung mass, and the motor torque.
-fn plotted(name: &str) -> bool {
-    (name.contains("_1_") && !name.contains("excitation"))
-        || name.starts_with("car_body_acc")
-        || name.starts_with("sprung_mass")
-        || name == "motor_torque_nm"
-}
-
-/// Human-readable label and unit of a channel name like `wheel_1_rail_force_n`.
-fn label(name: &str) -> (String, &'static str) {
-    let units = [
-        ("_m_s2", "m/s²"),
-        ("_rad_s", "rad/s"),
-        ("_n_m", "N·m"),
-        ("_n", "N"),
-        ("_m", "m"),
-    ];
-    for (suffix, unit) in units {
-        if let Some(stem) = name.strip_suffix(suffix) {
-            return (stem.replace('_', " "), unit);
-        }
-    }
-    (name.replace('_', " "), "-")
+/// everything of wheel, wheelset, gear, motor, rotor and the bearings of motor 1 but the
+/// excitation, bogie 1, the car body's acceleration, the single-wheel sprung mass, and the
+/// motor torque.
+fn plotted(c: &ChannelDesc) -> bool {
+    (c.entity.number() == Some(1) && c.quantity != Quantity::Excitation)
+        || c.is(Entity::CarBody, Quantity::Acceleration)
+        || c.entity == Entity::SprungMass
+        || c.entity == Entity::Drive
 }
 
 /// Writes the files of a run (summary, resolved case, time histories, spectra, plots, report).
 pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
-    let summary = summary_json(case, out);
+    let summary = summary(case, out);
     std::fs::write(
         dir.path("summary.json"),
         serde_json::to_string_pretty(&summary)?,
@@ -239,7 +164,7 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
     std::fs::write(dir.path("case.toml"), crate::cmd_init::commented(case))?;
     // Time histories.
     let mut header = vec!["time_s".to_string()];
-    header.extend(out.channel_names.iter().cloned());
+    header.extend(out.channels.iter().map(|c| c.name.clone()));
     let mut cols: Vec<&[f64]> = vec![&out.time_s];
     cols.extend(out.data.iter().map(|d| d.as_slice()));
     write_columns(&dir.path("timeseries.csv"), &header, &cols).context("writing timeseries.csv")?;
@@ -258,7 +183,7 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
         .map(|s| s.frequency.clone())
         .unwrap_or_default();
     let mut header = vec!["frequency_hz".to_string()];
-    header.extend(out.channel_names.iter().map(|n| format!("{n}_amplitude")));
+    header.extend(out.channels.iter().map(|c| format!("{}_amplitude", c.name)));
     let mut cols: Vec<&[f64]> = vec![&freq];
     cols.extend(spectra.iter().map(|s| s.amplitude.as_slice()));
     write_columns(&dir.path("spectra.csv"), &header, &cols).context("writing spectra.csv")?;
@@ -271,11 +196,12 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
         markers.push((fm, "fm"));
     }
     let mut figures = Vec::new();
-    for (i, name) in out.channel_names.iter().enumerate() {
-        if !plotted(name) {
+    for (i, ch) in out.channels.iter().enumerate() {
+        if !plotted(ch) {
             continue;
         }
-        let (what, unit) = label(name);
+        let name = &ch.name;
+        let (what, unit) = (ch.label(), ch.unit.symbol());
         let (t, y) = decimate_min_max(&out.time_s, &out.data[i], 4000)?;
         let stem = dir.path(&format!("plots/{name}_time"));
         line_plot(
@@ -330,14 +256,17 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
 /// Duty cycle of every motor bearing (radial load bins × time fraction × mean speed) from the
 /// recorded histories, as CSV that bearing tools import (one file per bearing).
 fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
-    let find = |n: &str| out.channel_names.iter().position(|c| c == n);
     let dt = case.run.output_interval_s;
     for b in &out.bearings {
-        let (motor, end) = b.id.split_once('-').unwrap_or((&b.id, ""));
+        let bearing = locodyn::summary::bearing_entity(&b.id);
+        let motor = bearing.and_then(|e| e.number());
+        let (Some(e), Some(m)) = (bearing, motor) else {
+            continue;
+        };
         let (Some(ix), Some(iz), Some(ir)) = (
-            find(&format!("bearing_{motor}_{end}_fx_n")),
-            find(&format!("bearing_{motor}_{end}_fz_n")),
-            find(&format!("rotor_{motor}_speed_rad_s")),
+            out.find(e, Quantity::BearingForceX),
+            out.find(e, Quantity::BearingForceZ),
+            out.find(Entity::Rotor(m), Quantity::AngularSpeed),
         ) else {
             continue;
         };
@@ -387,7 +316,8 @@ fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64) {
         "{:<34} {:>12} {:>12} {:>12} {:>12}",
         "channel", "mean", "rms", "max", "min"
     );
-    for (n, s) in out.channel_names.iter().zip(&out.stats) {
+    for (c, s) in out.channels.iter().zip(&out.stats) {
+        let n = &c.name;
         println!(
             "{:<34} {:>12.5e} {:>12.5e} {:>12.5e} {:>12.5e}",
             n,

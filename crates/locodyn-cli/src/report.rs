@@ -4,6 +4,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use locodyn::case::Case;
+use locodyn::summary::Summary;
 
 use crate::output::StagedDir;
 
@@ -18,7 +19,7 @@ pub fn write_run_report(
     path: &Path,
     dir: &StagedDir,
     case: &Case,
-    summary: &serde_json::Value,
+    summary: &Summary,
     figures: &[(String, String, String)],
 ) -> Result<()> {
     let mut html = String::new();
@@ -36,30 +37,26 @@ pub fn write_run_report(
         "<p>{} km/h, {} s simulated ({:.1} m), statistics from {} s. Wheel rotation frequency f<sub>w</sub> = {:.3} Hz.</p>",
         case.run.speed_kmh,
         case.run.duration_s,
-        summary["distance_m"].as_f64().unwrap_or(0.0),
+        summary.distance_m,
         case.run.settle_time_s,
-        summary["wheel_rotation_hz"].as_f64().unwrap_or(0.0)
+        summary.wheel_rotation_hz
     ));
     html.push_str("<h2>Channels</h2><table><tr><th>channel</th><th>mean</th><th>rms</th><th>max</th><th>min</th></tr>");
-    if let Some(chs) = summary["channels"].as_array() {
-        for c in chs {
-            html.push_str(&format!(
-                "<tr><td style=\"text-align:left\">{}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td></tr>",
-                escape(c["name"].as_str().unwrap_or("")),
-                c["mean"].as_f64().unwrap_or(f64::NAN),
-                c["rms"].as_f64().unwrap_or(f64::NAN),
-                c["max"].as_f64().unwrap_or(f64::NAN),
-                c["min"].as_f64().unwrap_or(f64::NAN)
-            ));
-        }
+    for c in &summary.channels {
+        html.push_str(&format!(
+            "<tr><td style=\"text-align:left\">{}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td></tr>",
+            escape(&c.name),
+            c.mean,
+            c.rms,
+            c.max,
+            c.min
+        ));
     }
     html.push_str("</table>");
-    let perf = &summary["performance"];
+    let perf = &summary.performance;
     html.push_str(&format!(
         "<p>Performance: {} steps, {:.2} s wall, {:.1}× faster than real time.</p>",
-        perf["vehicle_steps"],
-        perf["wall_s"].as_f64().unwrap_or(0.0),
-        perf["real_time_factor"].as_f64().unwrap_or(0.0)
+        perf.vehicle_steps, perf.wall_s, perf.real_time_factor
     ));
     html.push_str("<h2>Figures</h2>");
     for (name, time_svg, spec_svg) in figures {

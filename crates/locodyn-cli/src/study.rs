@@ -1251,7 +1251,7 @@ fn run_case(
                 let _ = writeln!(log, "status: ok");
                 std::fs::write(staged.path("log.txt"), log.as_bytes())?;
                 // summary.json last: a folder with it is a finished case.
-                let summary = crate::cmd_run::summary_json(case, output);
+                let summary = crate::cmd_run::summary(case, output);
                 std::fs::write(
                     staged.path("summary.json"),
                     serde_json::to_string_pretty(&summary)?,

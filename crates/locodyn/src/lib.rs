@@ -13,6 +13,7 @@
 
 pub mod bearing;
 pub mod case;
+pub mod channels;
 pub mod constants;
 pub mod contact;
 pub mod error;
@@ -21,6 +22,7 @@ pub mod life;
 pub mod signal;
 pub mod simulation;
 pub mod solver;
+pub mod summary;
 pub mod track;
 pub mod vehicle;
 

@@ -17,7 +17,7 @@ fn short(mut c: Case) -> Case {
 }
 
 fn stat(out: &RunOutput, name: &str) -> locodyn::simulation::ChannelStats {
-    out.stats[out.channel_names.iter().position(|n| n == name).unwrap()]
+    out.stats[out.position(name).unwrap()]
 }
 
 /// Under the steady gear and weight loads the cage runs near ω_i(1 − γ)/2 (bearing.md §4.4,

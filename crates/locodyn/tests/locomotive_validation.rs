@@ -29,9 +29,7 @@ fn healthy() -> Case {
 }
 
 fn channel(out: &RunOutput, name: &str) -> usize {
-    out.channel_names
-        .iter()
-        .position(|n| n == name)
+    out.position(name)
         .unwrap_or_else(|| panic!("no channel {name}"))
 }
 
@@ -255,8 +253,7 @@ fn bobo_layout_is_a_case_edit() {
     assert!((total / (p.total_mass_kg() * GRAVITY_M_S2) - 1.0).abs() < 1e-3);
     let out = run(&case);
     assert!(
-        rms(&out, "wheel_1_rail_force_n") > 0.0
-            && out.channel_names.iter().any(|n| n == "gear_4_mesh_force_n")
+        rms(&out, "wheel_1_rail_force_n") > 0.0 && out.position("gear_4_mesh_force_n").is_some()
     );
 }
 

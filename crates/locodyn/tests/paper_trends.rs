@@ -28,7 +28,7 @@ fn point(length_mm: f64, speed_kmh: f64) -> Point {
         .unwrap()
         .run(&mut |_| {})
         .unwrap();
-    let ch = |n: &str| out.stats[out.channel_names.iter().position(|c| c == n).unwrap()].rms();
+    let ch = |n: &str| out.stats[out.position(n).unwrap()].rms();
     // The drive end of motor 1 is the most damaged bearing of the flat wheelset.
     let d = out.bearings[0].damage;
     Point {

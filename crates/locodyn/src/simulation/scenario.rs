@@ -5,6 +5,7 @@ use super::static_solve::static_equilibrium;
 use super::system::System;
 use super::time_loop::{RunSettings, RunStats, run};
 use crate::case::{Case, DefectKind, IrregularityKind, VehicleModel};
+use crate::channels::{ChannelDesc, ChannelWriter, Entity, Quantity};
 use crate::contact::defect::{chord_flat_depth_m, rounded_flat_depth_m};
 use crate::contact::{HertzContact, WheelDefect, WheelProfile};
 use crate::solver::SecondOrderModel;
@@ -45,8 +46,9 @@ pub struct Simulation {
 /// Results of a run.
 #[derive(Debug, Clone)]
 pub struct RunOutput {
-    /// Channel names with unit suffix.
-    pub channel_names: Vec<String>,
+    /// Description of every channel (name, unit, quantity, entity), in the order of `data`
+    /// and `stats`.
+    pub channels: Vec<ChannelDesc>,
     /// Recorded sample times, s (from the settle time on).
     pub time_s: Vec<f64>,
     /// Recorded channels, one vector each.
@@ -67,6 +69,24 @@ pub struct RunOutput {
     pub performance: RunStats,
     /// Fatigue results of every motor bearing (from the settle time on).
     pub bearings: Vec<crate::vehicle::BearingReport>,
+}
+
+impl RunOutput {
+    /// Position of the channel that is `quantity` of `entity`, if the model has it.
+    pub fn find(&self, entity: Entity, quantity: Quantity) -> Option<usize> {
+        crate::channels::find(&self.channels, entity, quantity)
+    }
+
+    /// Position of the channel named `name` (for tools that select by name; the library's own
+    /// outputs select by [`RunOutput::find`]).
+    pub fn position(&self, name: &str) -> Option<usize> {
+        self.channels.iter().position(|c| c.name == name)
+    }
+
+    /// Names of every channel, in order.
+    pub fn channel_names(&self) -> Vec<&str> {
+        self.channels.iter().map(|c| c.name.as_str()).collect()
+    }
 }
 
 impl Vehicle for Box<dyn Vehicle> {
@@ -122,11 +142,8 @@ impl Vehicle for Box<dyn Vehicle> {
     fn bearing_reports(&self) -> Vec<crate::vehicle::BearingReport> {
         (**self).bearing_reports()
     }
-    fn channel_names(&self) -> Vec<String> {
-        (**self).channel_names()
-    }
-    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
-        (**self).channels(x, v, a, out)
+    fn write_channels(&self, x: &[f64], v: &[f64], a: &[f64], w: &mut ChannelWriter) {
+        (**self).write_channels(x, v, a, w)
     }
 }
 
@@ -306,7 +323,7 @@ impl Simulation {
         };
         let speed_m_s = self.system.vehicle.speed_m_s();
         Ok(RunOutput {
-            channel_names: self.system.channel_names(),
+            channels: self.system.channel_descs(),
             time_s: recorder.time_s,
             data: recorder.data,
             stats: stats.stats,

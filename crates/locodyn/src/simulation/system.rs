@@ -1,5 +1,6 @@
 //! The coupled system: a vehicle, the ballasted track, and the wheel–rail contacts between them.
 
+use crate::channels::{ChannelDesc, ChannelWriter, Entity, Quantity};
 use crate::contact::{HertzContact, WheelProfile};
 use crate::solver::SecondOrderModel;
 use crate::track::BallastedTrack;
@@ -116,35 +117,45 @@ impl<V: Vehicle> System<V> {
         mask
     }
 
-    /// Names of all output channels (with units).
-    pub fn channel_names(&self) -> Vec<String> {
-        let mut names = Vec::new();
-        for j in 0..self.vehicle.wheel_count() {
-            let w = j + 1;
-            names.push(format!("wheel_{w}_rail_force_n"));
-            names.push(format!("wheel_{w}_rail_displacement_m"));
-            names.push(format!("wheel_{w}_excitation_m"));
+    /// Writes every output channel through `w`: three per wheel (rail force, rail displacement,
+    /// excitation), then the vehicle's own.
+    pub fn write_channels(&self, x: &[f64], v: &[f64], a: &[f64], w: &mut ChannelWriter) {
+        for (j, c) in self.contacts.iter().enumerate() {
+            let n = j + 1;
+            let e = Entity::Wheel(n);
+            let name = || format!("wheel_{n}_rail_force_n");
+            w.channel(e, Quantity::RailForce, name, c.force_n);
+            let name = || format!("wheel_{n}_rail_displacement_m");
+            w.channel(e, Quantity::RailDisplacement, name, c.rail_displacement_m);
+            let name = || format!("wheel_{n}_excitation_m");
+            w.channel(e, Quantity::Excitation, name, c.irregularity_m + c.defect_m);
         }
-        names.extend(self.vehicle.channel_names());
-        names
+        let r = self.layout.vehicle.clone();
+        self.vehicle
+            .write_channels(&x[r.clone()], &v[r.clone()], &a[r], w);
+    }
+
+    /// Descriptions of all output channels, in the order of [`System::channels`].
+    pub fn channel_descs(&self) -> Vec<ChannelDesc> {
+        let zero = vec![0.0; self.dof()];
+        let mut descs = Vec::new();
+        self.write_channels(
+            &zero,
+            &zero,
+            &zero,
+            &mut ChannelWriter::describe(&mut descs),
+        );
+        descs
     }
 
     /// Number of output channels.
     pub fn channel_count(&self) -> usize {
-        3 * self.vehicle.wheel_count() + self.vehicle.channel_names().len()
+        self.channel_descs().len()
     }
 
     /// Writes all output channels for the current state (after an acceleration evaluation).
     pub fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
-        let nw = self.vehicle.wheel_count();
-        for (j, c) in self.contacts.iter().enumerate() {
-            out[3 * j] = c.force_n;
-            out[3 * j + 1] = c.rail_displacement_m;
-            out[3 * j + 2] = c.irregularity_m + c.defect_m;
-        }
-        let r = self.layout.vehicle.clone();
-        self.vehicle
-            .channels(&x[r.clone()], &v[r.clone()], &a[r], &mut out[3 * nw..]);
+        self.write_channels(x, v, a, &mut ChannelWriter::record(out));
     }
 }
 

@@ -1008,66 +1008,62 @@ impl Vehicle for Locomotive {
         Some(self.p.gear.teeth_gear as f64 * fw)
     }
 
-    fn channel_names(&self) -> Vec<String> {
-        let mut n = vec![
-            "car_body_z_m".to_string(),
-            "car_body_acceleration_m_s2".into(),
-            "car_body_speed_m_s".into(),
-            "motor_torque_nm".into(),
-        ];
-        for b in 1..=self.bogies.len() {
-            n.push(format!("bogie_{b}_z_m"));
-            n.push(format!("bogie_{b}_acceleration_m_s2"));
-        }
-        for w in 1..=self.wheelsets.len() {
-            n.push(format!("wheelset_{w}_z_m"));
-            n.push(format!("wheelset_{w}_acceleration_m_s2"));
-            n.push(format!("wheel_{w}_creep_force_n"));
-            n.push(format!("gear_{w}_mesh_force_n"));
-            n.push(format!("motor_{w}_z_m"));
-            n.push(format!("motor_{w}_acceleration_m_s2"));
-            n.push(format!("rotor_{w}_speed_rad_s"));
-            for end in ["de", "nde"] {
-                n.push(format!("bearing_{w}_{end}_fx_n"));
-                n.push(format!("bearing_{w}_{end}_fz_n"));
-                n.push(format!("bearing_{w}_{end}_roller_1_load_n"));
-                n.push(format!("bearing_{w}_{end}_roller_1_friction_n"));
-                n.push(format!("bearing_{w}_{end}_cage_speed_rad_s"));
-                n.push(format!("bearing_{w}_{end}_damage_ratio_lp"));
-                n.push(format!("bearing_{w}_{end}_damage_ratio_iso"));
-            }
-        }
-        n
-    }
-
-    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+    fn write_channels(
+        &self,
+        x: &[f64],
+        v: &[f64],
+        a: &[f64],
+        w: &mut crate::channels::ChannelWriter,
+    ) {
+        use crate::channels::{BearingEnd, Entity, Quantity as Q};
         let car = self.bodies[self.car];
-        out[0] = x[car.z];
-        out[1] = a[car.z];
-        out[2] = self.p.speed_m_s + v[car.x];
-        out[3] = self.torque_nm;
-        let mut k = 4;
-        for &b in &self.bogies {
-            out[k] = x[self.bodies[b].z];
-            out[k + 1] = a[self.bodies[b].z];
-            k += 2;
+        let e = Entity::CarBody;
+        w.channel(e, Q::Displacement, || "car_body_z_m".into(), x[car.z]);
+        let name = || "car_body_acceleration_m_s2".into();
+        w.channel(e, Q::Acceleration, name, a[car.z]);
+        let speed = self.p.speed_m_s + v[car.x];
+        w.channel(e, Q::Speed, || "car_body_speed_m_s".into(), speed);
+        let torque = self.torque_nm;
+        w.channel(
+            Entity::Drive,
+            Q::Torque,
+            || "motor_torque_nm".into(),
+            torque,
+        );
+        for (i, &b) in self.bogies.iter().enumerate() {
+            let (n, z) = (i + 1, self.bodies[b].z);
+            let e = Entity::Bogie(n);
+            w.channel(e, Q::Displacement, || format!("bogie_{n}_z_m"), x[z]);
+            let name = || format!("bogie_{n}_acceleration_m_s2");
+            w.channel(e, Q::Acceleration, name, a[z]);
         }
         for j in 0..self.wheelsets.len() {
+            let n = j + 1;
             let ws = self.bodies[self.wheelsets[j]];
             let mo = self.bodies[self.motors[j]];
             let ro = self.bodies[self.rotors[j]];
-            out[k] = x[ws.z];
-            out[k + 1] = a[ws.z];
-            out[k + 2] = self.creep_force_n[j];
-            out[k + 3] = self.mesh_force_n[j];
-            out[k + 4] = x[mo.z];
-            out[k + 5] = a[mo.z];
-            out[k + 6] = v[ro.r];
-            k += 7;
-            for b in &self.bearings[j] {
+            let e = Entity::Wheelset(n);
+            w.channel(e, Q::Displacement, || format!("wheelset_{n}_z_m"), x[ws.z]);
+            let name = || format!("wheelset_{n}_acceleration_m_s2");
+            w.channel(e, Q::Acceleration, name, a[ws.z]);
+            let name = || format!("wheel_{n}_creep_force_n");
+            w.channel(Entity::Wheel(n), Q::CreepForce, name, self.creep_force_n[j]);
+            let name = || format!("gear_{n}_mesh_force_n");
+            w.channel(Entity::Gear(n), Q::MeshForce, name, self.mesh_force_n[j]);
+            let e = Entity::Motor(n);
+            w.channel(e, Q::Displacement, || format!("motor_{n}_z_m"), x[mo.z]);
+            let name = || format!("motor_{n}_acceleration_m_s2");
+            w.channel(e, Q::Acceleration, name, a[mo.z]);
+            let name = || format!("rotor_{n}_speed_rad_s");
+            w.channel(Entity::Rotor(n), Q::AngularSpeed, name, v[ro.r]);
+            for (b, end) in self.bearings[j].iter().zip(BearingEnd::BOTH) {
+                let s = end.as_str();
+                let e = Entity::Bearing { motor: n, end };
                 // Force of the rotor on the housing through the bearing, N.
-                out[k] = -b.force_on_rotor_n[0];
-                out[k + 1] = -b.force_on_rotor_n[1];
+                let name = || format!("bearing_{n}_{s}_fx_n");
+                w.channel(e, Q::BearingForceX, name, -b.force_on_rotor_n[0]);
+                let name = || format!("bearing_{n}_{s}_fz_n");
+                w.channel(e, Q::BearingForceZ, name, -b.force_on_rotor_n[1]);
                 let (q, f, cage) = match b.roller() {
                     Some(r) => (
                         r.inner_loads_n()[0],
@@ -1076,12 +1072,21 @@ impl Vehicle for Locomotive {
                     ),
                     None => (0.0, 0.0, 0.0),
                 };
-                out[k + 2] = q;
-                out[k + 3] = f;
-                out[k + 4] = cage;
-                out[k + 5] = b.last_damage_ratio[0];
-                out[k + 6] = b.last_damage_ratio[1];
-                k += 7;
+                let r1 = Entity::Roller {
+                    motor: n,
+                    end,
+                    roller: 1,
+                };
+                let name = || format!("bearing_{n}_{s}_roller_1_load_n");
+                w.channel(r1, Q::RollerLoad, name, q);
+                let name = || format!("bearing_{n}_{s}_roller_1_friction_n");
+                w.channel(r1, Q::RollerFriction, name, f);
+                let name = || format!("bearing_{n}_{s}_cage_speed_rad_s");
+                w.channel(e, Q::CageSpeed, name, cage);
+                let name = || format!("bearing_{n}_{s}_damage_ratio_lp");
+                w.channel(e, Q::DamageRatioLp, name, b.last_damage_ratio[0]);
+                let name = || format!("bearing_{n}_{s}_damage_ratio_iso");
+                w.channel(e, Q::DamageRatioIso, name, b.last_damage_ratio[1]);
             }
         }
     }

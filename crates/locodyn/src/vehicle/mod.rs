@@ -8,6 +8,7 @@ pub mod motor_bearings;
 pub mod single_wheel;
 
 use crate::Result;
+use crate::channels::ChannelWriter;
 use crate::life::miner::BearingDamage;
 
 /// Fatigue result of one motor bearing.
@@ -107,9 +108,7 @@ pub trait Vehicle {
         Vec::new()
     }
 
-    /// Names (with unit suffix) of the vehicle's own output channels.
-    fn channel_names(&self) -> Vec<String>;
-
-    /// Writes the vehicle's output channels for the current state.
-    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]);
+    /// Writes the vehicle's own output channels for the current state through `w`: their
+    /// descriptions when `w` describes, their values when it records (same order both times).
+    fn write_channels(&self, x: &[f64], v: &[f64], a: &[f64], w: &mut ChannelWriter);
 }

@@ -6,6 +6,7 @@
 
 use super::{Vehicle, WheelForce, WheelKinematics};
 use crate::Result;
+use crate::channels::{ChannelWriter, Entity, Quantity};
 use crate::constants::GRAVITY_M_S2;
 
 /// Parameters of the single-wheel vehicle, SI.
@@ -118,19 +119,32 @@ impl Vehicle for SingleWheel {
         self.p.speed_m_s
     }
 
-    fn channel_names(&self) -> Vec<String> {
-        vec![
-            "wheel_1_displacement_m".into(),
-            "wheel_1_acceleration_m_s2".into(),
-            "sprung_mass_displacement_m".into(),
-            "sprung_mass_acceleration_m_s2".into(),
-        ]
-    }
-
-    fn channels(&self, x: &[f64], _v: &[f64], a: &[f64], out: &mut [f64]) {
-        out[0] = x[0];
-        out[1] = a[0];
-        out[2] = x[1];
-        out[3] = a[1];
+    fn write_channels(&self, x: &[f64], _v: &[f64], a: &[f64], w: &mut ChannelWriter) {
+        use Quantity::{Acceleration, Displacement};
+        let (wheel, body) = (Entity::Wheel(1), Entity::SprungMass);
+        w.channel(
+            wheel,
+            Displacement,
+            || "wheel_1_displacement_m".into(),
+            x[0],
+        );
+        w.channel(
+            wheel,
+            Acceleration,
+            || "wheel_1_acceleration_m_s2".into(),
+            a[0],
+        );
+        w.channel(
+            body,
+            Displacement,
+            || "sprung_mass_displacement_m".into(),
+            x[1],
+        );
+        w.channel(
+            body,
+            Acceleration,
+            || "sprung_mass_acceleration_m_s2".into(),
+            a[1],
+        );
     }
 }

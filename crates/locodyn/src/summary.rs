@@ -1,0 +1,337 @@
+//! The headline numbers of a run: a typed [`Summary`], built from a [`RunOutput`] and its
+//! [`Case`]. Its JSON serialisation is `summary.json` (schema in `DESIGN.md`).
+//!
+//! Non-finite numbers (an infinite life of a bearing that took no damage, the extremes of a
+//! channel without samples) are written as JSON `null` and read back as NaN.
+
+use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::case::{Case, VehicleModel};
+use crate::channels::{BearingEnd, Entity, Quantity};
+use crate::life::miner::DamageAccumulator;
+use crate::simulation::{ChannelStats, RunOutput};
+
+/// Reads a number that may be `null` (a non-finite value when written) as NaN.
+fn nullable<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// Mean, RMS, standard deviation and extremes of one channel, in its unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Mean.
+    #[serde(deserialize_with = "nullable")]
+    pub mean: f64,
+    /// Root mean square of the values.
+    #[serde(deserialize_with = "nullable")]
+    pub rms: f64,
+    /// Standard deviation about the mean.
+    #[serde(deserialize_with = "nullable")]
+    pub std: f64,
+    /// Largest value.
+    #[serde(deserialize_with = "nullable")]
+    pub max: f64,
+    /// Smallest value.
+    #[serde(deserialize_with = "nullable")]
+    pub min: f64,
+}
+
+impl From<&ChannelStats> for Stats {
+    fn from(s: &ChannelStats) -> Self {
+        Stats {
+            mean: s.mean(),
+            rms: s.rms(),
+            std: s.std(),
+            max: s.max,
+            min: s.min,
+        }
+    }
+}
+
+/// Wheel–rail normal force of one wheel, N.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WheelForce {
+    /// Static force (equilibrium before the run), N.
+    #[serde(rename = "static", deserialize_with = "nullable")]
+    pub static_n: f64,
+    /// Mean, N.
+    #[serde(deserialize_with = "nullable")]
+    pub mean: f64,
+    /// RMS, N.
+    #[serde(deserialize_with = "nullable")]
+    pub rms: f64,
+    /// Standard deviation, N.
+    #[serde(deserialize_with = "nullable")]
+    pub std: f64,
+    /// Maximum, N.
+    #[serde(deserialize_with = "nullable")]
+    pub max: f64,
+    /// Minimum, N.
+    #[serde(deserialize_with = "nullable")]
+    pub min: f64,
+}
+
+/// One wheel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WheelSummary {
+    /// Wheel number, from 1, as text.
+    pub id: String,
+    /// Its wheel–rail force.
+    pub force_n: WheelForce,
+}
+
+/// One gear pair.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GearSummary {
+    /// Gear (wheelset) number, from 1, as text.
+    pub id: String,
+    /// Its mesh force, N.
+    pub mesh_force_n: Stats,
+}
+
+/// Fatigue result of one bearing by one life method.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LifeSummary {
+    /// Miner sum over the run, 1.
+    #[serde(deserialize_with = "nullable")]
+    pub damage: f64,
+    /// Mean damage ratio per step, 1.
+    #[serde(deserialize_with = "nullable")]
+    pub mean_damage_ratio: f64,
+    /// Largest damage ratio of a step, 1.
+    #[serde(deserialize_with = "nullable")]
+    pub max_damage_ratio: f64,
+    /// Life mileage, km (infinite, written null, without damage).
+    #[serde(deserialize_with = "nullable")]
+    pub life_km: f64,
+    /// Life in revolutions.
+    #[serde(deserialize_with = "nullable")]
+    pub life_revolutions: f64,
+}
+
+impl From<&DamageAccumulator> for LifeSummary {
+    fn from(d: &DamageAccumulator) -> Self {
+        LifeSummary {
+            damage: d.damage(),
+            mean_damage_ratio: d.mean_damage_ratio(),
+            max_damage_ratio: d.max_damage_ratio(),
+            life_km: d.life_km(),
+            life_revolutions: d.life_revolutions(),
+        }
+    }
+}
+
+/// One motor bearing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BearingSummary {
+    /// Identifier `<motor>-<end>`, e.g. `1-de` (motor 1, drive end).
+    pub id: String,
+    /// Designation, e.g. `NU 2214 EG15`.
+    pub designation: String,
+    /// Lundberg–Palmgren.
+    pub lundberg_palmgren: LifeSummary,
+    /// ISO 281.
+    pub iso281: LifeSummary,
+}
+
+impl BearingSummary {
+    /// The motor and rotor end of this bearing, from its identifier `<motor>-<end>` (the
+    /// identifier's documented format); `None` for other identifiers.
+    pub fn position(&self) -> Option<(usize, BearingEnd)> {
+        bearing_position(&self.id)
+    }
+
+    /// The bearing as an [`Entity`].
+    pub fn entity(&self) -> Option<Entity> {
+        bearing_entity(&self.id)
+    }
+}
+
+/// Motor and rotor end of a motor bearing identifier `<motor>-<end>` (the format of
+/// [`crate::vehicle::BearingReport::id`]), e.g. `1-de`.
+pub fn bearing_position(id: &str) -> Option<(usize, BearingEnd)> {
+    let (motor, end) = id.split_once('-')?;
+    Some((motor.parse().ok()?, BearingEnd::parse(end)?))
+}
+
+/// The bearing entity of a motor bearing identifier `<motor>-<end>`.
+pub fn bearing_entity(id: &str) -> Option<Entity> {
+    bearing_position(id).map(|(motor, end)| Entity::Bearing { motor, end })
+}
+
+/// Statistics of one channel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelSummary {
+    /// Channel name (with unit suffix).
+    pub name: String,
+    /// Mean.
+    #[serde(deserialize_with = "nullable")]
+    pub mean: f64,
+    /// RMS.
+    #[serde(deserialize_with = "nullable")]
+    pub rms: f64,
+    /// Standard deviation.
+    #[serde(deserialize_with = "nullable")]
+    pub std: f64,
+    /// Maximum.
+    #[serde(deserialize_with = "nullable")]
+    pub max: f64,
+    /// Minimum.
+    #[serde(deserialize_with = "nullable")]
+    pub min: f64,
+}
+
+/// Work and speed of the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Performance {
+    /// Wall-clock time of the time loop, s.
+    #[serde(deserialize_with = "nullable")]
+    pub wall_s: f64,
+    /// Simulated seconds per wall-clock second.
+    #[serde(deserialize_with = "nullable")]
+    pub real_time_factor: f64,
+    /// Vehicle–track steps.
+    pub vehicle_steps: u64,
+}
+
+/// Headline numbers of a run (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Version of locodyn that ran the case.
+    pub locodyn_version: String,
+    /// Case name.
+    pub case: String,
+    /// Vehicle model.
+    pub vehicle_model: VehicleModel,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Statistics and damage count from this time on, s.
+    pub statistics_from_s: f64,
+    /// Distance run, m.
+    pub distance_m: f64,
+    /// Wheel rotation frequency f_w, Hz.
+    pub wheel_rotation_hz: f64,
+    /// Gear mesh frequency f_m, Hz (null without gears).
+    pub mesh_frequency_hz: Option<f64>,
+    /// Every wheel's rail force.
+    pub wheels: Vec<WheelSummary>,
+    /// Every gear's mesh force.
+    pub gears: Vec<GearSummary>,
+    /// Every motor bearing's fatigue results.
+    pub bearings: Vec<BearingSummary>,
+    /// Statistics of every channel.
+    pub channels: Vec<ChannelSummary>,
+    /// Work and speed.
+    pub performance: Performance,
+}
+
+impl Summary {
+    /// The summary of the run `out` of `case`.
+    pub fn new(case: &Case, out: &RunOutput) -> Summary {
+        let wheels = out
+            .static_wheel_forces_n
+            .iter()
+            .enumerate()
+            .map(|(j, &static_n)| {
+                let s = out
+                    .find(Entity::Wheel(j + 1), Quantity::RailForce)
+                    .map(|i| Stats::from(&out.stats[i]))
+                    .unwrap_or(Stats {
+                        mean: f64::NAN,
+                        rms: f64::NAN,
+                        std: f64::NAN,
+                        max: f64::NAN,
+                        min: f64::NAN,
+                    });
+                WheelSummary {
+                    id: (j + 1).to_string(),
+                    force_n: WheelForce {
+                        static_n,
+                        mean: s.mean,
+                        rms: s.rms,
+                        std: s.std,
+                        max: s.max,
+                        min: s.min,
+                    },
+                }
+            })
+            .collect();
+        let gears = out
+            .channels
+            .iter()
+            .zip(&out.stats)
+            .filter_map(|(c, s)| match (c.entity, c.quantity) {
+                (Entity::Gear(i), Quantity::MeshForce) => Some(GearSummary {
+                    id: i.to_string(),
+                    mesh_force_n: s.into(),
+                }),
+                _ => None,
+            })
+            .collect();
+        Summary {
+            locodyn_version: crate::VERSION.to_string(),
+            case: case.name.clone(),
+            vehicle_model: case.vehicle.model,
+            speed_kmh: case.run.speed_kmh,
+            duration_s: case.run.duration_s,
+            statistics_from_s: case.run.settle_time_s,
+            distance_m: out.distance_m,
+            wheel_rotation_hz: out.wheel_rotation_hz,
+            mesh_frequency_hz: out.mesh_frequency_hz,
+            wheels,
+            gears,
+            bearings: out
+                .bearings
+                .iter()
+                .map(|b| BearingSummary {
+                    id: b.id.clone(),
+                    designation: b.designation.clone(),
+                    lundberg_palmgren: (&b.damage.lundberg_palmgren).into(),
+                    iso281: (&b.damage.iso281).into(),
+                })
+                .collect(),
+            channels: out
+                .channels
+                .iter()
+                .zip(&out.stats)
+                .map(|(c, s)| {
+                    let s = Stats::from(s);
+                    ChannelSummary {
+                        name: c.name.clone(),
+                        mean: s.mean,
+                        rms: s.rms,
+                        std: s.std,
+                        max: s.max,
+                        min: s.min,
+                    }
+                })
+                .collect(),
+            performance: Performance {
+                wall_s: out.performance.wall_s,
+                real_time_factor: out.performance.real_time_factor,
+                vehicle_steps: out.performance.steps,
+            },
+        }
+    }
+
+    /// Wheel `wheel` (from 1).
+    pub fn wheel(&self, wheel: usize) -> Option<&WheelSummary> {
+        let id = wheel.to_string();
+        self.wheels.iter().find(|w| w.id == id)
+    }
+
+    /// Gear `gear` (from 1).
+    pub fn gear(&self, gear: usize) -> Option<&GearSummary> {
+        let id = gear.to_string();
+        self.gears.iter().find(|g| g.id == id)
+    }
+
+    /// The bearings of motor `motor` (from 1).
+    pub fn motor_bearings(&self, motor: usize) -> impl Iterator<Item = &BearingSummary> {
+        self.bearings
+            .iter()
+            .filter(move |b| b.position().is_some_and(|(m, _)| m == motor))
+    }
+}
