@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use anyhow::Result;
 
 use crate::exit::user_error;
-use crate::study::{self, Row, RunOptions, Shard, Status};
+use locodyn::study::{Row, Shard, Status, fmt_num};
+
+use crate::study::{self, RunOptions};
 
 /// Arguments of `locodyn study`.
 #[derive(Debug, clap::Args)]
@@ -87,8 +89,8 @@ fn print_table(rows: &[Row]) {
                 Status::Failed => "failed",
                 Status::Missing => "missing",
             },
-            study::fmt_num(r.info.flat_length_mm),
-            study::fmt_num(r.info.speed_kmh),
+            fmt_num(r.info.flat_length_mm),
+            fmt_num(r.info.speed_kmh),
             kn(m.wheel_force_rms_n),
             kn(m.mesh_force_rms_n),
             km(m.lp.life_km),
@@ -105,7 +107,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
             "--seeds 0: allowed: 1 or more samples per grid point",
         ));
     }
-    let mut plan = study::expand(&spec, &args.set, args.seeds)?;
+    let mut plan = locodyn::study::expand(&spec, &args.set, args.seeds)?;
     plan.full_output |= args.full;
     if plan.manifest.seeds.is_some_and(|n| n > 1)
         && !plan.manifest.cases.iter().any(|c| c.irregularity)

@@ -22,6 +22,7 @@ pub mod life;
 pub mod signal;
 pub mod simulation;
 pub mod solver;
+pub mod study;
 pub mod summary;
 pub mod track;
 pub mod vehicle;

@@ -1,0 +1,94 @@
+//! Parameter studies: a study specification ([`spec`]), its expansion into cases with
+//! deterministic seeds and shards ([`plan`]), the metrics and table rows of every case from its
+//! typed [`Summary`] ([`table`]), and the paper's reference values ([`paper`]).
+//!
+//! [`run`] runs the cases of a plan (on a rayon pool) and returns the typed rows, so a study can
+//! be built and run from Rust code:
+//!
+//! ```no_run
+//! use locodyn::study;
+//! let spec = study::preset("speed").unwrap()?;
+//! let plan = study::expand(&spec, &["run.duration_s=1".into()], None)?;
+//! let rows = study::run(&plan, 2, &|_| Ok(Default::default()));
+//! for r in &rows {
+//!     println!("{} {:?}", r.info.name, r.metrics.wheel_force_rms_n);
+//! }
+//! # Ok::<(), locodyn::Error>(())
+//! ```
+//!
+//! The command line adds the scheduling around it: case folders, resume, shards, progress,
+//! files, plots and the HTML report.
+
+pub mod case_keys;
+pub mod paper;
+pub mod plan;
+pub mod spec;
+pub mod table;
+
+use rayon::prelude::*;
+
+pub use case_keys::{KeyDoc, case_key_doc, key_unit};
+pub use paper::{Finding, PAPER_VALUES, PaperValue, paper_comparison, sig};
+pub use plan::{
+    CaseInfo, Manifest, Plan, Shard, SweepInfo, build_case, case_hash, derive_seed, expand,
+};
+pub use spec::{PRESETS, SeedMode, StudySpec, Sweep, parse_study, preset};
+pub use table::{
+    Life, Metrics, POINT_METRICS, Pick, Row, Spread, Status, fmt_num, json_cell, key_columns,
+    metrics, opt, points_table, spread, table, table_cells, table_header, table_json,
+};
+
+use crate::Result;
+use crate::case::Case;
+use crate::simulation::{ExternalInputs, Simulation};
+use crate::summary::Summary;
+
+/// Version of the `manifest.json` layout.
+pub const MANIFEST_FORMAT: u32 = 1;
+
+/// Largest number of cases a study may expand into.
+pub const MAX_CASES: usize = 100_000;
+
+/// Runs one case of a study and returns its summary. `inputs` gives the case's external
+/// inputs (a measured irregularity profile, read by the caller).
+pub fn run_case(
+    case: &Case,
+    inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
+) -> Result<Summary> {
+    let mut sim = Simulation::from_case(case, &inputs(case)?)?;
+    let out = sim.run(&mut |_| {})?;
+    Ok(Summary::new(case, &out))
+}
+
+/// Runs every case of `plan` with `jobs` parallel cases (one thread each; 1: sequentially on
+/// the calling thread) and returns one row per case in case-index order; a failed case has
+/// status [`Status::Failed`] and no metrics. Results do not depend on `jobs`.
+pub fn run(
+    plan: &Plan,
+    jobs: usize,
+    inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
+) -> Vec<Row> {
+    let one = |i: usize| -> Row {
+        let info = &plan.manifest.cases[i];
+        match run_case(&plan.cases[i], inputs) {
+            Ok(s) => Row {
+                info: info.clone(),
+                status: Status::Ok,
+                metrics: metrics(&s, info.wheel),
+            },
+            Err(_) => Row {
+                info: info.clone(),
+                status: Status::Failed,
+                metrics: Metrics::default(),
+            },
+        }
+    };
+    let n = plan.cases.len();
+    if jobs <= 1 {
+        return (0..n).map(one).collect();
+    }
+    match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
+        Ok(pool) => pool.install(|| (0..n).into_par_iter().with_max_len(1).map(one).collect()),
+        Err(_) => (0..n).map(one).collect(),
+    }
+}
