@@ -158,7 +158,8 @@ pub fn parse_study(
         serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner().to_string();
-            let inner = inner.trim_end();
+            // The toml deserialiser appends "in `key`"; the key is named in front already.
+            let inner = inner.lines().next().unwrap_or("").trim_end();
             if path == "." {
                 Error::Parse(format!("study file {origin}: {inner}"))
             } else {
