@@ -23,7 +23,7 @@ fn run_with(case: &Case, integrator: Integrator) -> RunOutput {
 }
 
 fn channel<'a>(out: &'a RunOutput, name: &str) -> &'a [f64] {
-    &out.data[out.channel_names.iter().position(|n| n == name).unwrap()]
+    &out.data[out.position(name).unwrap()]
 }
 
 /// Evaluating the derivative on trial states changes nothing: the same state gives bit-identical

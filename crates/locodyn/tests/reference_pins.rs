@@ -17,7 +17,7 @@ fn run(case: &Case) -> RunOutput {
 }
 
 fn stat(out: &RunOutput, name: &str) -> locodyn::simulation::ChannelStats {
-    out.stats[out.channel_names.iter().position(|n| n == name).unwrap()]
+    out.stats[out.position(name).unwrap()]
 }
 
 fn close(what: &str, got: f64, pinned: f64) {

@@ -6,6 +6,7 @@
 use std::time::Instant;
 
 use super::damage::MinerObserver;
+use crate::channels::{self, Entity, Quantity};
 use super::observer::Observer;
 use super::system::System;
 use crate::solver::rk4::Rk4Second;
@@ -54,16 +55,22 @@ impl Stepper {
     }
 }
 
-/// Where the Miner observer's per-step damage goes among the output channels.
+/// Where the Miner observer's per-step damage goes among the output channels (found by their
+/// descriptions).
 fn damage_channels<V: Vehicle>(system: &System<V>, damage: &MinerObserver) -> Vec<[usize; 2]> {
-    let names = system.channel_names();
-    let find = |name: String| names.iter().position(|n| *n == name);
+    let descs = system.channel_descs();
     damage
         .sites()
         .iter()
         .filter_map(|s| {
-            let stem = format!("bearing_{}_{}_damage_ratio", s.motor, s.end.tag());
-            Some([find(format!("{stem}_lp"))?, find(format!("{stem}_iso"))?])
+            let e = Entity::Bearing {
+                motor: s.motor,
+                end: s.end,
+            };
+            Some([
+                channels::find(&descs, e, Quantity::DamageRatioLp)?,
+                channels::find(&descs, e, Quantity::DamageRatioIso)?,
+            ])
         })
         .collect()
 }

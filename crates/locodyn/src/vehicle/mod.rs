@@ -8,6 +8,7 @@ pub mod motor_bearings;
 pub mod single_wheel;
 
 use crate::Result;
+use crate::channels::ChannelWriter;
 use crate::life::miner::BearingDamage;
 
 /// Fatigue result of one motor bearing (made by the Miner observer of the time loop).
@@ -24,24 +25,7 @@ pub struct BearingReport {
 pub use locomotive::{Locomotive, LocomotiveParams};
 pub use motor_bearings::BearingLoad;
 
-/// Which end of its traction motor a bearing sits at.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum BearingEnd {
-    /// Drive end, next to the pinion.
-    DriveEnd,
-    /// Non-drive end.
-    NonDriveEnd,
-}
-
-impl BearingEnd {
-    /// Short tag used in identifiers and channel names: `de` or `nde`.
-    pub fn tag(self) -> &'static str {
-        match self {
-            BearingEnd::DriveEnd => "de",
-            BearingEnd::NonDriveEnd => "nde",
-        }
-    }
-}
+pub use crate::channels::BearingEnd;
 
 /// A motor bearing of a vehicle, as observers need it (setup time only).
 #[derive(Debug, Clone, PartialEq)]
@@ -61,7 +45,7 @@ pub struct BearingSite {
 impl BearingSite {
     /// Identifier `<motor>-<de|nde>`, e.g. `1-de`.
     pub fn id(&self) -> String {
-        format!("{}-{}", self.motor, self.end.tag())
+        format!("{}-{}", self.motor, self.end.as_str())
     }
 }
 pub use single_wheel::{SingleWheel, SingleWheelParams};
@@ -172,9 +156,8 @@ pub trait Vehicle {
         }
     }
 
-    /// Names (with unit suffix) of the vehicle's own output channels.
-    fn channel_names(&self) -> Vec<String>;
 
-    /// Writes the vehicle's output channels for the current state.
-    fn channels(&self, x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]);
+    /// Writes the vehicle's own output channels for the current state through `w`: their
+    /// descriptions when `w` describes, their values when it records (same order both times).
+    fn write_channels(&self, x: &[f64], v: &[f64], a: &[f64], w: &mut ChannelWriter);
 }
