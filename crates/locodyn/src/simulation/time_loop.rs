@@ -6,9 +6,9 @@
 use std::time::Instant;
 
 use super::damage::MinerObserver;
-use crate::channels::{self, Entity, Quantity};
 use super::observer::Observer;
 use super::system::System;
+use crate::channels::{self, Entity, Quantity};
 use crate::solver::rk4::Rk4Second;
 use crate::solver::zhai::{State, Zhai};
 use crate::vehicle::Vehicle;

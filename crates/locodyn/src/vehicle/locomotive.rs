@@ -1020,10 +1020,7 @@ impl Vehicle for Locomotive {
     fn bearing_sites(&self) -> Vec<BearingSite> {
         let mut out = Vec::new();
         for (j, pair) in self.bearings.iter().enumerate() {
-            for (b, end) in pair
-                .iter()
-                .zip(BearingEnd::BOTH)
-            {
+            for (b, end) in pair.iter().zip(BearingEnd::BOTH) {
                 out.push(BearingSite {
                     motor: j + 1,
                     end,

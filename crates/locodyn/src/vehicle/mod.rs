@@ -156,7 +156,6 @@ pub trait Vehicle {
         }
     }
 
-
     /// Writes the vehicle's own output channels for the current state through `w`: their
     /// descriptions when `w` describes, their values when it records (same order both times).
     fn write_channels(&self, x: &[f64], v: &[f64], a: &[f64], w: &mut ChannelWriter);
