@@ -18,6 +18,7 @@ pub mod contact;
 pub mod error;
 pub mod gear;
 pub mod life;
+pub mod params;
 pub mod signal;
 pub mod simulation;
 pub mod solver;

@@ -88,7 +88,6 @@
 
 use super::geometry::BearingGeometry;
 use super::traction::{TractionCurve, exp_fast, ln_fast};
-use crate::constants::{GRAVITY_M_S2, STEEL_DENSITY_KG_M3};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -98,9 +97,6 @@ pub const LINE_CONTACT_EXPONENT: f64 = 10.0 / 9.0;
 /// Palmgren's line-contact constant: δ = 3.84·10⁻⁵ Q^0.9 / l^0.8 (δ mm, Q N, l mm), steel on
 /// steel (Harris & Kotzalas, *Rolling Bearing Analysis*; bearing.md §4.1).
 const PALMGREN_MM: f64 = 3.84e-5;
-
-/// Density of a machined brass cage, kg/m³ (typical CuZn alloy; estimate).
-const BRASS_DENSITY_KG_M3: f64 = 8500.0;
 
 /// Stiffness K of one steel roller–raceway line contact of effective length `length_m`,
 /// Q = K δ^(10/9), in N/m^(10/9): K = (l^0.8 / 3.84·10⁻⁵)^(10/9) N/mm^(10/9) (Palmgren,
@@ -170,35 +166,9 @@ pub struct BearingDynamicsParams {
 impl BearingDynamicsParams {
     /// Default parameters for `geometry` (sources and estimates listed on each field).
     pub fn for_geometry(geometry: &BearingGeometry) -> Self {
-        let dw = geometry.roller_diameter_m;
-        let lw = geometry.roller_length_m;
-        let rm = 0.5 * geometry.pitch_diameter_m;
-        let k = palmgren_contact_stiffness(geometry.effective_length_m);
-        let mass = STEEL_DENSITY_KG_M3 * std::f64::consts::PI * 0.25 * dw * dw * lw;
-        let inertia = mass * dw * dw / 8.0;
-        let rows = geometry.rows.max(1) as f64;
-        let thickness = 0.4 * dw;
-        let width = rows * lw + 0.5 * dw;
-        let pockets = geometry.roller_count as f64 * dw * rows * lw * thickness;
-        let volume =
-            (TAU * rm * thickness * width - pockets).max(0.1 * TAU * rm * thickness * width);
-        let cage_mass = BRASS_DENSITY_KG_M3 * volume;
-        let pocket_stiffness = 5e7;
-        Self {
-            contact_stiffness_n_per_m10_9: series_contact_stiffness(k, k),
-            traction: TractionCurve::placeholder(),
-            pocket_clearance_m: 0.2e-3,
-            pocket_stiffness_n_per_m: pocket_stiffness,
-            pocket_damping_n_s_per_m: 2.0 * 0.1 * (pocket_stiffness * mass).sqrt(),
-            pocket_friction: 0.1,
-            pocket_friction_regularisation_m_s: 0.01,
-            roller_mass_kg: mass,
-            roller_inertia_kg_m2: inertia,
-            cage_inertia_kg_m2: cage_mass * rm * rm,
-            roller_drag_n_s_per_m: 0.02,
-            cage_drag_n_m_s: 1e-4,
-            gravity_m_s2: [0.0, GRAVITY_M_S2],
-        }
+        super::dynamics_params::RollerDynamicsParams::default()
+            .resolve(geometry)
+            .expect("the default traction curve is valid")
     }
 
     fn validate(&self) -> Result<()> {

@@ -2,6 +2,7 @@
 //! and the roller–cage dynamics model of the traction motor bearing.
 
 pub mod dynamics;
+pub mod dynamics_params;
 pub mod geometry;
 pub mod kinematics;
 pub mod load_distribution;

@@ -5,97 +5,92 @@
 //! Every key carries its unit in its name (`speed_kmh`, `flat_length_mm`); values are converted
 //! to SI once, when the model is built ([`crate::simulation::Simulation::from_case`]).
 
-mod locomotive_case;
 mod params;
 
 use serde::{Deserialize, Serialize};
 
 use crate::contact::Tread;
+use crate::solver::numerics::NumericsParams;
 use crate::{Error, Result};
 
-pub use params::{PARAMS, ParamDoc, param_doc};
+pub use crate::params::ParamDoc;
+pub use params::{is_case_key, param_doc};
 
-/// A complete case. Every field has a default: an empty file is the built-in reference case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Case {
-    /// Name of the case (used for the output folder).
-    pub name: String,
-    /// Run settings.
-    pub run: RunCase,
-    /// The vehicle.
-    pub vehicle: VehicleCase,
-    /// The ballasted track.
-    pub track: TrackCase,
-    /// Wheel–rail normal contact.
-    pub contact: ContactCase,
-    /// Vertical track irregularity.
-    pub irregularity: IrregularityCase,
-    /// Wheel defects (flats, polygonisation), any number, on any wheel.
-    pub defects: Vec<DefectCase>,
-}
+/// The parameter tables of the vehicle models, which are their case tables.
+pub use crate::vehicle::locomotive::{
+    BearingSpec, InlineBearingGeometry, LocomotiveParams, MotorBearingsParams, TractionParams,
+};
+pub use crate::vehicle::SingleWheelParams;
 
-impl Default for Case {
-    fn default() -> Self {
-        Case {
-            name: "reference".into(),
-            run: RunCase::default(),
-            vehicle: VehicleCase::default(),
-            track: TrackCase::default(),
-            contact: ContactCase::default(),
-            irregularity: IrregularityCase::default(),
-            defects: vec![DefectCase::default()],
-        }
+/// Notes about deprecated keys met while reading a case. They describe how a case was written,
+/// not the case: two cases that differ only in their notes are equal.
+#[derive(Debug, Clone, Default)]
+pub struct Deprecations(pub Vec<String>);
+
+impl PartialEq for Deprecations {
+    fn eq(&self, _other: &Self) -> bool {
+        true
     }
 }
 
-/// Run settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RunCase {
-    /// Simulated duration, s.
-    pub duration_s: f64,
-    /// Forward speed, km/h.
-    pub speed_kmh: f64,
-    /// Vehicle–track time step, s.
-    pub time_step_s: f64,
-    /// Interval of the recorded time histories, s (a multiple of the time step).
-    pub output_interval_s: f64,
-    /// Start-up time excluded from the statistics, s.
-    pub settle_time_s: f64,
-}
-
-impl Default for RunCase {
-    fn default() -> Self {
-        RunCase {
-            duration_s: 10.0,
-            speed_kmh: 80.0,
-            time_step_s: 5e-5,
-            output_interval_s: 2e-4,
-            settle_time_s: 0.5,
-        }
+crate::param_table! {
+    /// A complete case. Every field has a default: an empty file is the built-in reference case.
+    pub struct Case {
+        /// Name of the case; the default output folder is out/<name>
+        name: String = "reference".into() => "name" via "crate::params::units::si" ["-"] (-) "-";
+    }
+    tables {
+        /// Run settings.
+        run: RunCase = RunCase::default();
+        /// Numerical settings (time step, bearing substeps, integrator, checks).
+        numerics: NumericsParams = NumericsParams::default();
+        /// The vehicle.
+        vehicle: VehicleCase = VehicleCase::default();
+        /// The ballasted track.
+        track: TrackCase = TrackCase::default();
+        /// Wheel–rail normal contact.
+        contact: ContactCase = ContactCase::default();
+        /// Vertical track irregularity.
+        irregularity: IrregularityCase = IrregularityCase::default();
+        /// Wheel defects (flats, polygonisation), any number, on any wheel.
+        defects: Vec<DefectCase> = vec![DefectCase::default()];
+    }
+    skip {
+        /// Deprecated keys met while reading the case ([`Case::deprecations`]).
+        notes: Deprecations = Deprecations::default();
     }
 }
 
-/// Which vehicle model runs, and its parameters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct VehicleCase {
-    /// Vehicle model: `locomotive` or `single-wheel`.
-    pub model: VehicleModel,
-    /// Parameters of the locomotive model.
-    pub locomotive: LocomotiveCase,
-    /// Parameters of the single-wheel model.
-    pub single_wheel: SingleWheelCase,
+crate::param_table! {
+    /// Run settings (`[run]`). The time step is `numerics.time_step_s`.
+    pub struct RunCase {
+        /// Simulated duration
+        duration_s: f64 = 10.0 => "duration_s" via "crate::params::units::si" ["s"]
+            (> 0.0, <= 3600.0) "paper Figures 5-9 show 10 s windows (estimate)";
+        /// Forward speed
+        speed_kmh: f64 = 80.0 => "speed_kmh" via "crate::params::units::si" ["km/h"]
+            (> 0.0, <= 400.0) "paper §3: 80 km/h";
+        /// Interval of the recorded time histories (a multiple of the time step)
+        output_interval_s: f64 = 2e-4 => "output_interval_s" via "crate::params::units::si" ["s"]
+            (> 0.0, <= 1.0) "estimate: 5 kHz sampling, above 3 f_m";
+        /// Start-up time excluded from statistics and spectra
+        settle_time_s: f64 = 0.5 => "settle_time_s" via "crate::params::units::si" ["s"]
+            (>= 0.0, <= 3600.0) "estimate";
+    }
 }
 
-impl Default for VehicleCase {
-    fn default() -> Self {
-        VehicleCase {
-            model: VehicleModel::Locomotive,
-            locomotive: LocomotiveCase::default(),
-            single_wheel: SingleWheelCase::default(),
-        }
+crate::param_table! {
+    /// Which vehicle model runs, and its parameters (`[vehicle]`).
+    pub struct VehicleCase {
+        /// Vehicle model: locomotive (planar Co'Co' with traction drives) or single-wheel
+        model: VehicleModel = VehicleModel::Locomotive => "model" via "crate::params::units::si"
+            ["-"] (-) "-";
+    }
+    tables {
+        /// Parameters of the locomotive model (the library's own parameter struct).
+        locomotive: LocomotiveParams = LocomotiveParams::default();
+        /// Parameters of the single-wheel model (the library's own parameter struct).
+        single_wheel: SingleWheelParams = SingleWheelParams::default();
     }
 }
 
@@ -109,92 +104,49 @@ pub enum VehicleModel {
     SingleWheel,
 }
 
-pub use locomotive_case::{GearCase, LocomotiveCase, MotorBearingsCase, TractionCase};
-
-/// Parameters of the single-wheel vehicle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SingleWheelCase {
-    /// Unsprung mass, kg.
-    pub unsprung_mass_kg: f64,
-    /// Sprung mass, kg.
-    pub sprung_mass_kg: f64,
-    /// Primary stiffness, N/m.
-    pub primary_stiffness_n_m: f64,
-    /// Primary damping, N·s/m.
-    pub primary_damping_ns_m: f64,
-    /// Wheel rolling radius, m.
-    pub wheel_radius_m: f64,
-}
-
-impl Default for SingleWheelCase {
-    fn default() -> Self {
-        let p = crate::vehicle::SingleWheelParams::default();
-        SingleWheelCase {
-            unsprung_mass_kg: p.unsprung_mass_kg,
-            sprung_mass_kg: p.sprung_mass_kg,
-            primary_stiffness_n_m: p.primary_stiffness_n_m,
-            primary_damping_ns_m: p.primary_damping_ns_m,
-            wheel_radius_m: p.wheel_radius_m,
-        }
-    }
-}
-
 /// The ballasted track, per rail seat: the library's own parameter struct, whose field names
 /// carry their units (`[track]` in the case file).
 pub type TrackCase = crate::track::TrackParams;
 
-/// Wheel–rail normal contact.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ContactCase {
-    /// Tread type for the Hertz constant formula: `conical` or `worn`.
-    pub tread: Tread,
-    /// Hertz constant G, m/N^(2/3); 0 = from the tread formula.
-    pub hertz_constant_m_n23: f64,
-}
-
-impl Default for ContactCase {
-    fn default() -> Self {
-        ContactCase {
-            tread: Tread::Conical,
-            hertz_constant_m_n23: 0.0,
-        }
+crate::param_table! {
+    /// Wheel–rail normal contact (`[contact]`).
+    pub struct ContactCase {
+        /// Tread type for the Hertz constant: conical (G = 4.57 R^-0.149 1e-8) or worn
+        /// (G = 3.86 R^-0.115 1e-8)
+        tread: Tread = Tread::Conical => "tread" via "crate::params::units::si" ["-"] (-)
+            "Zhai's model (dynamics.md §2.3) [C]";
+        /// Hertz contact constant G; 0 = from the tread formula
+        hertz_constant_m_n23: f64 = 0.0 => "hertz_constant_m_n23" via "crate::params::units::si"
+            ["m/N^(2/3)"] (>= 0.0, <= 1e-6) "dynamics.md §2.3";
     }
 }
 
-/// Vertical track irregularity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct IrregularityCase {
-    /// Source: `none`, `spectrum` (random sample from a PSD) or `measured` (a CSV file).
-    pub kind: IrregularityKind,
-    /// Spectrum name (with `kind = "spectrum"`), e.g. `fra-6`, `german-low`, `chinese-trunk`.
-    pub spectrum: String,
-    /// Shortest wavelength of the random sample, m.
-    pub min_wavelength_m: f64,
-    /// Longest wavelength of the random sample, m.
-    pub max_wavelength_m: f64,
-    /// Seed of the ChaCha random generator.
-    pub seed: u64,
-    /// Length of the fade-in at the start of the track, m.
-    pub fade_in_m: f64,
-    /// Measured profile (with `kind = "measured"`): CSV file, columns position m, elevation m
-    /// (positive downward), relative to the case file.
-    pub file: String,
-}
-
-impl Default for IrregularityCase {
-    fn default() -> Self {
-        IrregularityCase {
-            kind: IrregularityKind::Spectrum,
-            spectrum: "fra-6".into(),
-            min_wavelength_m: 1.0,
-            max_wavelength_m: 50.0,
-            seed: 1,
-            fade_in_m: 20.0,
-            file: String::new(),
-        }
+crate::param_table! {
+    /// Vertical track irregularity (`[irregularity]`).
+    pub struct IrregularityCase {
+        /// Track irregularity: none, spectrum (random sample of a PSD) or measured (CSV file)
+        kind: IrregularityKind = IrregularityKind::Spectrum => "kind"
+            via "crate::params::units::si" ["-"] (-)
+            "the paper runs on a measured irregularity; an FRA class-6 sample stands in (estimate)";
+        /// PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk,
+        /// chinese-trunk-right, chinese-cwr60-left, chinese-cwr60-right
+        spectrum: String = "fra-6".into() => "spectrum" via "crate::params::units::si" ["-"] (-)
+            "FRA class 6 (dynamics.md §5.1 [C])";
+        /// Shortest wavelength of the random sample
+        min_wavelength_m: f64 = 1.0 => "min_wavelength_m" via "crate::params::units::si" ["m"]
+            (> 0.01, <= 1000.0) "dynamics.md §5.4: 0.5-50 m or 1-50 m common";
+        /// Longest wavelength of the random sample
+        max_wavelength_m: f64 = 50.0 => "max_wavelength_m" via "crate::params::units::si" ["m"]
+            (> 0.01, <= 1000.0) "dynamics.md §5.4";
+        /// Seed of the ChaCha random generator
+        seed: u64 = 1 => "seed" via "crate::params::units::si" ["-"]
+            (>= 0.0, <= 1.8446744073709552e19) "-";
+        /// Fade-in length at the start of the track
+        fade_in_m: f64 = 20.0 => "fade_in_m" via "crate::params::units::si" ["m"]
+            (>= 0.0, <= 1e5) "estimate (dynamics.md §5.4 ramps the first 10-20 %)";
+        /// Measured profile with kind = measured: CSV, columns position m, elevation m (down),
+        /// relative to the case file
+        file: String = String::new() => "file" via "crate::params::units::si" ["-"] (-) "-";
     }
 }
 
@@ -210,40 +162,38 @@ pub enum IrregularityKind {
     Measured,
 }
 
-/// One wheel defect.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DefectCase {
-    /// Wheel number, from 1.
-    pub wheel: usize,
-    /// Kind: `rounded-flat` (haversine), `chord-flat` (fresh) or `polygon`.
-    pub kind: DefectKind,
-    /// Flat length, mm.
-    pub length_mm: f64,
-    /// Flat depth, mm; 0 = from the length (L²/16R rounded, sagitta for a chord flat).
-    pub depth_mm: f64,
-    /// Wheel rotation angle at which the flat's leading edge reaches the rail, deg.
-    pub start_angle_deg: f64,
-    /// Polygon order (harmonics per revolution).
-    pub order: u32,
-    /// Polygon radius amplitude, mm.
-    pub amplitude_mm: f64,
-    /// Polygon phase, deg.
-    pub phase_deg: f64,
+crate::param_table! {
+    /// One wheel defect (`[[defects]]`).
+    pub struct DefectCase {
+        /// Wheel number, from 1
+        wheel: usize = 1 => "wheel" via "crate::params::units::si" ["-"] (>= 1.0, <= 64.0) "-";
+        /// rounded-flat (haversine), chord-flat (fresh) or polygon
+        kind: DefectKind = DefectKind::RoundedFlat => "kind" via "crate::params::units::si" ["-"]
+            (-) "MODEL.md §3.2";
+        /// Flat length; 0 = no flat (a healthy wheel: the model builder skips it)
+        length_mm: f64 = 30.0 => "length_mm" via "crate::params::units::si" ["mm"]
+            (>= 0.0, <= 200.0) "paper §3: 30 mm";
+        /// Flat depth; 0 = from the length (L^2/16R rounded, sagitta chord)
+        depth_mm: f64 = 0.0 => "depth_mm" via "crate::params::units::si" ["mm"] (>= 0.0, <= 10.0)
+            "dynamics.md §2.4 [M]";
+        /// Wheel rotation angle at which the flat's leading edge reaches the rail
+        start_angle_deg: f64 = 90.0 => "start_angle_deg" via "crate::params::units::si" ["deg"]
+            (>= -360000.0, <= 360000.0) "estimate";
+        /// Polygon order (harmonics per revolution)
+        order: u32 = 0 => "order" via "crate::params::units::si" ["-"] (>= 0.0, <= 1000.0) "-";
+        /// Polygon radius amplitude
+        amplitude_mm: f64 = 0.0 => "amplitude_mm" via "crate::params::units::si" ["mm"]
+            (>= -5.0, <= 5.0) "-";
+        /// Polygon phase
+        phase_deg: f64 = 0.0 => "phase_deg" via "crate::params::units::si" ["deg"]
+            (>= -360000.0, <= 360000.0) "-";
+    }
 }
 
-impl Default for DefectCase {
-    fn default() -> Self {
-        DefectCase {
-            wheel: 1,
-            kind: DefectKind::RoundedFlat,
-            length_mm: 30.0,
-            depth_mm: 0.0,
-            start_angle_deg: 90.0,
-            order: 0,
-            amplitude_mm: 0.0,
-            phase_deg: 0.0,
-        }
+impl DefectCase {
+    /// Whether the defect is a flat of zero length, i.e. no defect (a healthy wheel).
+    pub fn is_no_flat(&self) -> bool {
+        self.kind != DefectKind::Polygon && self.length_mm == 0.0
     }
 }
 
@@ -268,13 +218,21 @@ impl Case {
         for o in overrides {
             apply_override(&mut table, o)?;
         }
+        let notes = params::move_deprecated_keys(&mut table)?;
         let de = toml::Value::Table(table);
-        let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
+        let mut case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
             Error::Parse(format!("case key `{path}`: {}", e.into_inner()))
         })?;
+        case.notes = Deprecations(notes);
         case.validate()?;
         Ok(case)
+    }
+
+    /// Notes about deprecated keys the case was written with (each names the old key and its
+    /// replacement), for the command line to print on stderr.
+    pub fn deprecations(&self) -> Vec<String> {
+        self.notes.0.clone()
     }
 
     /// The fully resolved case as TOML (every default filled in).
@@ -287,7 +245,7 @@ impl Case {
     pub fn validate(&self) -> Result<()> {
         let value = toml::Value::try_from(self)
             .map_err(|e| Error::Parse(format!("case cannot be represented: {e}")))?;
-        params::check_ranges(&value)?;
+        crate::params::check_value::<Case>(&value, "")?;
         let name_ok = !self.name.is_empty()
             && self
                 .name
@@ -300,14 +258,14 @@ impl Case {
                 "allowed: a non-empty name of letters, digits, '-', '_' and '.'",
             ));
         }
-        let steps = self.run.output_interval_s / self.run.time_step_s;
+        let steps = self.run.output_interval_s / self.numerics.time_step_s;
         if (steps - steps.round()).abs() > 1e-6 || steps.round() < 1.0 {
             return Err(Error::invalid(
                 "run.output_interval_s",
                 self.run.output_interval_s,
                 format!(
-                    "allowed: a whole multiple (≥ 1) of run.time_step_s = {} s",
-                    self.run.time_step_s
+                    "allowed: a whole multiple (≥ 1) of numerics.time_step_s = {} s",
+                    self.numerics.time_step_s
                 ),
             ));
         }
@@ -329,13 +287,6 @@ impl Case {
                     format!("defects[{i}].wheel"),
                     d.wheel,
                     format!("allowed: 1 to {wheels} (wheels of the vehicle)"),
-                ));
-            }
-            if d.kind != DefectKind::Polygon && d.length_mm <= 0.0 {
-                return Err(Error::invalid(
-                    format!("defects[{i}].length_mm"),
-                    d.length_mm,
-                    "allowed: a flat length > 0 mm",
                 ));
             }
             if d.kind == DefectKind::Polygon && d.order == 0 {
@@ -375,13 +326,7 @@ impl Case {
     pub fn wheel_count(&self) -> usize {
         match self.vehicle.model {
             VehicleModel::SingleWheel => 1,
-            VehicleModel::Locomotive => self
-                .vehicle
-                .locomotive
-                .wheelset_positions_m
-                .iter()
-                .map(Vec::len)
-                .sum(),
+            VehicleModel::Locomotive => self.vehicle.locomotive.wheelset_count(),
         }
     }
 

@@ -93,22 +93,7 @@ impl GearPairParams {
     /// (estimate: about 230 mm axle gear seat), E = 206 GPa and ν = 0.3 (typical gear steel),
     /// no profile shift, zero-backlash centre distance.
     pub fn hxd1c_estimate() -> Self {
-        Self {
-            module_m: 8.0e-3,
-            teeth_pinion: 23,
-            teeth_gear: 120,
-            pressure_angle_rad: 20f64.to_radians(),
-            addendum_coeff: 1.0,
-            clearance_coeff: 0.25,
-            face_width_m: 0.140,
-            bore_radius_pinion_m: 0.050,
-            bore_radius_gear_m: 0.115,
-            youngs_modulus_pa: 206.0e9,
-            poisson_ratio: 0.3,
-            profile_shift_pinion: 0.0,
-            profile_shift_gear: 0.0,
-            centre_distance_m: None,
-        }
+        super::params::GearParams::default().pair()
     }
 }
 

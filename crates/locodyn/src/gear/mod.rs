@@ -25,10 +25,12 @@
 
 pub mod geometry;
 pub mod mesh;
+pub mod params;
 pub mod quadrature;
 pub mod tvms;
 
 pub use geometry::{GearGeometry, GearPair, GearPairParams};
+pub use params::GearParams;
 pub use mesh::{Contact, GearMesh, MeshExcitation, MeshForce, MeshState};
 pub use quadrature::GaussLegendre;
 pub use tvms::{

@@ -14,7 +14,7 @@ use crate::track::irregularity::{
     FadeIn, FadeShape, IrregularityProfile, IrregularitySpectrum, SampleSettings,
 };
 use crate::vehicle::{
-    Locomotive, SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics,
+    Locomotive, LocomotiveParams, SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics,
 };
 use crate::{Error, Result};
 
@@ -137,7 +137,7 @@ const START_POSITION_M: f64 = 0.0;
 fn wheel_defects(case: &Case, wheel: usize, radius_m: f64) -> Vec<WheelDefect> {
     case.defects
         .iter()
-        .filter(|d| d.wheel == wheel)
+        .filter(|d| d.wheel == wheel && !d.is_no_flat())
         .map(|d| {
             let length_m = d.length_mm * 1e-3;
             let start_angle_rad = d.start_angle_deg.to_radians();
@@ -176,32 +176,29 @@ impl Simulation {
         case.validate()?;
         let speed_m_s = case.run.speed_kmh / 3.6;
         let vehicle: Box<dyn Vehicle> = match case.vehicle.model {
-            VehicleModel::SingleWheel => {
-                let s = &case.vehicle.single_wheel;
-                Box::new(SingleWheel::new(SingleWheelParams {
-                    unsprung_mass_kg: s.unsprung_mass_kg,
-                    sprung_mass_kg: s.sprung_mass_kg,
-                    primary_stiffness_n_m: s.primary_stiffness_n_m,
-                    primary_damping_ns_m: s.primary_damping_ns_m,
-                    wheel_radius_m: s.wheel_radius_m,
-                    speed_m_s,
-                    start_position_m: START_POSITION_M,
-                }))
-            }
+            VehicleModel::SingleWheel => Box::new(SingleWheel::new(SingleWheelParams {
+                speed_m_s,
+                start_position_m: START_POSITION_M,
+                ..case.vehicle.single_wheel.clone()
+            })),
             VehicleModel::Locomotive => Box::new(Locomotive::new(
-                case.vehicle.locomotive.to_params(speed_m_s)?,
+                LocomotiveParams {
+                    speed_m_s,
+                    bearing_substeps: case.numerics.bearing_substeps,
+                    ..case.vehicle.locomotive.clone()
+                },
                 "vehicle.locomotive",
             )?),
         };
         let track = BallastedTrack::new(case.track.to_params())?;
         // Zhai's method is stable for ω·Δt < 2 (dynamics.md §1.2); keep a margin for damping.
         let omega_dt =
-            2.0 * std::f64::consts::PI * track.max_rail_frequency_hz() * case.run.time_step_s;
+            2.0 * std::f64::consts::PI * track.max_rail_frequency_hz() * case.numerics.time_step_s;
         if omega_dt > 1.8 {
             let limit = 1.8 / (2.0 * std::f64::consts::PI * track.max_rail_frequency_hz());
             return Err(Error::invalid(
-                "run.time_step_s",
-                case.run.time_step_s,
+                "numerics.time_step_s",
+                case.numerics.time_step_s,
                 format!(
                     "the rail modes reach {:.0} Hz (track.rail_min_wavelength_m = {} m) and Zhai's \
                      method needs ω·Δt < 2: allowed ≤ {limit:.2e} s, or a longer shortest wavelength",
@@ -275,7 +272,7 @@ impl Simulation {
             state,
             settings: RunSettings {
                 duration_s: case.run.duration_s,
-                time_step_s: case.run.time_step_s,
+                time_step_s: case.numerics.time_step_s,
             },
             static_wheel_forces_n,
             static_iterations,
@@ -285,7 +282,7 @@ impl Simulation {
     /// Runs the simulation; `progress(fraction)` is called about a hundred times.
     pub fn run(&mut self, progress: &mut dyn FnMut(f64)) -> Result<RunOutput> {
         let channels = self.system.channel_count();
-        let every = (self.case.run.output_interval_s / self.case.run.time_step_s).round() as u64;
+        let every = (self.case.run.output_interval_s / self.case.numerics.time_step_s).round() as u64;
         let settle = self.case.run.settle_time_s;
         let capacity = ((self.case.run.duration_s - settle) / self.case.run.output_interval_s)
             .ceil()

@@ -4,6 +4,7 @@
 //!   diagonal mass matrix (the vehicle–track model).
 //! - [`rk4`]: classical fourth-order Runge–Kutta for first-order systems `y' = f(t, y)`.
 
+pub mod numerics;
 pub mod rk4;
 pub mod zhai;
 

@@ -30,69 +30,65 @@ use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use crate::{Error, Result};
 
-/// Parameters of the ballasted track, SI, per rail seat.
-///
-/// Defaults: CN60 rail and Zhai, Wang & Lin (2004) Table 1 (dynamics.md §2.1).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TrackParams {
-    /// Rail Young's modulus E, Pa.
-    pub rail_youngs_modulus_pa: f64,
-    /// Rail second moment of area I, m⁴.
-    pub rail_second_moment_m4: f64,
-    /// Rail mass per unit length m_r, kg/m.
-    pub rail_mass_kg_m: f64,
-    /// Modal damping ratio of every rail bending mode (dimensionless).
-    pub rail_modal_damping_ratio: f64,
-    /// Shortest rail mode wavelength kept, m (sets the number of modes K = ⌊L/λ_min⌋).
-    pub rail_min_wavelength_m: f64,
-    /// Rail pad stiffness k_p, N/m.
-    pub pad_stiffness_n_m: f64,
-    /// Rail pad damping c_p, N·s/m.
-    pub pad_damping_ns_m: f64,
-    /// Sleeper mass per rail seat (half sleeper) M_s, kg.
-    pub sleeper_mass_kg: f64,
-    /// Sleeper spacing l_s, m.
-    pub sleeper_spacing_m: f64,
-    /// Number of sleeper bays of the periodic track, N (even).
-    pub sleeper_count: usize,
-    /// Vibrating ballast mass per rail seat M_b, kg.
-    pub ballast_mass_kg: f64,
-    /// Ballast vertical stiffness k_b, N/m.
-    pub ballast_stiffness_n_m: f64,
-    /// Ballast vertical damping c_b, N·s/m.
-    pub ballast_damping_ns_m: f64,
-    /// Shear stiffness between adjacent ballast blocks k_w, N/m.
-    pub ballast_shear_stiffness_n_m: f64,
-    /// Shear damping between adjacent ballast blocks c_w, N·s/m.
-    pub ballast_shear_damping_ns_m: f64,
-    /// Subgrade stiffness k_f, N/m.
-    pub subgrade_stiffness_n_m: f64,
-    /// Subgrade damping c_f, N·s/m.
-    pub subgrade_damping_ns_m: f64,
-}
+const ZHAI2004: &str = "Zhai, Wang & Lin (2004) J. Sound Vib. 270:673-683, Table 1, per rail seat (dynamics.md §2.1) [C]";
+const CN60: &str = "Chinese 60 kg/m rail (dynamics.md §2.1) [C2]";
 
-impl Default for TrackParams {
-    fn default() -> Self {
-        TrackParams {
-            rail_youngs_modulus_pa: 2.059e11,
-            rail_second_moment_m4: 3.217e-5,
-            rail_mass_kg_m: 60.64,
-            rail_modal_damping_ratio: 0.0,
-            rail_min_wavelength_m: 1.09,
-            pad_stiffness_n_m: 6.5e7,
-            pad_damping_ns_m: 7.5e4,
-            sleeper_mass_kg: 125.5,
-            sleeper_spacing_m: 0.545,
-            sleeper_count: 128,
-            ballast_mass_kg: 531.4,
-            ballast_stiffness_n_m: 1.3775e8,
-            ballast_damping_ns_m: 5.88e4,
-            ballast_shear_stiffness_n_m: 7.84e7,
-            ballast_shear_damping_ns_m: 8.0e4,
-            subgrade_stiffness_n_m: 7.75e7,
-            subgrade_damping_ns_m: 3.115e4,
-        }
+crate::param_table! {
+    /// Parameters of the ballasted track, SI, per rail seat (`[track]`).
+    ///
+    /// Defaults: CN60 rail and Zhai, Wang & Lin (2004) Table 1 (dynamics.md §2.1).
+    pub struct TrackParams {
+        /// Rail Young's modulus E
+        rail_youngs_modulus_pa: f64 = 2.059e11 => "rail_youngs_modulus_pa" via "crate::params::units::si" ["Pa"]
+            (> 1e9, <= 1e13) CN60;
+        /// Rail second moment of area I
+        rail_second_moment_m4: f64 = 3.217e-5 => "rail_second_moment_m4" via "crate::params::units::si" ["m^4"]
+            (> 1e-7, <= 1e-3) CN60;
+        /// Rail mass per metre m_r
+        rail_mass_kg_m: f64 = 60.64 => "rail_mass_kg_m" via "crate::params::units::si" ["kg/m"]
+            (> 1.0, <= 1000.0) CN60;
+        /// Modal damping ratio of the rail bending modes
+        rail_modal_damping_ratio: f64 = 0.0 => "rail_modal_damping_ratio" via "crate::params::units::si" ["-"]
+            (>= 0.0, <= 0.5) "Zhai's model has none (dynamics.md §2.2)";
+        /// Shortest rail mode wavelength kept (sets the number of modes K = floor(L/lambda_min))
+        rail_min_wavelength_m: f64 = 1.09 => "rail_min_wavelength_m" via "crate::params::units::si" ["m"]
+            (> 0.0, <= 1e4) "2 sleeper bays, f_max about 1.75 kHz: converged, docs/convergence.md";
+        /// Rail pad stiffness
+        pad_stiffness_n_m: f64 = 6.5e7 => "pad_stiffness_n_m" via "crate::params::units::si" ["N/m"]
+            (> 1e5, <= 1e11) ZHAI2004;
+        /// Rail pad damping
+        pad_damping_ns_m: f64 = 7.5e4 => "pad_damping_ns_m" via "crate::params::units::si" ["N*s/m"]
+            (>= 0.0, <= 1e8) ZHAI2004;
+        /// Half-sleeper mass
+        sleeper_mass_kg: f64 = 125.5 => "sleeper_mass_kg" via "crate::params::units::si" ["kg"]
+            (> 1.0, <= 1e4) ZHAI2004;
+        /// Sleeper spacing
+        sleeper_spacing_m: f64 = 0.545 => "sleeper_spacing_m" via "crate::params::units::si" ["m"]
+            (> 0.3, <= 1.0) ZHAI2004;
+        /// Sleeper bays of the periodic (ring) track; even
+        sleeper_count: usize = 128 => "sleeper_count" via "crate::params::units::si" ["-"]
+            (>= 8, <= 8192) "estimate: 128 bays = 69.8 m, converged, docs/convergence.md";
+        /// Vibrating ballast mass per rail seat
+        ballast_mass_kg: f64 = 531.4 => "ballast_mass_kg" via "crate::params::units::si" ["kg"]
+            (> 1.0, <= 1e5) ZHAI2004;
+        /// Ballast vertical stiffness
+        ballast_stiffness_n_m: f64 = 1.3775e8 => "ballast_stiffness_n_m" via "crate::params::units::si" ["N/m"]
+            (> 1e5, <= 1e11) ZHAI2004;
+        /// Ballast vertical damping
+        ballast_damping_ns_m: f64 = 5.88e4 => "ballast_damping_ns_m" via "crate::params::units::si" ["N*s/m"]
+            (>= 0.0, <= 1e8) ZHAI2004;
+        /// Shear stiffness between adjacent ballast blocks
+        ballast_shear_stiffness_n_m: f64 = 7.84e7 => "ballast_shear_stiffness_n_m" via "crate::params::units::si" ["N/m"]
+            (>= 0.0, <= 1e11) "Zhai 2004 [M]; 7.8e7 in a public Zhai-model code [C]";
+        /// Shear damping between adjacent ballast blocks
+        ballast_shear_damping_ns_m: f64 = 8.0e4 => "ballast_shear_damping_ns_m" via "crate::params::units::si" ["N*s/m"]
+            (>= 0.0, <= 1e8) "Zhai 2004 [M]; 8e4 in a public Zhai-model code [C]";
+        /// Subgrade stiffness
+        subgrade_stiffness_n_m: f64 = 7.75e7 => "subgrade_stiffness_n_m" via "crate::params::units::si" ["N/m"]
+            (> 1e5, <= 1e11) ZHAI2004;
+        /// Subgrade damping
+        subgrade_damping_ns_m: f64 = 3.115e4 => "subgrade_damping_ns_m" via "crate::params::units::si" ["N*s/m"]
+            (>= 0.0, <= 1e8) ZHAI2004;
     }
 }
 

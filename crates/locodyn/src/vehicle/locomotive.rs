@@ -24,244 +24,19 @@
 
 use super::BearingReport;
 use super::motor_bearings::{
-    BearingLifeSettings, MotorBearing, MotorBearingModel, MotorBearingParams,
+    MotorBearing, MotorBearingModel,
 };
 use super::{Vehicle, WheelForce, WheelKinematics};
-use crate::bearing::presets::preset;
 use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
-use crate::gear::geometry::{GearPair, GearPairParams};
+use crate::gear::geometry::GearPair;
 use crate::gear::mesh::{GearMesh, MeshExcitation, MeshState, equivalent_mass, mesh_damping};
 use crate::gear::tvms::{LoadedMeshTable, MeshStiffness, ProfileDeviation, TvmsOptions};
 use crate::{Error, Result};
 
-/// Parameters of the locomotive, SI. Defaults: an HXD1C-class Co′Co′ heavy-haul locomotive;
-/// public data where available (dynamics.md §3.1), otherwise estimates (§3.4), as documented on
-/// each field.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LocomotiveParams {
-    /// Car body mass, kg (estimate: 150 t service mass minus bogies, wheelsets and motors).
-    pub car_body_mass_kg: f64,
-    /// Car body pitch inertia, kg·m² (estimate, dynamics.md §3.4).
-    pub car_body_pitch_inertia_kg_m2: f64,
-    /// Height of the car body centre of gravity above the rail, m (estimate).
-    pub car_body_cg_height_m: f64,
-    /// Bogie frame mass, kg (estimate, §3.4).
-    pub bogie_mass_kg: f64,
-    /// Bogie frame pitch inertia, kg·m² (estimate, §3.4).
-    pub bogie_pitch_inertia_kg_m2: f64,
-    /// Height of the bogie frame centre of gravity above the rail, m (estimate).
-    pub bogie_cg_height_m: f64,
-    /// Forward positions of the bogie centres from the car body centre, m (front first).
-    pub bogie_positions_m: Vec<f64>,
-    /// Forward positions of the wheelsets from their bogie centre, m, one list per bogie.
-    pub wheelset_positions_m: Vec<Vec<f64>>,
-    /// Wheelset mass with gear wheel and axle boxes, kg (estimate, §3.4).
-    pub wheelset_mass_kg: f64,
-    /// Wheelset polar inertia with gear wheel, kg·m² (estimate, §3.4).
-    pub wheelset_polar_inertia_kg_m2: f64,
-    /// Wheel rolling radius, m (1250 mm new wheel, §3.1 [C]).
-    pub wheel_radius_m: f64,
-    /// Motor housing (stator and gear case) mass, kg (estimate, §3.4).
-    pub motor_mass_kg: f64,
-    /// Motor housing pitch inertia, kg·m² (estimate, §3.4).
-    pub motor_pitch_inertia_kg_m2: f64,
-    /// Horizontal distance from the axle to the motor centre of gravity, m (estimate).
-    pub motor_cg_offset_m: f64,
-    /// Horizontal distance from the axle to the motor nose (hanger rod), m (estimate).
-    pub motor_nose_offset_m: f64,
-    /// Side of each motor relative to its axle: +1 ahead, −1 behind (estimate: motors toward
-    /// the bogie centre in a mirrored layout).
-    pub motor_sides: Vec<f64>,
-    /// Elevation of the pinion centre above the axle centre seen from the axle, rad (estimate).
-    pub pinion_elevation_rad: f64,
-    /// Rotor mass, kg (estimate).
-    pub rotor_mass_kg: f64,
-    /// Rotor polar inertia, kg·m² (estimate, §3.4: 15–30).
-    pub rotor_polar_inertia_kg_m2: f64,
-    /// Secondary vertical stiffness per bogie, N/m (estimate, §3.4).
-    pub secondary_vertical_stiffness_n_m: f64,
-    /// Secondary vertical damping per bogie, N·s/m (estimate, §3.4).
-    pub secondary_vertical_damping_ns_m: f64,
-    /// Height of the secondary springs above the rail, m (estimate).
-    pub secondary_height_m: f64,
-    /// Traction rod stiffness per bogie, N/m (estimate, §3.4).
-    pub traction_rod_stiffness_n_m: f64,
-    /// Traction rod damping per bogie, N·s/m (estimate).
-    pub traction_rod_damping_ns_m: f64,
-    /// Height of the (low-level) traction rods above the rail, m (estimate).
-    pub traction_rod_height_m: f64,
-    /// Primary vertical stiffness per wheelset (two axle boxes), N/m (estimate, §3.4).
-    pub primary_vertical_stiffness_n_m: f64,
-    /// Primary vertical damping per wheelset, N·s/m (estimate, §3.4).
-    pub primary_vertical_damping_ns_m: f64,
-    /// Axle-box pull rod (primary longitudinal) stiffness per wheelset, N/m (estimate).
-    pub primary_longitudinal_stiffness_n_m: f64,
-    /// Primary longitudinal damping per wheelset, N·s/m (estimate).
-    pub primary_longitudinal_damping_ns_m: f64,
-    /// Motor hanger rod stiffness, N/m (estimate, §3.4).
-    pub motor_hanger_stiffness_n_m: f64,
-    /// Motor hanger rod damping, N·s/m (estimate).
-    pub motor_hanger_damping_ns_m: f64,
-    /// Motor suspension (motor–axle) bearing stiffness, N/m, both directions (estimate, §3.4).
-    pub motor_axle_bearing_stiffness_n_m: f64,
-    /// Motor suspension bearing damping, N·s/m (estimate).
-    pub motor_axle_bearing_damping_ns_m: f64,
-    /// Motor bearing model: roller dynamics or linear springs.
-    pub motor_bearing_model: MotorBearingModel,
-    /// Drive-end bearing (next to the pinion).
-    pub drive_end_bearing: MotorBearingParams,
-    /// Non-drive-end bearing.
-    pub non_drive_end_bearing: MotorBearingParams,
-    /// Axial position of the pinion from the rotor centre of gravity, m (estimate).
-    pub pinion_axial_position_m: f64,
-    /// Rotor moment of inertia about a transverse axis through its centre of gravity, kg·m²
-    /// (estimate: a 0.9 m long 500 kg rotor).
-    pub rotor_tilt_inertia_kg_m2: f64,
-    /// Bearing substeps per vehicle step: 2 (2.5e-5 s; the paper uses 1e-5 s). Mean damage
-    /// ratios agree within 0.1 % from 1 to 10 substeps (docs/convergence.md).
-    pub bearing_substeps: usize,
-    /// Lubrication and life settings of the motor bearings.
-    pub bearing_life: BearingLifeSettings,
-    /// Gear pair.
-    pub gear: GearPairParams,
-    /// Half backlash along the line of action, m (estimate).
-    pub gear_half_backlash_m: f64,
-    /// Mesh damping ratio ζ (dynamics.md §4.4 [M]: 0.07–0.1 typical).
-    pub gear_mesh_damping_ratio: f64,
-    /// Tooth profile waviness of every pinion tooth along the line of action: amplitude, m
-    /// (0: ideal involutes). Enters through load sharing among the pairs that could be in
-    /// contact (Chen et al. 2020 approach, dynamics.md §4.4), tabulated at the feed-forward load.
-    pub gear_profile_waviness_m: f64,
-    /// Wavelength of the profile waviness along the line of action, m.
-    pub gear_profile_waviness_wavelength_m: f64,
-    /// Manufacturing/assembly error along the line of action: amplitude of a once-per-pinion-
-    /// revolution (eccentricity) error, m.
-    pub gear_eccentricity_error_m: f64,
-    /// Creep force model.
-    pub creep: CreepParams,
-    /// Davis running resistance of the locomotive w = a + b·v + c·v², N per kN of weight, v in
-    /// km/h: coefficients (a, b, c) ([M]: the Chinese resistance formula for electric
-    /// locomotives of TB/T 1407 as commonly quoted; verify).
-    pub locomotive_resistance_n_kn: [f64; 3],
-    /// Mass of the hauled train, kg (estimate: a 5000 t heavy-haul train).
-    pub trailing_mass_kg: f64,
-    /// Davis resistance of the hauled wagons, N/kN, v in km/h ([M]: loaded freight wagons on
-    /// roller bearings, TB/T 1407 as commonly quoted; verify).
-    pub trailing_resistance_n_kn: [f64; 3],
-    /// Reference (held) speed, m/s.
-    pub speed_m_s: f64,
-    /// Proportional gain of the speed controller, N·m per m/s per motor (estimate: about 1 s
-    /// response of the whole train).
-    pub speed_gain_nm_s_m: f64,
-    /// Integral gain of the speed controller, N·m per m per motor (estimate).
-    pub speed_integral_gain_nm_m: f64,
-    /// Time over which the feed-forward torque ramps up from zero at the start, s; 0 starts in
-    /// steady traction (the static solve includes the torque).
-    pub torque_ramp_s: f64,
-}
-
-impl Default for LocomotiveParams {
-    fn default() -> Self {
-        LocomotiveParams {
-            car_body_mass_kg: 91_200.0,
-            car_body_pitch_inertia_kg_m2: 3.0e6,
-            car_body_cg_height_m: 2.0,
-            bogie_mass_kg: 12_000.0,
-            bogie_pitch_inertia_kg_m2: 3.0e4,
-            bogie_cg_height_m: 0.9,
-            bogie_positions_m: vec![5.65, -5.65],
-            wheelset_positions_m: vec![vec![2.125, -0.125, -2.125], vec![2.125, 0.125, -2.125]],
-            wheelset_mass_kg: 3000.0,
-            wheelset_polar_inertia_kg_m2: 220.0,
-            wheel_radius_m: 0.625,
-            motor_mass_kg: 2300.0,
-            motor_pitch_inertia_kg_m2: 450.0,
-            motor_cg_offset_m: 0.35,
-            motor_nose_offset_m: 0.95,
-            motor_sides: vec![-1.0, -1.0, 1.0, -1.0, 1.0, 1.0],
-            pinion_elevation_rad: 0.0,
-            rotor_mass_kg: 500.0,
-            rotor_polar_inertia_kg_m2: 20.0,
-            secondary_vertical_stiffness_n_m: 4.0e6,
-            secondary_vertical_damping_ns_m: 8.0e4,
-            secondary_height_m: 1.2,
-            traction_rod_stiffness_n_m: 1.5e7,
-            traction_rod_damping_ns_m: 2.0e4,
-            traction_rod_height_m: 0.5,
-            primary_vertical_stiffness_n_m: 3.6e6,
-            primary_vertical_damping_ns_m: 8.0e4,
-            primary_longitudinal_stiffness_n_m: 2.0e7,
-            primary_longitudinal_damping_ns_m: 2.0e4,
-            motor_hanger_stiffness_n_m: 1.0e7,
-            motor_hanger_damping_ns_m: 2.0e4,
-            motor_axle_bearing_stiffness_n_m: 5.0e8,
-            motor_axle_bearing_damping_ns_m: 5.0e4,
-            motor_bearing_model: MotorBearingModel::Roller,
-            drive_end_bearing: default_bearing("NU2214EG15", 0.40),
-            non_drive_end_bearing: default_bearing("NU214EG15", -0.45),
-            pinion_axial_position_m: 0.60,
-            rotor_tilt_inertia_kg_m2: 35.0,
-            bearing_substeps: 2,
-            bearing_life: BearingLifeSettings::default(),
-            gear: GearPairParams::hxd1c_estimate(),
-            gear_half_backlash_m: 0.1e-3,
-            gear_mesh_damping_ratio: 0.07,
-            gear_profile_waviness_m: 0.0,
-            gear_profile_waviness_wavelength_m: 5e-3,
-            gear_eccentricity_error_m: 0.0,
-            creep: CreepParams::default(),
-            locomotive_resistance_n_kn: [1.20, 0.0065, 0.000279],
-            trailing_mass_kg: 5.0e6,
-            trailing_resistance_n_kn: [0.92, 0.0048, 0.000125],
-            speed_m_s: 80.0 / 3.6,
-            speed_gain_nm_s_m: 3000.0,
-            speed_integral_gain_nm_m: 1500.0,
-            torque_ramp_s: 0.0,
-        }
-    }
-}
-
-/// A catalogue bearing at an axial station: C3-class bearing with an operating clearance of
-/// 30 µm after fits and temperature (estimate, bearing.md §3: 20–50 µm typical), linear
-/// stiffness 5e8 N/m (estimate: NU 2xx near 10 kN, bearing.md §4), damping 1 kN·s/m (estimate).
-pub fn default_bearing(name: &str, axial_position_m: f64) -> MotorBearingParams {
-    let p = preset(name).expect("built-in preset");
-    MotorBearingParams {
-        designation: p.designation.to_string(),
-        geometry: p
-            .geometry_with_clearance_m(30e-6)
-            .expect("valid preset geometry"),
-        axial_position_m,
-        linear_stiffness_n_m: 5.0e8,
-        damping_ns_m: 1.0e3,
-    }
-}
-
-impl LocomotiveParams {
-    /// Number of wheelsets.
-    pub fn wheelset_count(&self) -> usize {
-        self.wheelset_positions_m.iter().map(Vec::len).sum()
-    }
-
-    /// Total mass of the locomotive, kg.
-    pub fn total_mass_kg(&self) -> f64 {
-        let n = self.wheelset_count() as f64;
-        self.car_body_mass_kg
-            + self.bogie_positions_m.len() as f64 * self.bogie_mass_kg
-            + n * (self.wheelset_mass_kg + self.motor_mass_kg + self.rotor_mass_kg)
-    }
-
-    /// Running resistance of locomotive and train at `speed_m_s`, N.
-    pub fn resistance_n(&self, speed_m_s: f64) -> f64 {
-        let v = speed_m_s * 3.6;
-        let davis = |c: &[f64; 3]| c[0] + c[1] * v + c[2] * v * v;
-        let w_loco_kn = self.total_mass_kg() * GRAVITY_M_S2 / 1e3;
-        let w_train_kn = self.trailing_mass_kg * GRAVITY_M_S2 / 1e3;
-        davis(&self.locomotive_resistance_n_kn) * w_loco_kn
-            + davis(&self.trailing_resistance_n_kn) * w_train_kn
-    }
-}
+pub use super::locomotive_params::{
+    BearingSpec, InlineBearingGeometry, LocomotiveParams, MotorBearingsParams, TractionParams,
+};
 
 /// Indices of one body's DOFs.
 #[derive(Debug, Clone, Copy)]
@@ -359,7 +134,7 @@ impl Locomotive {
                 format!("allowed: one value per wheelset ({nw}), each +1 (ahead) or -1 (behind)"),
             ));
         }
-        let pair = GearPair::new(p.gear.clone())?;
+        let pair = GearPair::new(p.gear.pair())?;
         let stiffness = MeshStiffness::new(&pair, &TvmsOptions::default())?;
         let rb1 = pair.pinion.base_radius_m;
         let rb2 = pair.gear.base_radius_m;
@@ -370,7 +145,7 @@ impl Locomotive {
             rb1,
             rb2,
         )?;
-        let c_m = mesh_damping(p.gear_mesh_damping_ratio, stiffness.mean_n_m(), m_e)?;
+        let c_m = mesh_damping(p.gear.mesh_damping_ratio, stiffness.mean_n_m(), m_e)?;
 
         let mut bodies = Vec::new();
         let mut masses = Vec::new();
@@ -561,21 +336,21 @@ impl Locomotive {
         let mut meshes_static = Vec::with_capacity(nw);
         for &side in &p.motor_sides {
             let gamma = (-p.pinion_elevation_rad.sin()).atan2(side * p.pinion_elevation_rad.cos());
-            meshes.push(GearMesh::new(&pair, gamma, p.gear_half_backlash_m, c_m)?);
+            meshes.push(GearMesh::new(&pair, gamma, p.gear.half_backlash_m, c_m)?);
             meshes_static.push(GearMesh::new(&pair, gamma, 0.0, c_m)?);
         }
         let gear_ratio = rb2 / rb1;
         let creep = CreepModel::new(CreepParams {
             wheel_radius_m: p.wheel_radius_m,
-            ..p.creep
+            ..p.traction.creep()
         });
         let feed_forward_nm =
             p.resistance_n(p.speed_m_s) * p.wheel_radius_m / (nw as f64 * gear_ratio);
-        let loaded = if p.gear_profile_waviness_m != 0.0 {
+        let loaded = if p.gear.profile_waviness_m != 0.0 {
             let dev = ProfileDeviation::Sinusoidal {
                 offset_m: 0.0,
-                amplitude_m: p.gear_profile_waviness_m,
-                wavelength_m: p.gear_profile_waviness_wavelength_m,
+                amplitude_m: p.gear.profile_waviness_m,
+                wavelength_m: p.gear.profile_waviness_wavelength_m,
                 phase_rad: 0.0,
             };
             Some(LoadedMeshTable::new(
@@ -589,13 +364,16 @@ impl Locomotive {
         let tilt0 = 3 * bodies.len();
         let dof = tilt0 + 2 * nw;
         let rotor_speed = p.speed_m_s / p.wheel_radius_m * (rb2 / rb1);
+        let mb_key = format!("{key}.motor_bearings");
+        let drive_end = p.motor_bearings.bearing(true, &mb_key)?;
+        let non_drive_end = p.motor_bearings.bearing(false, &mb_key)?;
         let mut bearings = Vec::with_capacity(nw);
         for _ in 0..nw {
-            let life = &p.bearing_life;
-            let model = p.motor_bearing_model;
+            let life = &p.motor_bearings.life();
+            let model = p.motor_bearings.model;
             bearings.push([
-                MotorBearing::new(p.drive_end_bearing.clone(), model, life, rotor_speed)?,
-                MotorBearing::new(p.non_drive_end_bearing.clone(), model, life, rotor_speed)?,
+                MotorBearing::new(drive_end.clone(), model, life, rotor_speed)?,
+                MotorBearing::new(non_drive_end.clone(), model, life, rotor_speed)?,
             ]);
         }
         Ok(Locomotive {
@@ -742,14 +520,14 @@ impl Vehicle for Locomotive {
             self.integral_m += err * dt;
             self.last_t_s = t_s;
         }
-        let ramp = if self.p.torque_ramp_s > 0.0 {
-            (t_s / self.p.torque_ramp_s).min(1.0)
+        let ramp = if self.p.traction.torque_ramp_s > 0.0 {
+            (t_s / self.p.traction.torque_ramp_s).min(1.0)
         } else {
             1.0
         };
         let torque = ramp * self.feed_forward_nm
-            + self.p.speed_gain_nm_s_m * err
-            + self.p.speed_integral_gain_nm_m * self.integral_m;
+            + self.p.traction.speed_gain_nm_s_m * err
+            + self.p.traction.speed_integral_gain_nm_m * self.integral_m;
         self.torque_nm = torque;
         // Motor bearings at their axial stations of the rotor; reactions on the housing seat.
         let accumulate = dt > 0.0 && t_s + 1e-12 >= self.damage_from_s;
@@ -793,7 +571,7 @@ impl Vehicle for Locomotive {
             // Mesh (each motor's own centre line); the pinion sits at its axial station of the
             // tilting rotor.
             let (tx, tz) = (self.tilt0 + 2 * j, self.tilt0 + 2 * j + 1);
-            let sp = self.p.pinion_axial_position_m;
+            let sp = self.p.motor_bearings.pinion_axial_position_m;
             let pin = [x[ro.x] + sp * x[tx], x[ro.z] + sp * x[tz]];
             let pin_v = [v[ro.x] + sp * v[tx], v[ro.z] + sp * v[tz]];
             let state = MeshState {
@@ -807,7 +585,7 @@ impl Vehicle for Locomotive {
                 gear_velocity_m_s: [v[ws.x], v[ws.z]],
             };
             let (theta, rate) = (x[ro.r], v[ro.r]);
-            let ecc = self.p.gear_eccentricity_error_m;
+            let ecc = self.p.gear.eccentricity_error_m;
             let mut k_f = self.stiffness.at_pinion_angle(theta);
             let mut err = ecc * theta.sin();
             let mut err_rate = ecc * theta.cos() * rate;
@@ -859,7 +637,7 @@ impl Vehicle for Locomotive {
             a[b.r] /= i;
         }
         for t in &mut a[self.tilt0..] {
-            *t /= self.p.rotor_tilt_inertia_kg_m2;
+            *t /= self.p.motor_bearings.rotor_tilt_inertia_kg_m2;
         }
         Ok(())
     }
@@ -897,7 +675,7 @@ impl Vehicle for Locomotive {
             x[self.bodies[self.rotors[j]].r] = lead / rb1;
             // The rotor rests on the lower rollers: half the clearance plus a little contact
             // deflection, so the static solve starts with closed roller contacts.
-            let e = self.p.drive_end_bearing.geometry.diametral_clearance_m;
+            let e = self.bearings[0][0].params.geometry.diametral_clearance_m;
             x[self.bodies[self.rotors[j]].z] = 0.5 * e + 5e-6;
         }
         (x, v)
@@ -928,7 +706,7 @@ impl Vehicle for Locomotive {
     /// end just outside its clearance in the direction of its stage-0 load and solves with the
     /// roller model, whose contacts are then closed.
     fn static_stages(&self) -> usize {
-        if self.p.motor_bearing_model == MotorBearingModel::Roller {
+        if self.p.motor_bearings.model == MotorBearingModel::Roller {
             2
         } else {
             1

@@ -4,7 +4,9 @@
 //!   forward speed. For flat-impact studies and validation.
 
 pub mod locomotive;
+pub mod locomotive_params;
 pub mod motor_bearings;
+pub mod motor_bearings_params;
 pub mod single_wheel;
 
 use crate::Result;

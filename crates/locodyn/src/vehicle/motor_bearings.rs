@@ -41,6 +41,8 @@ pub struct MotorBearingParams {
     pub linear_stiffness_n_m: f64,
     /// Radial damping (both models: the lubricant film and housing), N·s/m.
     pub damping_ns_m: f64,
+    /// Roller–cage dynamics parameters (roller model), resolved for the geometry.
+    pub dynamics: BearingDynamicsParams,
 }
 
 /// Lubrication and life settings shared by all motor bearings.
@@ -107,7 +109,7 @@ impl MotorBearing {
                 k: params.linear_stiffness_n_m,
             },
             MotorBearingModel::Roller => {
-                let mut b = RollerBearing::new(g, &BearingDynamicsParams::for_geometry(g))?;
+                let mut b = RollerBearing::new(g, &params.dynamics)?;
                 b.initialise(rotor_speed_rad_s, 0.0)?;
                 Element::Roller(Box::new(b))
             }

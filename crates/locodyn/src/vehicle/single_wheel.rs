@@ -8,38 +8,35 @@ use super::{Vehicle, WheelForce, WheelKinematics};
 use crate::Result;
 use crate::constants::GRAVITY_M_S2;
 
-/// Parameters of the single-wheel vehicle, SI.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SingleWheelParams {
-    /// Unsprung mass (half wheelset + axle box share), kg.
-    pub unsprung_mass_kg: f64,
-    /// Sprung mass carried by the wheel, kg.
-    pub sprung_mass_kg: f64,
-    /// Primary suspension stiffness, N/m.
-    pub primary_stiffness_n_m: f64,
-    /// Primary suspension damping, N·s/m.
-    pub primary_damping_ns_m: f64,
-    /// Wheel rolling radius, m.
-    pub wheel_radius_m: f64,
-    /// Forward speed, m/s.
-    pub speed_m_s: f64,
-    /// Position of the wheel on the track at t = 0, m.
-    pub start_position_m: f64,
-}
+const ISSUE2: &str =
+    "single-wheel flat-impact case of the locodyn validation (25 t axle, 122.6 kN wheel load)";
 
-impl Default for SingleWheelParams {
-    /// The issue-2 flat-impact case: 1200 kg unsprung, 11.3 t sprung on 1.0 MN/m and
-    /// 10 kN·s/m, R = 0.625 m, 80 km/h; wheel load (m_u + m_s)·g = 122.6 kN (25 t axle).
-    fn default() -> Self {
-        SingleWheelParams {
-            unsprung_mass_kg: 1200.0,
-            sprung_mass_kg: 11300.0,
-            primary_stiffness_n_m: 1.0e6,
-            primary_damping_ns_m: 1.0e4,
-            wheel_radius_m: 0.625,
-            speed_m_s: 80.0 / 3.6,
-            start_position_m: 0.0,
-        }
+crate::param_table! {
+    /// Parameters of the single-wheel vehicle, SI (`[vehicle.single_wheel]`). Defaults: the
+    /// issue-2 flat-impact case: 1200 kg unsprung, 11.3 t sprung on 1.0 MN/m and 10 kN·s/m,
+    /// R = 0.625 m, 80 km/h; wheel load (m_u + m_s)·g = 122.6 kN (25 t axle).
+    pub struct SingleWheelParams {
+        /// Unsprung mass on the rail (half wheelset + axle box share)
+        unsprung_mass_kg: f64 = 1200.0 => "unsprung_mass_kg" via "crate::params::units::si" ["kg"]
+            (> 0.0, <= 1e5) ISSUE2;
+        /// Sprung mass on the primary suspension
+        sprung_mass_kg: f64 = 11300.0 => "sprung_mass_kg" via "crate::params::units::si" ["kg"]
+            (> 0.0, <= 1e6) ISSUE2;
+        /// Primary suspension stiffness
+        primary_stiffness_n_m: f64 = 1.0e6 => "primary_stiffness_n_m"
+            via "crate::params::units::si" ["N/m"] (> 0.0, <= 1e10) ISSUE2;
+        /// Primary suspension damping
+        primary_damping_ns_m: f64 = 1.0e4 => "primary_damping_ns_m"
+            via "crate::params::units::si" ["N*s/m"] (>= 0.0, <= 1e8) ISSUE2;
+        /// Wheel rolling radius
+        wheel_radius_m: f64 = 0.625 => "wheel_radius_m" via "crate::params::units::si" ["m"]
+            (> 0.1, <= 1.0) "HXD1C 1250 mm new wheel (dynamics.md §3.1) [C]";
+    }
+    skip {
+        /// Forward speed, m/s (from `run.speed_kmh`, set by the simulation builder).
+        speed_m_s: f64 = 80.0 / 3.6;
+        /// Position of the wheel on the track at t = 0, m (set by the simulation builder).
+        start_position_m: f64 = 0.0;
     }
 }
 

@@ -1,0 +1,135 @@
+//! The roller–cage dynamics parameters as a case table,
+//! `[vehicle.locomotive.motor_bearings.dynamics]`. A value of 0 for a geometry-derived key means
+//! "derived from the bearing's geometry" (contact stiffness, pocket damping, roller mass and
+//! inertia, cage inertia); [`RollerDynamicsParams::resolve`] gives the model's
+//! [`BearingDynamicsParams`] for one geometry, and
+//! [`BearingDynamicsParams::for_geometry`] is the resolved default table.
+
+use super::BearingGeometry;
+use super::dynamics::{BearingDynamicsParams, palmgren_contact_stiffness, series_contact_stiffness};
+use super::traction::TractionCurve;
+use crate::constants::{GRAVITY_M_S2, STEEL_DENSITY_KG_M3};
+use crate::{Error, Result};
+use std::f64::consts::TAU;
+
+/// Density of the machined brass cage, kg/m³ (estimate).
+const BRASS_DENSITY_KG_M3: f64 = 8500.0;
+/// Damping ratio of the roller–pocket contact when its damping is derived (estimate,
+/// bearing.md §4.6: ζ ≈ 0.05–0.2).
+pub const POCKET_DAMPING_RATIO: f64 = 0.1;
+
+const TRACTION_SRC: &str = "UNVERIFIED placeholder (bearing.md §4.5 [M]): Tu, Shao & Mechefske 2012; \
+     Liu, Chen et al. 2021, not checked against the originals";
+
+crate::param_table! {
+    /// Roller–cage dynamics parameters of the motor bearings (both ends); 0 for a derived key
+    /// = derived from the geometry.
+    pub struct RollerDynamicsParams {
+        /// Roller–races stiffness K_e of one roller (inner and outer contact in series); 0 =
+        /// Palmgren line contact for L_we, both contacts in series
+        contact_stiffness_n_per_m10_9: f64 = 0.0 => "contact_stiffness_n_m10_9"
+            via "crate::params::units::si" ["N/m^(10/9)"] (>= 0.0, <= 1e13)
+            "0 = derived: Palmgren line contact (bearing.md §4.1-4.2)";
+        /// Traction curve mu(dV) = (a + b dV) exp(-c dV) + d with a = -d: coefficient b
+        traction_b_s_per_m: f64 = 22.0 => "traction_b_s_m" via "crate::params::units::si" ["s/m"]
+            (>= 0.0, <= 1e4) TRACTION_SRC;
+        /// Traction curve: decay coefficient c
+        traction_c_s_per_m: f64 = 77.0 => "traction_c_s_m" via "crate::params::units::si" ["s/m"]
+            (> 0.0, <= 1e5) TRACTION_SRC;
+        /// Traction curve: limiting traction coefficient d (a = -d so that mu(0) = 0)
+        traction_d: f64 = 0.1 => "traction_d" via "crate::params::units::si" ["-"]
+            (>= 0.0, <= 1.0) TRACTION_SRC;
+        /// Circumferential pocket clearance (total play of a roller in its pocket)
+        pocket_clearance_m: f64 = 0.2e-3 => "pocket_clearance_mm" via "crate::params::units::mm"
+            ["mm"] (>= 0.0, <= 5.0)
+            "estimate: middle of 0.1-0.3 mm for machined cages of this size (bearing.md §4.6)";
+        /// Roller–pocket contact stiffness K_c (linear)
+        pocket_stiffness_n_per_m: f64 = 5e7 => "pocket_stiffness_n_m" via "crate::params::units::si"
+            ["N/m"] (>= 0.0, <= 1e11)
+            "estimate: brass cage bar in bending in series with the line contact (bearing.md §4.6)";
+        /// Roller–pocket contact damping C_c; 0 = 2 zeta sqrt(K_c m_r) with zeta = 0.1
+        pocket_damping_n_s_per_m: f64 = 0.0 => "pocket_damping_ns_m" via "crate::params::units::si"
+            ["N*s/m"] (>= 0.0, <= 1e6) "0 = derived, zeta = 0.1: estimate (bearing.md §4.6)";
+        /// Roller–pocket friction coefficient
+        pocket_friction: f64 = 0.1 => "pocket_friction" via "crate::params::units::si" ["-"]
+            (>= 0.0, <= 1.0) "estimate (bearing.md §4.6: 0.05-0.1)";
+        /// Sliding speed below which the pocket friction is regularised
+        pocket_friction_regularisation_m_s: f64 = 0.01 => "pocket_friction_regularisation_m_s"
+            via "crate::params::units::si" ["m/s"] (> 0.0, <= 10.0)
+            "numerical choice: rollers normally slide at metres per second";
+        /// Mass of one roller; 0 = steel cylinder of D_we and L_w
+        roller_mass_kg: f64 = 0.0 => "roller_mass_kg" via "crate::params::units::si" ["kg"]
+            (>= 0.0, <= 100.0) "0 = derived (bearing.md §4.3)";
+        /// Moment of inertia of one roller about its axis; 0 = m_r D_we^2/8 (solid cylinder)
+        roller_inertia_kg_m2: f64 = 0.0 => "roller_inertia_kg_m2" via "crate::params::units::si"
+            ["kg*m^2"] (>= 0.0, <= 10.0) "0 = derived";
+        /// Moment of inertia of the cage about the bearing axis; 0 = machined brass ring of
+        /// radial thickness 0.4 D_we at the pitch radius, less the pockets
+        cage_inertia_kg_m2: f64 = 0.0 => "cage_inertia_kg_m2" via "crate::params::units::si"
+            ["kg*m^2"] (>= 0.0, <= 100.0) "0 = derived (estimate)";
+        /// Viscous drag coefficient on each roller's orbital speed relative to the outer ring
+        roller_drag_n_s_per_m: f64 = 0.02 => "roller_drag_ns_m" via "crate::params::units::si"
+            ["N*s/m"] (>= 0.0, <= 100.0)
+            "estimate: 0.13 N per roller at 6.5 m/s, about 0.1 N*m for NU 214 at 3000 r/min";
+        /// Viscous drag torque coefficient on the cage speed relative to the outer ring
+        cage_drag_n_m_s: f64 = 1e-4 => "cage_drag_nm_s" via "crate::params::units::si" ["N*m*s"]
+            (>= 0.0, <= 100.0) "estimate";
+    }
+}
+
+impl RollerDynamicsParams {
+    /// The model parameters for `geometry`: every 0 of a derived key replaced by its value
+    /// from the geometry.
+    pub fn resolve(&self, geometry: &BearingGeometry) -> Result<BearingDynamicsParams> {
+        let dw = geometry.roller_diameter_m;
+        let lw = geometry.roller_length_m;
+        let rm = 0.5 * geometry.pitch_diameter_m;
+        let derived = |v: f64, f: &dyn Fn() -> f64| if v > 0.0 { v } else { f() };
+        let contact = derived(self.contact_stiffness_n_per_m10_9, &|| {
+            let k = palmgren_contact_stiffness(geometry.effective_length_m);
+            series_contact_stiffness(k, k)
+        });
+        let mass = derived(self.roller_mass_kg, &|| {
+            STEEL_DENSITY_KG_M3 * std::f64::consts::PI * 0.25 * dw * dw * lw
+        });
+        let inertia = derived(self.roller_inertia_kg_m2, &|| mass * dw * dw / 8.0);
+        let cage = derived(self.cage_inertia_kg_m2, &|| {
+            let rows = geometry.rows.max(1) as f64;
+            let thickness = 0.4 * dw;
+            let width = rows * lw + 0.5 * dw;
+            let pockets = geometry.roller_count as f64 * dw * rows * lw * thickness;
+            let volume =
+                (TAU * rm * thickness * width - pockets).max(0.1 * TAU * rm * thickness * width);
+            BRASS_DENSITY_KG_M3 * volume * rm * rm
+        });
+        let pocket_stiffness = self.pocket_stiffness_n_per_m;
+        let pocket_damping = derived(self.pocket_damping_n_s_per_m, &|| {
+            2.0 * POCKET_DAMPING_RATIO * (pocket_stiffness * mass).sqrt()
+        });
+        let d = self.traction_d;
+        let traction = TractionCurve::new(-d, self.traction_b_s_per_m, self.traction_c_s_per_m, d)
+            .map_err(|e| match e {
+                Error::InvalidInput { key, value, reason } => Error::InvalidInput {
+                    key: key.replace("traction.", "dynamics.traction_"),
+                    value,
+                    reason,
+                },
+                other => other,
+            })?;
+        Ok(BearingDynamicsParams {
+            contact_stiffness_n_per_m10_9: contact,
+            traction,
+            pocket_clearance_m: self.pocket_clearance_m,
+            pocket_stiffness_n_per_m: pocket_stiffness,
+            pocket_damping_n_s_per_m: pocket_damping,
+            pocket_friction: self.pocket_friction,
+            pocket_friction_regularisation_m_s: self.pocket_friction_regularisation_m_s,
+            roller_mass_kg: mass,
+            roller_inertia_kg_m2: inertia,
+            cage_inertia_kg_m2: cage,
+            roller_drag_n_s_per_m: self.roller_drag_n_s_per_m,
+            cage_drag_n_m_s: self.cage_drag_n_m_s,
+            gravity_m_s2: [0.0, GRAVITY_M_S2],
+        })
+    }
+}

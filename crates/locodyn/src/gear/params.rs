@@ -1,0 +1,95 @@
+//! The traction gear pair of the locomotive, `[vehicle.locomotive.gear]`: the pair's geometry
+//! and material, its backlash, damping and tooth errors. The `gear tvms` calculator takes its
+//! defaults and ranges from the same table.
+
+use super::geometry::GearPairParams;
+
+const EST_DYN34: &str = "estimate: gear-case clearance of a 1.25 m wheel (dynamics.md §3.4)";
+const MESH_FREQ: &str = "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)";
+
+crate::param_table! {
+    /// The traction gear pair (SI inside). Defaults: the HXD1C-class estimate.
+    pub struct GearParams {
+        /// Gear module
+        module_m: f64 = 8.0e-3 => "module_mm" via "crate::params::units::mm" ["mm"]
+            (>= 0.1, <= 100.0) EST_DYN34;
+        /// Pinion teeth
+        teeth_pinion: u32 = 23 => "teeth_pinion" via "crate::params::units::si" ["-"]
+            (>= 5, <= 1000) MESH_FREQ;
+        /// Gear wheel teeth
+        teeth_gear: u32 = 120 => "teeth_gear" via "crate::params::units::si" ["-"]
+            (>= 5, <= 1000) MESH_FREQ;
+        /// Pressure angle of the basic rack
+        pressure_angle_rad: f64 = 20f64.to_radians() => "pressure_angle_deg"
+            via "crate::params::units::deg" ["deg"] (>= 10.0, <= 35.0) "dynamics.md §3.4";
+        /// Addendum coefficient h_a*
+        addendum_coeff: f64 = 1.0 => "addendum_coefficient" via "crate::params::units::si" ["-"]
+            (>= 0.5, <= 1.5) "ISO 53 profile A";
+        /// Tip clearance coefficient c*
+        clearance_coeff: f64 = 0.25 => "clearance_coefficient" via "crate::params::units::si" ["-"]
+            (>= 0.1, <= 0.6) "ISO 53 profile A";
+        /// Face width
+        face_width_m: f64 = 0.140 => "face_width_mm" via "crate::params::units::mm" ["mm"]
+            (> 1.0, <= 2000.0) "estimate within 120-150 mm (dynamics.md §3.4)";
+        /// Pinion bore radius (motor shaft seat); must stay below the root radius
+        bore_radius_pinion_m: f64 = 0.050 => "pinion_bore_radius_mm"
+            via "crate::params::units::mm" ["mm"] (> 0.0, <= 1000.0)
+            "estimate: about 100 mm motor shaft end";
+        /// Gear bore radius (axle seat); must stay below the root radius
+        bore_radius_gear_m: f64 = 0.115 => "gear_bore_radius_mm"
+            via "crate::params::units::mm" ["mm"] (> 0.0, <= 1000.0)
+            "estimate: about 230 mm axle gear seat";
+        /// Young's modulus of the gears
+        youngs_modulus_pa: f64 = 206.0e9 => "youngs_modulus_pa" via "crate::params::units::si" ["Pa"]
+            (> 1e10, <= 5e11) "typical gear steel";
+        /// Poisson ratio of the gears (below 0.5: incompressible material has no plane-strain
+        /// tooth compliance)
+        poisson_ratio: f64 = 0.3 => "poisson_ratio" via "crate::params::units::si" ["-"]
+            (> 0.0, < 0.5) "typical gear steel";
+        /// Profile shift coefficient of the pinion x1
+        profile_shift_pinion: f64 = 0.0 => "profile_shift_pinion" via "crate::params::units::si" ["-"]
+            (>= -1.0, <= 2.0) "no profile shift (estimate)";
+        /// Profile shift coefficient of the gear x2
+        profile_shift_gear: f64 = 0.0 => "profile_shift_gear" via "crate::params::units::si" ["-"]
+            (>= -1.0, <= 2.0) "no profile shift (estimate)";
+        /// Half backlash along the line of action
+        half_backlash_m: f64 = 0.1e-3 => "half_backlash_mm" via "crate::params::units::mm" ["mm"]
+            (>= 0.0, <= 2.0) "estimate";
+        /// Mesh damping ratio
+        mesh_damping_ratio: f64 = 0.07 => "mesh_damping_ratio" via "crate::params::units::si" ["-"]
+            (>= 0.0, <= 1.0) "dynamics.md §4.4 [M]: 0.07-0.1 typical";
+        /// Tooth profile waviness amplitude of every pinion tooth (load sharing, Chen et al.
+        /// 2020); 0 = ideal involutes
+        profile_waviness_m: f64 = 0.0 => "profile_waviness_um" via "crate::params::units::um" ["um"]
+            (>= -50.0, <= 50.0) "-";
+        /// Wavelength of the profile waviness along the line of action
+        profile_waviness_wavelength_m: f64 = 5e-3 => "profile_waviness_wavelength_mm"
+            via "crate::params::units::mm" ["mm"] (> 0.1, <= 100.0) "estimate";
+        /// Manufacturing/assembly error: amplitude of a once-per-pinion-revolution error along
+        /// the line of action
+        eccentricity_error_m: f64 = 0.0 => "eccentricity_error_um" via "crate::params::units::um" ["um"]
+            (>= 0.0, <= 200.0) "-";
+    }
+}
+
+impl GearParams {
+    /// The gear pair's geometry and material (zero-backlash centre distance).
+    pub fn pair(&self) -> GearPairParams {
+        GearPairParams {
+            module_m: self.module_m,
+            teeth_pinion: self.teeth_pinion,
+            teeth_gear: self.teeth_gear,
+            pressure_angle_rad: self.pressure_angle_rad,
+            addendum_coeff: self.addendum_coeff,
+            clearance_coeff: self.clearance_coeff,
+            face_width_m: self.face_width_m,
+            bore_radius_pinion_m: self.bore_radius_pinion_m,
+            bore_radius_gear_m: self.bore_radius_gear_m,
+            youngs_modulus_pa: self.youngs_modulus_pa,
+            poisson_ratio: self.poisson_ratio,
+            profile_shift_pinion: self.profile_shift_pinion,
+            profile_shift_gear: self.profile_shift_gear,
+            centre_distance_m: None,
+        }
+    }
+}

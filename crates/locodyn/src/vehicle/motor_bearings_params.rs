@@ -1,0 +1,240 @@
+//! The two bearings of every traction motor as a case table,
+//! `[vehicle.locomotive.motor_bearings]`: which bearing sits at each end (a preset name or an
+//! inline geometry), where, its clearance, the linear model, lubrication and life settings, and
+//! the roller–cage dynamics sub-table `[vehicle.locomotive.motor_bearings.dynamics]`.
+
+use super::motor_bearings::{BearingLifeSettings, MotorBearingModel, MotorBearingParams};
+use crate::bearing::BearingGeometry;
+use crate::bearing::dynamics_params::RollerDynamicsParams;
+use crate::bearing::presets::{preset, preset_names};
+use crate::params::ParamTable;
+use crate::{Error, Result};
+
+/// Diametral operating clearance of a C3-class motor bearing after fits and temperature, m
+/// (estimate, bearing.md §3: 20–50 µm typical).
+pub const DEFAULT_OPERATING_CLEARANCE_M: f64 = 30e-6;
+
+const NU2214: &str = "NU 2214 EG15 (NTN catalogue geometry, bearing.md §3 [V])";
+
+crate::param_table! {
+    /// Internal geometry of a radial cylindrical roller bearing given in the case file instead
+    /// of a preset (defaults: the NU 2214 EG15 preset with the default operating clearance).
+    pub struct InlineBearingGeometry {
+        /// Designation, for outputs
+        designation: String = "user geometry".into() => "designation"
+            via "crate::params::units::si" ["-"] (-) "-";
+        /// Number of rollers per row Z
+        roller_count: usize = 17 => "roller_count" via "crate::params::units::si" ["-"]
+            (>= 3, <= 200) NU2214;
+        /// Number of roller rows i
+        rows: usize = 1 => "rows" via "crate::params::units::si" ["-"] (>= 1, <= 8) NU2214;
+        /// Roller diameter D_we
+        roller_diameter_m: f64 = 15.0e-3 => "roller_diameter_mm" via "crate::params::units::mm"
+            ["mm"] (> 0.0, <= 500.0) NU2214;
+        /// Overall roller length L_w (>= L_we; for the roller mass)
+        roller_length_m: f64 = 23.0e-3 => "roller_length_mm" via "crate::params::units::mm"
+            ["mm"] (> 0.0, <= 1000.0) NU2214;
+        /// Effective (rating) roller length L_we
+        effective_length_m: f64 = 21.2e-3 => "effective_length_mm" via "crate::params::units::mm"
+            ["mm"] (> 0.0, <= 1000.0) NU2214;
+        /// Pitch diameter of the roller set D_pw (> D_we)
+        pitch_diameter_m: f64 = 98.5e-3 => "pitch_diameter_mm" via "crate::params::units::mm"
+            ["mm"] (> 0.0, <= 5000.0) NU2214;
+        /// Diametral operating clearance of this bearing
+        diametral_clearance_m: f64 = DEFAULT_OPERATING_CLEARANCE_M => "diametral_clearance_um"
+            via "crate::params::units::um" ["um"] (>= 0.0, <= 500.0)
+            "estimate: C3 class after fits and temperature, 20-50 um typical (bearing.md §3)";
+    }
+}
+
+/// One motor bearing in the case file: a preset name (`"NU2214EG15"`) or an inline geometry
+/// table (`{ roller_count = 17, roller_diameter_mm = 15, ... }`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum BearingSpec {
+    /// A preset of [`crate::bearing::presets`], with the table's `operating_clearance_um`.
+    Preset(String),
+    /// An internal geometry with its own clearance.
+    Geometry(InlineBearingGeometry),
+}
+
+impl BearingSpec {
+    /// A preset by name.
+    pub fn preset(name: &str) -> Self {
+        BearingSpec::Preset(name.to_string())
+    }
+}
+
+impl ParamTable for BearingSpec {
+    const PARAM_DOCS: &'static [crate::params::ParamDoc] = InlineBearingGeometry::PARAM_DOCS;
+    fn param_doc_at(path: &[&str]) -> Option<&'static crate::params::ParamDoc> {
+        InlineBearingGeometry::param_doc_at(path)
+    }
+    fn has_path(path: &[&str]) -> bool {
+        InlineBearingGeometry::has_path(path)
+    }
+}
+
+const PRESET_SRC: &str =
+    "NTN EG15 catalogue geometry (bearing.md §3) [V]; -EST presets are estimates";
+
+crate::param_table! {
+    /// The two bearings of every traction motor.
+    pub struct MotorBearingsParams {
+        /// Motor bearing model: roller (roller-cage dynamics, MODEL.md §5) or linear (radial
+        /// springs)
+        model: MotorBearingModel = MotorBearingModel::Roller => "model"
+            via "crate::params::units::si" ["-"] (-) "-";
+        /// Axial position of the drive-end bearing from the rotor centre of gravity (towards
+        /// the pinion positive)
+        drive_end_axial_position_m: f64 = 0.40 => "drive_end_axial_position_m"
+            via "crate::params::units::si" ["m"] (>= -2.0, <= 2.0) "estimate";
+        /// Axial position of the non-drive-end bearing from the rotor centre of gravity
+        non_drive_end_axial_position_m: f64 = -0.45 => "non_drive_end_axial_position_m"
+            via "crate::params::units::si" ["m"] (>= -2.0, <= 2.0) "estimate";
+        /// Axial position of the pinion from the rotor centre of gravity
+        pinion_axial_position_m: f64 = 0.60 => "pinion_axial_position_m"
+            via "crate::params::units::si" ["m"] (>= -3.0, <= 3.0) "estimate";
+        /// Diametral operating clearance of both bearings when given by a preset name (an
+        /// inline geometry carries its own diametral_clearance_um)
+        operating_clearance_m: f64 = DEFAULT_OPERATING_CLEARANCE_M => "operating_clearance_um"
+            via "crate::params::units::um" ["um"] (>= 0.0, <= 500.0)
+            "estimate: C3 class after fits and temperature, 20-50 um typical (bearing.md §3)";
+        /// Radial stiffness of each bearing in the linear model
+        linear_stiffness_n_m: f64 = 5.0e8 => "linear_stiffness_n_m" via "crate::params::units::si"
+            ["N/m"] (> 1e5, <= 1e11) "estimate: NU 2xx near 10 kN (bearing.md §4)";
+        /// Radial damping of each bearing (film and housing), both models
+        damping_ns_m: f64 = 1.0e3 => "damping_ns_m" via "crate::params::units::si" ["N*s/m"]
+            (>= 0.0, <= 1e7) "estimate";
+        /// Rotor moment of inertia about a transverse axis through its centre of gravity
+        rotor_tilt_inertia_kg_m2: f64 = 35.0 => "rotor_tilt_inertia_kg_m2"
+            via "crate::params::units::si" ["kg*m^2"] (> 0.01, <= 1e4)
+            "estimate: a 0.9 m, 500 kg rotor";
+        /// Base-oil viscosity of the grease at operating temperature (ISO 281 kappa). One
+        /// range with the bearing life calculator: above 0 (kappa = nu/nu1 needs nu > 0) and
+        /// up to 1e5 mm^2/s (the heaviest gear oils at low temperature)
+        viscosity_mm2_s: f64 = BearingLifeSettings::default().viscosity_mm2_s => "viscosity_mm2_s"
+            via "crate::params::units::si" ["mm^2/s"] (> 0.0, <= 1e5) "estimate";
+        /// ISO 281 contamination factor e_C
+        contamination_factor: f64 = BearingLifeSettings::default().contamination_factor
+            => "contamination_factor" via "crate::params::units::si" ["-"] (>= 0.0, <= 1.0)
+            "estimate: sealed, greased for life, normal cleanliness (ISO 281 guide, bearing.md §1.10)";
+        /// Reliability of the lives (90 gives a_1 = 1)
+        reliability_percent: f64 = BearingLifeSettings::default().reliability_percent
+            => "reliability_percent" via "crate::params::units::si" ["%"] (>= 90.0, <= 99.95)
+            "ISO 281";
+        /// Lundberg-Palmgren reduction factor lambda. One range with the life calculator:
+        /// (0, 1.5]; published values lie between 0.6 and 1.2 (bearing.md §5.3), and the
+        /// factor reduces the ideal-line-contact life, so it does not exceed 1.5
+        lundberg_palmgren_lambda: f64 = BearingLifeSettings::default().lp_lambda
+            => "lundberg_palmgren_lambda" via "crate::params::units::si" ["-"] (> 0.0, <= 1.5)
+            "b_m x lambda_nu = 1.1 x 0.83 (bearing.md §5.3)";
+        /// Drive-end (pinion side) bearing: a preset name (NU214EG15, NU2214EG15, NU2316-EST,
+        /// NU318-EST) or an inline geometry table (roller_count, rows, roller_diameter_mm,
+        /// roller_length_mm, effective_length_mm, pitch_diameter_mm, diametral_clearance_um)
+        drive_end: BearingSpec = BearingSpec::preset("NU2214EG15") => "drive_end"
+            via "crate::params::units::si" ["-"] (-) PRESET_SRC, sub BearingSpec;
+        /// Non-drive-end bearing: a preset name or an inline geometry table
+        non_drive_end: BearingSpec = BearingSpec::preset("NU214EG15") => "non_drive_end"
+            via "crate::params::units::si" ["-"] (-) PRESET_SRC, sub BearingSpec;
+    }
+    tables {
+        /// Roller–cage dynamics parameters of both bearings
+        dynamics: RollerDynamicsParams = RollerDynamicsParams::default();
+    }
+}
+
+impl MotorBearingsParams {
+    /// Lubrication and life settings.
+    pub fn life(&self) -> BearingLifeSettings {
+        BearingLifeSettings {
+            viscosity_mm2_s: self.viscosity_mm2_s,
+            contamination_factor: self.contamination_factor,
+            reliability_percent: self.reliability_percent,
+            lp_lambda: self.lundberg_palmgren_lambda,
+        }
+    }
+
+    /// The resolved drive-end (`drive_end = true`) or non-drive-end bearing; `prefix` is the
+    /// key path of this table, for messages.
+    pub fn bearing(&self, drive_end: bool, prefix: &str) -> Result<MotorBearingParams> {
+        let (key, spec, pos) = if drive_end {
+            ("drive_end", &self.drive_end, self.drive_end_axial_position_m)
+        } else {
+            (
+                "non_drive_end",
+                &self.non_drive_end,
+                self.non_drive_end_axial_position_m,
+            )
+        };
+        let (designation, geometry) = match spec {
+            BearingSpec::Preset(name) => {
+                let p = preset(name).ok_or_else(|| {
+                    Error::invalid(
+                        format!("{prefix}.{key}"),
+                        name,
+                        format!("allowed: one of {}, or a geometry table", preset_names().join(", ")),
+                    )
+                })?;
+                (
+                    p.designation.to_string(),
+                    p.geometry_with_clearance_m(self.operating_clearance_m)?,
+                )
+            }
+            BearingSpec::Geometry(g) => {
+                let geometry = BearingGeometry {
+                    roller_count: g.roller_count,
+                    rows: g.rows,
+                    roller_diameter_m: g.roller_diameter_m,
+                    effective_length_m: g.effective_length_m,
+                    roller_length_m: g.roller_length_m,
+                    pitch_diameter_m: g.pitch_diameter_m,
+                    contact_angle_rad: 0.0,
+                    diametral_clearance_m: g.diametral_clearance_m,
+                };
+                geometry.validate().map_err(|e| rename_geometry_key(e, prefix, key))?;
+                (g.designation.clone(), geometry)
+            }
+        };
+        let dynamics = self.dynamics.resolve(&geometry).map_err(|e| match e {
+            Error::InvalidInput { key, value, reason } => Error::InvalidInput {
+                key: format!("{prefix}.{key}"),
+                value,
+                reason,
+            },
+            other => other,
+        })?;
+        Ok(MotorBearingParams {
+            designation,
+            geometry,
+            axial_position_m: pos,
+            linear_stiffness_n_m: self.linear_stiffness_n_m,
+            damping_ns_m: self.damping_ns_m,
+            dynamics,
+        })
+    }
+}
+
+/// Names the case key of a geometry error (`bearing.roller_diameter_m` →
+/// `….drive_end.roller_diameter_mm`).
+fn rename_geometry_key(e: Error, prefix: &str, table: &str) -> Error {
+    match e {
+        Error::InvalidInput { key, value, reason } => {
+            let field = key.trim_start_matches("bearing.");
+            let case_key = match field {
+                "roller_diameter_m" => "roller_diameter_mm",
+                "effective_length_m" => "effective_length_mm",
+                "roller_length_m" => "roller_length_mm",
+                "pitch_diameter_m" => "pitch_diameter_mm",
+                "diametral_clearance_m" => "diametral_clearance_um",
+                other => other,
+            };
+            Error::InvalidInput {
+                key: format!("{prefix}.{table}.{case_key}"),
+                value,
+                reason: format!("{reason} (value in SI)"),
+            }
+        }
+        other => other,
+    }
+}
