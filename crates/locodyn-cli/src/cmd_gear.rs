@@ -6,11 +6,33 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use locodyn::gear::tvms::{MAX_PAIRS, iso6336_stiffness};
 use locodyn::gear::{
-    GearPair, GearPairParams, LoadSharing, MeshStiffness, ProfileDeviation, TvmsOptions,
+    GearPair, GearPairParams, GearParams, LoadSharing, MeshStiffness, ProfileDeviation, TvmsOptions,
 };
 use serde_json::json;
 
 use crate::exit::user_error;
+use crate::params::{check_flag, default_of};
+use locodyn::case::{LocomotiveParams, RunCase};
+use locodyn::params::ParamTable;
+use locodyn::params::units;
+use locodyn::solver::numerics::NumericsParams;
+
+/// Key path of the locomotive's gear table, whose definitions the flags share.
+const GEAR_KEY: &str = "vehicle.locomotive.gear";
+
+fn gear_default(key: &str) -> f64 {
+    default_of::<GearParams>(key)
+}
+
+fn gear_flag(flag: &str, v: f64, key: &str) -> Result<()> {
+    check_flag(
+        flag,
+        v,
+        v,
+        GearParams::doc(key),
+        &format!("{GEAR_KEY}.{key}"),
+    )
+}
 use crate::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Arguments of `locodyn gear`.
@@ -36,25 +58,25 @@ enum GearCommand {
 #[derive(Debug, clap::Args)]
 struct TvmsArgs {
     /// Module m, mm [estimate: gear-case clearance of a 1.25 m wheel].
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = gear_default("module_mm"))]
     module_mm: f64,
     /// Number of pinion teeth z1 [inferred from the paper's 680.5 Hz mesh frequency].
-    #[arg(long, default_value_t = 23)]
+    #[arg(long, default_value_t = GearParams::default().teeth_pinion)]
     teeth_pinion: u32,
     /// Number of gear (wheel) teeth z2 [inferred from the paper's 680.5 Hz mesh frequency].
-    #[arg(long, default_value_t = 120)]
+    #[arg(long, default_value_t = GearParams::default().teeth_gear)]
     teeth_gear: u32,
     /// Pressure angle of the basic rack α0, degrees.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = gear_default("pressure_angle_deg"))]
     pressure_angle_deg: f64,
     /// Addendum coefficient h_a* (ISO 53 profile A: 1), dimensionless.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = gear_default("addendum_coefficient"))]
     addendum_coeff: f64,
     /// Tip clearance coefficient c* (ISO 53 profile A: 0.25), dimensionless.
-    #[arg(long, default_value_t = 0.25)]
+    #[arg(long, default_value_t = gear_default("clearance_coefficient"))]
     clearance_coeff: f64,
     /// Face width b, mm [estimate within 120–150 mm].
-    #[arg(long, default_value_t = 140.0)]
+    #[arg(long, default_value_t = gear_default("face_width_mm"))]
     face_width_mm: f64,
     /// Pinion bore RADIUS r_int1 (motor shaft seat), mm. Default: 50 mm [estimate], or a third
     /// of the root radius when 50 mm exceeds 0.8 × the root radius (a smaller pinion).
@@ -65,31 +87,31 @@ struct TvmsArgs {
     #[arg(long)]
     bore_gear_mm: Option<f64>,
     /// Young's modulus of both wheels, GPa (typical gear steel).
-    #[arg(long, default_value_t = 206.0)]
+    #[arg(long, default_value_t = units::gpa::to_user(GearParams::default().youngs_modulus_pa))]
     youngs_modulus_gpa: f64,
     /// Poisson's ratio of both wheels, dimensionless (typical steel).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = gear_default("poisson_ratio"))]
     poisson_ratio: f64,
     /// Profile shift coefficient of the pinion x1, dimensionless.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = gear_default("profile_shift_pinion"))]
     shift_pinion: f64,
     /// Profile shift coefficient of the gear x2, dimensionless.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = gear_default("profile_shift_gear"))]
     shift_gear: f64,
     /// Operating centre distance a_w, mm (default: the zero-backlash centre distance).
     #[arg(long)]
     centre_distance_mm: Option<f64>,
     /// Running speed for the time column and the mesh frequency, km/h.
-    #[arg(long, default_value_t = 80.0)]
+    #[arg(long, default_value_t = default_of::<RunCase>("speed_kmh"))]
     speed_kmh: f64,
     /// Wheel rolling radius for the time column, mm (new 1250 mm wheel).
-    #[arg(long, default_value_t = 625.0)]
+    #[arg(long, default_value_t = units::mm::to_user(LocomotiveParams::default().wheel_radius_m))]
     wheel_radius_mm: f64,
     /// Table samples per base pitch (per mesh cycle).
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = NumericsParams::default().tvms_samples_per_pitch)]
     samples_per_pitch: usize,
     /// Gauss–Legendre points of the tooth-compliance integrals.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = NumericsParams::default().tvms_quadrature_points)]
     quadrature_points: usize,
     /// Mesh cycles written to tvms.csv and plotted.
     #[arg(long, default_value_t = 3)]
@@ -98,7 +120,7 @@ struct TvmsArgs {
     #[arg(long)]
     pinion_torque_nm: Option<f64>,
     /// Amplitude of a sinusoidal profile deviation, the same on every pinion tooth, µm.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = gear_default("profile_waviness_um"))]
     profile_error_um: f64,
     /// Waves of that deviation along the path of contact.
     #[arg(long, default_value_t = 1.0)]
@@ -172,11 +194,6 @@ fn check(flag: &str, v: f64, lo: f64, hi: f64, unit: &str, open_lo: bool) -> Res
     }
 }
 
-/// Pinion bore radius estimate, mm (HXD1C-class: about 100 mm motor shaft end) [estimate].
-const BORE_PINION_ESTIMATE_MM: f64 = 50.0;
-/// Gear bore radius estimate, mm (HXD1C-class: about 230 mm axle gear seat) [estimate].
-const BORE_GEAR_ESTIMATE_MM: f64 = 115.0;
-
 fn root_radius_mm(a: &TvmsArgs, z: u32, x: f64) -> f64 {
     a.module_mm * (z as f64 / 2.0 - a.addendum_coeff - a.clearance_coeff + x)
 }
@@ -194,55 +211,37 @@ fn bores_mm(a: &TvmsArgs) -> (f64, f64) {
     (
         pick(
             a.bore_pinion_mm,
-            BORE_PINION_ESTIMATE_MM,
+            gear_default("pinion_bore_radius_mm"),
             root_radius_mm(a, a.teeth_pinion, a.shift_pinion),
         ),
         pick(
             a.bore_gear_mm,
-            BORE_GEAR_ESTIMATE_MM,
+            gear_default("gear_bore_radius_mm"),
             root_radius_mm(a, a.teeth_gear, a.shift_gear),
         ),
     )
 }
 
 fn validate(a: &TvmsArgs) -> Result<()> {
-    check("--module-mm", a.module_mm, 0.1, 100.0, "mm", false)?;
-    for (flag, z) in [
-        ("--teeth-pinion", a.teeth_pinion),
-        ("--teeth-gear", a.teeth_gear),
-    ] {
-        if !(5..=1000).contains(&z) {
-            return Err(user_error(format!(
-                "invalid {flag} = {z}: must be in [5, 1000] teeth"
-            )));
-        }
-    }
-    check(
+    // Flags that are parameters of the locomotive's gear share its definitions.
+    gear_flag("--module-mm", a.module_mm, "module_mm")?;
+    gear_flag("--teeth-pinion", a.teeth_pinion as f64, "teeth_pinion")?;
+    gear_flag("--teeth-gear", a.teeth_gear as f64, "teeth_gear")?;
+    gear_flag(
         "--pressure-angle-deg",
         a.pressure_angle_deg,
-        10.0,
-        35.0,
-        "deg",
-        false,
+        "pressure_angle_deg",
     )?;
-    check(
-        "--addendum-coeff",
-        a.addendum_coeff,
-        0.5,
-        1.5,
-        "(dimensionless)",
-        false,
-    )?;
-    check(
+    gear_flag("--addendum-coeff", a.addendum_coeff, "addendum_coefficient")?;
+    gear_flag(
         "--clearance-coeff",
         a.clearance_coeff,
-        0.0,
-        0.6,
-        "(dimensionless)",
-        false,
+        "clearance_coefficient",
     )?;
-    check("--face-width-mm", a.face_width_mm, 0.1, 2000.0, "mm", false)?;
+    gear_flag("--face-width-mm", a.face_width_mm, "face_width_mm")?;
     let (bore_p, bore_g) = bores_mm(a);
+    gear_flag("--bore-pinion-mm", bore_p, "pinion_bore_radius_mm")?;
+    gear_flag("--bore-gear-mm", bore_g, "gear_bore_radius_mm")?;
     for (flag, bore, z, x) in [
         ("--bore-pinion-mm", bore_p, a.teeth_pinion, a.shift_pinion),
         ("--bore-gear-mm", bore_g, a.teeth_gear, a.shift_gear),
@@ -255,60 +254,47 @@ fn validate(a: &TvmsArgs) -> Result<()> {
             )));
         }
     }
-    check(
+    check_flag(
         "--youngs-modulus-gpa",
         a.youngs_modulus_gpa,
-        1.0,
-        1000.0,
-        "GPa",
-        false,
+        units::gpa::from_user(a.youngs_modulus_gpa),
+        GearParams::doc("youngs_modulus_pa"),
+        &format!("{GEAR_KEY}.youngs_modulus_pa"),
     )?;
-    if !(a.poisson_ratio.is_finite() && (0.0..0.5).contains(&a.poisson_ratio)) {
-        return Err(user_error(format!(
-            "invalid --poisson-ratio = {}: must be in [0, 0.5) (dimensionless)",
-            a.poisson_ratio
-        )));
-    }
-    check(
-        "--shift-pinion",
-        a.shift_pinion,
-        -1.0,
-        2.0,
-        "(dimensionless)",
-        false,
-    )?;
-    check(
-        "--shift-gear",
-        a.shift_gear,
-        -1.0,
-        2.0,
-        "(dimensionless)",
-        false,
-    )?;
+    gear_flag("--poisson-ratio", a.poisson_ratio, "poisson_ratio")?;
+    gear_flag("--shift-pinion", a.shift_pinion, "profile_shift_pinion")?;
+    gear_flag("--shift-gear", a.shift_gear, "profile_shift_gear")?;
     if let Some(c) = a.centre_distance_mm {
         check("--centre-distance-mm", c, 0.0, 1.0e5, "mm", true)?;
     }
-    check("--speed-kmh", a.speed_kmh, 0.0, 500.0, "km/h", true)?;
-    check(
+    check_flag(
+        "--speed-kmh",
+        a.speed_kmh,
+        a.speed_kmh,
+        RunCase::doc("speed_kmh"),
+        "run.speed_kmh",
+    )?;
+    check_flag(
         "--wheel-radius-mm",
         a.wheel_radius_mm,
-        50.0,
-        2000.0,
-        "mm",
-        false,
+        units::mm::from_user(a.wheel_radius_mm),
+        LocomotiveParams::doc("wheel_radius_m"),
+        "vehicle.locomotive.wheel_radius_m",
     )?;
-    if !(16..=1_000_000).contains(&a.samples_per_pitch) {
-        return Err(user_error(format!(
-            "invalid --samples-per-pitch = {}: must be in [16, 1000000] samples per base pitch",
-            a.samples_per_pitch
-        )));
-    }
-    if !(2..=512).contains(&a.quadrature_points) {
-        return Err(user_error(format!(
-            "invalid --quadrature-points = {}: must be in [2, 512] points",
-            a.quadrature_points
-        )));
-    }
+    check_flag(
+        "--samples-per-pitch",
+        a.samples_per_pitch as f64,
+        a.samples_per_pitch as f64,
+        NumericsParams::doc("tvms_samples_per_pitch"),
+        "numerics.tvms_samples_per_pitch",
+    )?;
+    check_flag(
+        "--quadrature-points",
+        a.quadrature_points as f64,
+        a.quadrature_points as f64,
+        NumericsParams::doc("tvms_quadrature_points"),
+        "numerics.tvms_quadrature_points",
+    )?;
     if !(1..=1000).contains(&a.cycles) || a.cycles * a.samples_per_pitch > 5_000_000 {
         return Err(user_error(format!(
             "invalid --cycles = {}: must be in [1, 1000] mesh cycles, and cycles × samples per \
@@ -319,13 +305,10 @@ fn validate(a: &TvmsArgs) -> Result<()> {
     if let Some(t) = a.pinion_torque_nm {
         check("--pinion-torque-nm", t, 0.0, 1.0e7, "N·m", true)?;
     }
-    check(
+    gear_flag(
         "--profile-error-um",
         a.profile_error_um,
-        0.0,
-        1000.0,
-        "µm",
-        false,
+        "profile_waviness_um",
     )?;
     check(
         "--profile-error-waves",

@@ -91,14 +91,13 @@ pub fn commented(case: &Case) -> String {
                 format!("{table}.{key}")
             };
             if let Some(p) = param_doc(&path) {
-                out.push_str(&format!("# {} [{}]\n", p.doc, p.unit));
+                out.push_str(&format!("# {} [{}]\n", p.doc.trim(), p.unit));
                 let mut meta = String::new();
                 if let Some(d) = default_value(&path) {
                     meta.push_str(&format!("default {d}"));
                 }
-                if !p.min.is_nan() {
-                    let lo = if p.min_inclusive { ">=" } else { ">" };
-                    meta.push_str(&format!("; allowed {lo} {} and <= {}", p.min, p.max));
+                if p.has_range() {
+                    meta.push_str(&format!("; allowed {}", p.range_ascii()));
                 }
                 if p.source != "-" {
                     meta.push_str(&format!("; source: {}", p.source));

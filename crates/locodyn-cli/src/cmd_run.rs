@@ -41,6 +41,9 @@ pub fn load_case(path: Option<&Path>, set: &[String]) -> Result<(Case, PathBuf)>
         None => (String::new(), PathBuf::from(".")),
     };
     let case = Case::from_toml_str(&text, set)?;
+    for note in case.deprecations() {
+        eprintln!("warning: {note}");
+    }
     Ok((case, base))
 }
 

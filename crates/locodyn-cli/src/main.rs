@@ -8,6 +8,7 @@ mod cmd_study;
 mod cmd_track;
 mod exit;
 mod output;
+mod params;
 mod plot;
 mod report;
 mod study;

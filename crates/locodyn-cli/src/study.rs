@@ -164,12 +164,7 @@ fn doc_key(key: &str) -> String {
 /// Whether `key` addresses a case key (a documented parameter, or a table/list that holds some).
 fn is_case_key(key: &str) -> bool {
     let k = doc_key(key);
-    param_doc(&k).is_some()
-        || locodyn::case::PARAMS.iter().any(|p| {
-            p.key
-                .strip_prefix(k.as_str())
-                .is_some_and(|rest| rest.starts_with('.') || rest.starts_with("[]"))
-        })
+    param_doc(&k).is_some() || locodyn::case::is_case_key(&k)
 }
 
 /// Parses a study file. `origin` names the file in messages; `dir` is the folder that `base`

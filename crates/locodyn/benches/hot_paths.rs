@@ -20,7 +20,7 @@ fn vehicle_track_step(c: &mut Criterion) {
     let case = single_wheel_case();
     let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
     let mut zhai = Zhai::new(sim.state.x.len());
-    let dt = case.run.time_step_s;
+    let dt = case.numerics.time_step_s;
     c.bench_function("single_wheel_vehicle_track_step", |b| {
         b.iter(|| {
             zhai.step(&mut sim.system, &mut sim.state, black_box(dt))

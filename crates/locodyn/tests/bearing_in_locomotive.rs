@@ -69,7 +69,7 @@ fn damage_converges_in_bearing_substeps() {
     let value = |n: usize| {
         let mut c = short(Case::default());
         c.run.duration_s = 1.0;
-        c.vehicle.locomotive.motor_bearings.substeps = n;
+        c.numerics.bearing_substeps = n;
         let out = run(&c);
         let d = out.bearings[0].damage;
         (

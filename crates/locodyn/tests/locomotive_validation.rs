@@ -50,11 +50,7 @@ fn static_wheel_loads_carry_the_weight() {
     let case = Case::default();
     let sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
     let total: f64 = 2.0 * sim.static_wheel_forces_n.iter().sum::<f64>();
-    let p = case
-        .vehicle
-        .locomotive
-        .to_params(case.run.speed_kmh / 3.6)
-        .unwrap();
+    let p = locodyn::simulation::locomotive_params(&case);
     let weight = p.total_mass_kg() * GRAVITY_M_S2;
     assert!(
         (total / weight - 1.0).abs() < 1e-3,
@@ -73,11 +69,7 @@ fn static_wheel_loads_carry_the_weight() {
 fn torque_and_creep_balance_in_steady_running() {
     let case = short(healthy(), 2.0);
     let out = run(&case);
-    let p = case
-        .vehicle
-        .locomotive
-        .to_params(case.run.speed_kmh / 3.6)
-        .unwrap();
+    let p = locodyn::simulation::locomotive_params(&case);
     let loco = locodyn::vehicle::Locomotive::new(p.clone(), "vehicle.locomotive").unwrap();
     let torque = mean(&out, "motor_torque_nm");
     let rb1 = loco.pinion_base_radius_m();
@@ -207,11 +199,11 @@ fn mesh_force_rms_converges() {
     let value = |c: &Case| rms(&run(c), "gear_1_mesh_force_n");
     let r0 = value(&base);
     let mut fine_dt = base.clone();
-    fine_dt.run.time_step_s = 2.5e-5;
+    fine_dt.numerics.time_step_s = 2.5e-5;
     fine_dt.run.output_interval_s = 2.5e-4;
     let r_dt = value(&fine_dt);
     let mut finest_dt = base.clone();
-    finest_dt.run.time_step_s = 1.25e-5;
+    finest_dt.numerics.time_step_s = 1.25e-5;
     finest_dt.run.output_interval_s = 2.5e-4;
     let r_fdt = value(&finest_dt);
     // Modes down to one sleeper bay (7 kHz) need the finer step (Zhai: ω·Δt < 2).
@@ -246,11 +238,7 @@ fn bobo_layout_is_a_case_edit() {
         locodyn::vehicle::motor_bearings::MotorBearingModel::Linear;
     let sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
     assert_eq!(sim.static_wheel_forces_n.len(), 4);
-    let p = case
-        .vehicle
-        .locomotive
-        .to_params(case.run.speed_kmh / 3.6)
-        .unwrap();
+    let p = locodyn::simulation::locomotive_params(&case);
     let total: f64 = 2.0 * sim.static_wheel_forces_n.iter().sum::<f64>();
     assert!((total / (p.total_mass_kg() * GRAVITY_M_S2) - 1.0).abs() < 1e-3);
     let out = run(&case);
@@ -268,10 +256,10 @@ fn profile_deviation_and_manufacturing_error_excite_the_mesh() {
     base.irregularity.kind = locodyn::case::IrregularityKind::None;
     let ideal = run(&base);
     let mut wavy = base.clone();
-    wavy.vehicle.locomotive.gear.profile_waviness_um = 2.0;
+    wavy.vehicle.locomotive.gear.profile_waviness_m = 2.0e-6;
     let wavy = run(&wavy);
     let mut ecc = base.clone();
-    ecc.vehicle.locomotive.gear.eccentricity_error_um = 50.0;
+    ecc.vehicle.locomotive.gear.eccentricity_error_m = 50.0e-6;
     let ecc = run(&ecc);
     let s = |o: &RunOutput| o.stats[channel(o, "gear_1_mesh_force_n")];
     for o in [&wavy, &ecc] {
@@ -295,11 +283,7 @@ fn mesh_force_direction_follows_the_motor_side() {
     let mut c = short(healthy(), 1.0);
     c.irregularity.kind = locodyn::case::IrregularityKind::None;
     let out = run(&c);
-    let p = c
-        .vehicle
-        .locomotive
-        .to_params(c.run.speed_kmh / 3.6)
-        .unwrap();
+    let p = locodyn::simulation::locomotive_params(&c);
     let weight = p.rotor_mass_kg * GRAVITY_M_S2;
     let alpha = 20f64.to_radians();
     for (w, side) in p.motor_sides.iter().enumerate().map(|(i, s)| (i + 1, *s)) {

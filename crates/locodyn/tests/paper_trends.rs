@@ -18,7 +18,7 @@ fn point(length_mm: f64, speed_kmh: f64) -> Point {
     c.run.duration_s = 1.5;
     c.run.settle_time_s = 0.3;
     c.run.speed_kmh = speed_kmh;
-    c.vehicle.locomotive.motor_bearings.substeps = 1;
+    c.numerics.bearing_substeps = 1;
     if length_mm > 0.0 {
         c.defects[0].length_mm = length_mm;
     } else {

@@ -36,7 +36,7 @@ fn beam_on_elastic_foundation_static_deflection() {
     let mut case = healthy_case();
     case.track.ballast_shear_stiffness_n_m = 0.0;
     case.track.rail_min_wavelength_m = 0.3;
-    case.run.time_step_s = 1e-5; // Zhai stability with modes up to 23 kHz
+    case.numerics.time_step_s = 1e-5; // Zhai stability with modes up to 23 kHz
     let p = case.track.to_params();
     let k = p.foundation_modulus_n_m2();
     let beta = (k / (4.0 * p.bending_stiffness_n_m2())).powf(0.25);
@@ -61,7 +61,7 @@ fn static_deflection_converges_in_modes() {
     for lmin in [2.18, 1.09, 0.545] {
         let mut case = healthy_case();
         case.track.rail_min_wavelength_m = lmin;
-        case.run.time_step_s = 1e-5;
+        case.numerics.time_step_s = 1e-5;
         w.push(static_rail_deflection(&case).0);
     }
     let d1 = (w[1] - w[0]).abs();

@@ -6,7 +6,9 @@
 //! [`BearingDynamicsParams::for_geometry`] is the resolved default table.
 
 use super::BearingGeometry;
-use super::dynamics::{BearingDynamicsParams, palmgren_contact_stiffness, series_contact_stiffness};
+use super::dynamics::{
+    BearingDynamicsParams, palmgren_contact_stiffness, series_contact_stiffness,
+};
 use super::traction::TractionCurve;
 use crate::constants::{GRAVITY_M_S2, STEEL_DENSITY_KG_M3};
 use crate::{Error, Result};

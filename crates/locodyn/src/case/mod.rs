@@ -16,11 +16,11 @@ use crate::{Error, Result};
 pub use crate::params::ParamDoc;
 pub use params::{is_case_key, param_doc};
 
+pub use crate::vehicle::SingleWheelParams;
 /// The parameter tables of the vehicle models, which are their case tables.
 pub use crate::vehicle::locomotive::{
     BearingSpec, InlineBearingGeometry, LocomotiveParams, MotorBearingsParams, TractionParams,
 };
-pub use crate::vehicle::SingleWheelParams;
 
 /// Notes about deprecated keys met while reading a case. They describe how a case was written,
 /// not the case: two cases that differ only in their notes are equal.

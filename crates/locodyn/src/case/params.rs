@@ -92,7 +92,9 @@ pub(super) fn move_deprecated_keys(table: &mut toml::Table) -> Result<Vec<String
             return Err(Error::invalid(
                 *old,
                 &value,
-                format!("deprecated key set together with its replacement `{new}`: set only `{new}`"),
+                format!(
+                    "deprecated key set together with its replacement `{new}`: set only `{new}`"
+                ),
             ));
         }
         let doc = match *new {

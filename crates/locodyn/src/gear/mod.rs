@@ -30,8 +30,8 @@ pub mod quadrature;
 pub mod tvms;
 
 pub use geometry::{GearGeometry, GearPair, GearPairParams};
-pub use params::GearParams;
 pub use mesh::{Contact, GearMesh, MeshExcitation, MeshForce, MeshState};
+pub use params::GearParams;
 pub use quadrature::GaussLegendre;
 pub use tvms::{
     Iso6336Stiffness, LoadSharing, LoadedMeshTable, MeshStiffness, PairStiffness, ProfileDeviation,

@@ -37,7 +37,9 @@ pub mod si {
     }
 
     /// Deserialises as is.
-    pub fn deserialize<'de, T: Deserialize<'de>, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+    pub fn deserialize<'de, T: Deserialize<'de>, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<T, D::Error> {
         T::deserialize(d)
     }
 }
@@ -134,11 +136,23 @@ mod tests {
         assert_eq!(um::from_user(30.0), 30e-6);
         assert_eq!(t::from_user(5000.0), 5.0e6);
         assert_eq!(mm::to_user(0.140), 140.0);
-        for x in [0.140, 8.0e-3, 0.1e-3, 5e-3, 30e-6, 0.2e-3, 1.0 / 3.0, 1e-300] {
+        for x in [
+            0.140,
+            8.0e-3,
+            0.1e-3,
+            5e-3,
+            30e-6,
+            0.2e-3,
+            1.0 / 3.0,
+            1e-300,
+        ] {
             assert_eq!(mm::from_user(mm::to_user(x)), x, "{x}");
             assert_eq!(um::from_user(um::to_user(x)), x, "{x}");
         }
-        assert_eq!(deg::from_user(deg::to_user(20f64.to_radians())), 20f64.to_radians());
+        assert_eq!(
+            deg::from_user(deg::to_user(20f64.to_radians())),
+            20f64.to_radians()
+        );
         assert_eq!(deg::to_user(20f64.to_radians()), 20.0);
     }
 }

@@ -8,6 +8,6 @@ pub mod system;
 pub mod time_loop;
 
 pub use observer::{ChannelStats, Observer, Recorder, StatsObserver};
-pub use scenario::{ExternalInputs, RunOutput, Simulation};
+pub use scenario::{ExternalInputs, RunOutput, Simulation, locomotive_params};
 pub use system::{System, SystemLayout};
 pub use time_loop::{RunSettings, RunStats, run};

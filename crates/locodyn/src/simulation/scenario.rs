@@ -14,7 +14,8 @@ use crate::track::irregularity::{
     FadeIn, FadeShape, IrregularityProfile, IrregularitySpectrum, SampleSettings,
 };
 use crate::vehicle::{
-    Locomotive, LocomotiveParams, SingleWheel, SingleWheelParams, Vehicle, WheelForce, WheelKinematics,
+    Locomotive, LocomotiveParams, SingleWheel, SingleWheelParams, Vehicle, WheelForce,
+    WheelKinematics,
 };
 use crate::{Error, Result};
 
@@ -134,6 +135,16 @@ impl Vehicle for Box<dyn Vehicle> {
 /// irregularity fade-in lies ahead of it.
 const START_POSITION_M: f64 = 0.0;
 
+/// The locomotive's parameters as the simulation builds it from `case`: the case table with
+/// the speed (`run.speed_kmh`) and the bearing substeps (`numerics.bearing_substeps`) filled in.
+pub fn locomotive_params(case: &Case) -> LocomotiveParams {
+    LocomotiveParams {
+        speed_m_s: case.run.speed_kmh / 3.6,
+        bearing_substeps: case.numerics.bearing_substeps,
+        ..case.vehicle.locomotive.clone()
+    }
+}
+
 fn wheel_defects(case: &Case, wheel: usize, radius_m: f64) -> Vec<WheelDefect> {
     case.defects
         .iter()
@@ -182,11 +193,7 @@ impl Simulation {
                 ..case.vehicle.single_wheel.clone()
             })),
             VehicleModel::Locomotive => Box::new(Locomotive::new(
-                LocomotiveParams {
-                    speed_m_s,
-                    bearing_substeps: case.numerics.bearing_substeps,
-                    ..case.vehicle.locomotive.clone()
-                },
+                locomotive_params(case),
                 "vehicle.locomotive",
             )?),
         };
@@ -282,7 +289,8 @@ impl Simulation {
     /// Runs the simulation; `progress(fraction)` is called about a hundred times.
     pub fn run(&mut self, progress: &mut dyn FnMut(f64)) -> Result<RunOutput> {
         let channels = self.system.channel_count();
-        let every = (self.case.run.output_interval_s / self.case.numerics.time_step_s).round() as u64;
+        let every =
+            (self.case.run.output_interval_s / self.case.numerics.time_step_s).round() as u64;
         let settle = self.case.run.settle_time_s;
         let capacity = ((self.case.run.duration_s - settle) / self.case.run.output_interval_s)
             .ceil()

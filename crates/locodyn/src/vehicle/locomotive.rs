@@ -23,9 +23,7 @@
 //! the motor housing; creep forces act at the contact, running resistance on the car body.
 
 use super::BearingReport;
-use super::motor_bearings::{
-    MotorBearing, MotorBearingModel,
-};
+use super::motor_bearings::{MotorBearing, MotorBearingModel};
 use super::{Vehicle, WheelForce, WheelKinematics};
 use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};

@@ -159,7 +159,11 @@ impl MotorBearingsParams {
     /// key path of this table, for messages.
     pub fn bearing(&self, drive_end: bool, prefix: &str) -> Result<MotorBearingParams> {
         let (key, spec, pos) = if drive_end {
-            ("drive_end", &self.drive_end, self.drive_end_axial_position_m)
+            (
+                "drive_end",
+                &self.drive_end,
+                self.drive_end_axial_position_m,
+            )
         } else {
             (
                 "non_drive_end",
@@ -173,7 +177,10 @@ impl MotorBearingsParams {
                     Error::invalid(
                         format!("{prefix}.{key}"),
                         name,
-                        format!("allowed: one of {}, or a geometry table", preset_names().join(", ")),
+                        format!(
+                            "allowed: one of {}, or a geometry table",
+                            preset_names().join(", ")
+                        ),
                     )
                 })?;
                 (
@@ -192,7 +199,9 @@ impl MotorBearingsParams {
                     contact_angle_rad: 0.0,
                     diametral_clearance_m: g.diametral_clearance_m,
                 };
-                geometry.validate().map_err(|e| rename_geometry_key(e, prefix, key))?;
+                geometry
+                    .validate()
+                    .map_err(|e| rename_geometry_key(e, prefix, key))?;
                 (g.designation.clone(), geometry)
             }
         };
