@@ -3,6 +3,7 @@
 //! (`life`), and the list of bearing presets (`presets`).
 
 use crate::exit::user_error;
+use crate::params::{check_flag, default_of};
 use anyhow::Context;
 use clap::{Subcommand, ValueEnum};
 use locodyn::bearing::BearingGeometry;
@@ -10,6 +11,7 @@ use locodyn::bearing::kinematics::{BearingFrequencies, KinematicFactors};
 use locodyn::bearing::load_distribution::{StaticLoadDistribution, StiffnessModel};
 use locodyn::bearing::presets::{self, BearingPreset, Clearance, ClearanceClass};
 use locodyn::bearing::rating::Ratings;
+use locodyn::case::MotorBearingsParams;
 use locodyn::life::iso281::{
     Cleanliness, Contamination, Iso281Life, Iso281Params, Lubrication, life_hours,
     reference_viscosity_mm2_s,
@@ -17,8 +19,9 @@ use locodyn::life::iso281::{
 use locodyn::life::iso16281::{
     Iso16281, Iso16281Options, Iso16281Result, RollerProfile, modified_reference_life_mrev,
 };
-use locodyn::life::lundberg_palmgren::{LAMBDA_DEFAULT, LundbergPalmgren, RotatingRing};
+use locodyn::life::lundberg_palmgren::{LundbergPalmgren, RotatingRing};
 use locodyn::life::miner::{DamageAccumulator, DutyCycle};
+use locodyn::params::ParamTable;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
@@ -212,10 +215,10 @@ struct LifeArgs {
     #[arg(long = "ep-additives")]
     ep_additives: bool,
     /// Reliability for a_1 [%, 90..=99.95].
-    #[arg(long = "reliability-percent", default_value_t = 90.0)]
+    #[arg(long = "reliability-percent", default_value_t = default_of::<MotorBearingsParams>("reliability_percent"))]
     reliability_percent: f64,
     /// Lundberg–Palmgren capacity factor λ [dimensionless, (0, 1.5]]; default b_m·λν = 0.913.
-    #[arg(long, default_value_t = LAMBDA_DEFAULT)]
+    #[arg(long, default_value_t = default_of::<MotorBearingsParams>("lundberg_palmgren_lambda"))]
     lambda: f64,
     /// Roller stiffness model of the load distribution.
     #[arg(long, value_enum, default_value = "iso16281")]
@@ -544,22 +547,28 @@ struct LifeSetup {
     ts: Iso16281,
 }
 
+/// Range check of a flag that is a key of `vehicle.locomotive.motor_bearings`.
+fn bearing_flag(flag: &str, v: f64, key: &str) -> anyhow::Result<()> {
+    check_flag(
+        flag,
+        v,
+        v,
+        MotorBearingsParams::doc(key),
+        &format!("vehicle.locomotive.motor_bearings.{key}"),
+    )
+}
+
 fn life_setup(a: &LifeArgs) -> anyhow::Result<LifeSetup> {
     let bearing = resolve_bearing(&a.geometry)?;
     let ratings = ratings_of(&bearing)?;
     let g = &bearing.geometry;
-    if !(a.reliability_percent.is_finite() && (90.0..=99.95).contains(&a.reliability_percent)) {
-        return Err(user_error(format!(
-            "--reliability-percent = {}: must be in [90, 99.95] %",
-            a.reliability_percent
-        )));
-    }
-    if !(a.lambda.is_finite() && a.lambda > 0.0 && a.lambda <= 1.5) {
-        return Err(user_error(format!(
-            "--lambda = {}: capacity factor must be in (0, 1.5], dimensionless",
-            a.lambda
-        )));
-    }
+    // Flags that are motor-bearing case keys share their definitions.
+    bearing_flag(
+        "--reliability-percent",
+        a.reliability_percent,
+        "reliability_percent",
+    )?;
+    bearing_flag("--lambda", a.lambda, "lundberg_palmgren_lambda")?;
     if !(1..=1000).contains(&a.laminae) {
         return Err(user_error(format!(
             "--laminae = {}: must be 1..=1000 laminae per roller",
@@ -575,18 +584,10 @@ fn life_setup(a: &LifeArgs) -> anyhow::Result<LifeSetup> {
     let lubrication = match a.viscosity_mm2s {
         None => None,
         Some(nu) => {
-            if !(nu.is_finite() && nu > 0.0 && nu <= 100_000.0) {
-                return Err(user_error(format!(
-                    "--viscosity-mm2s = {nu}: must be in (0, 100000] mm²/s"
-                )));
-            }
+            bearing_flag("--viscosity-mm2s", nu, "viscosity_mm2_s")?;
             let contamination = match a.ec {
                 Some(ec) => {
-                    if !(ec.is_finite() && (0.0..=1.0).contains(&ec)) {
-                        return Err(user_error(format!(
-                            "--ec = {ec}: contamination factor must be in [0, 1], dimensionless"
-                        )));
-                    }
+                    bearing_flag("--ec", ec, "contamination_factor")?;
                     Contamination::Value(ec)
                 }
                 None => {

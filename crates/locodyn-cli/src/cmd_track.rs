@@ -1,6 +1,9 @@
 //! `locodyn track` subcommands: `irregularity` writes a random sample of a track irregularity
 //! spectrum with its Welch PSD against the target.
 
+use crate::params::check_flag;
+use locodyn::case::IrregularityCase;
+use locodyn::params::ParamTable;
 use std::fs;
 use std::path::PathBuf;
 
@@ -54,22 +57,22 @@ fn spectrum_parser() -> PossibleValuesParser {
 struct IrregularityArgs {
     /// Spectrum (vertical profile). Confidence tags: [C] confirmed in a public source, [M] from
     /// memory of the literature (verify before relying on it).
-    #[arg(long, default_value = "fra-6", value_parser = spectrum_parser())]
+    #[arg(long, default_value_t = IrregularityCase::default().spectrum, value_parser = spectrum_parser())]
     spectrum: String,
     /// Sample length from x = 0, m.
     #[arg(long, default_value_t = 1000.0)]
     length_m: f64,
     /// Shortest wavelength of the band, m.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = IrregularityCase::default().min_wavelength_m)]
     min_wavelength_m: f64,
     /// Longest wavelength of the band, m.
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = IrregularityCase::default().max_wavelength_m)]
     max_wavelength_m: f64,
     /// Grid spacing of the sample, m (at most min wavelength/4; min wavelength/10 recommended).
     #[arg(long, default_value_t = 0.05)]
     spacing_m: f64,
     /// Seed of the ChaCha8 random phases (same seed, same sample).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = IrregularityCase::default().seed)]
     seed: u64,
     /// Fade-in: length with zero irregularity at the start, m.
     #[arg(long, default_value_t = 0.0)]
@@ -160,6 +163,27 @@ fn tidy(x: f64) -> f64 {
 fn irregularity(args: IrregularityArgs) -> Result<()> {
     let spectrum =
         IrregularitySpectrum::from_key("--spectrum", &args.spectrum).map_err(flag_error)?;
+    // The band shares the definitions of the case keys irregularity.min/max_wavelength_m.
+    for (flag, v, key) in [
+        (
+            "--min-wavelength-m",
+            args.min_wavelength_m,
+            "min_wavelength_m",
+        ),
+        (
+            "--max-wavelength-m",
+            args.max_wavelength_m,
+            "max_wavelength_m",
+        ),
+    ] {
+        check_flag(
+            flag,
+            v,
+            v,
+            IrregularityCase::doc(key),
+            &format!("irregularity.{key}"),
+        )?;
+    }
     let fade_in = FadeIn {
         zero_m: args.fade_zero_m,
         ramp_m: args.fade_ramp_m,
