@@ -189,19 +189,21 @@ impl MotorBearingsParams {
                 )
             }
             BearingSpec::Geometry(g) => {
-                let geometry = BearingGeometry {
-                    roller_count: g.roller_count,
-                    rows: g.rows,
-                    roller_diameter_m: g.roller_diameter_m,
-                    effective_length_m: g.effective_length_m,
-                    roller_length_m: g.roller_length_m,
-                    pitch_diameter_m: g.pitch_diameter_m,
-                    contact_angle_rad: 0.0,
-                    diametral_clearance_m: g.diametral_clearance_m,
-                };
-                geometry
-                    .validate()
-                    .map_err(|e| rename_geometry_key(e, prefix, key))?;
+                // The same construction as a preset's (catalogue millimetres, the clearance
+                // through millimetres), so that a geometry equal to a preset's is the same
+                // bearing to the last bit.
+                use crate::params::units::mm;
+                let geometry = BearingGeometry::from_mm(
+                    g.roller_count,
+                    g.rows,
+                    mm::to_user(g.roller_diameter_m),
+                    mm::to_user(g.roller_length_m),
+                    mm::to_user(g.effective_length_m),
+                    mm::to_user(g.pitch_diameter_m),
+                    0.0,
+                    g.diametral_clearance_m * 1e3,
+                )
+                .map_err(|e| rename_geometry_key(e, prefix, key))?;
                 (g.designation.clone(), geometry)
             }
         };
