@@ -110,6 +110,10 @@ pub fn commented(case: &Case) -> String {
         out.push_str(line);
         out.push('\n');
     }
+    out.push_str("\n# Deprecated keys, still read (a run writes the new key to case.toml):\n");
+    for (old, new) in locodyn::case::DEPRECATED_KEYS {
+        out.push_str(&format!("#   {old} -> {new}\n"));
+    }
     if case.defects.is_empty() {
         out.push_str(
             "\n# Wheel defects: add [[defects]] tables (wheel, kind, length_mm, depth_mm, \

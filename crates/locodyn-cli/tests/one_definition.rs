@@ -39,15 +39,15 @@ fn init_entries(text: &str) -> Vec<(String, String, String)> {
             (table, array) = (n.to_string(), false);
         } else if t.starts_with("# (") {
             meta = t.to_string();
-        } else if let Some((k, v)) = t.split_once(" = ") {
-            if !t.starts_with('#') {
-                let path = match (table.is_empty(), array) {
-                    (true, _) => k.to_string(),
-                    (false, true) => format!("{table}[].{k}"),
-                    (false, false) => format!("{table}.{k}"),
-                };
-                out.push((path, std::mem::take(&mut meta), v.to_string()));
-            }
+        } else if let Some((k, v)) = t.split_once(" = ")
+            && !t.starts_with('#')
+        {
+            let path = match (table.is_empty(), array) {
+                (true, _) => k.to_string(),
+                (false, true) => format!("{table}[].{k}"),
+                (false, false) => format!("{table}.{k}"),
+            };
+            out.push((path, std::mem::take(&mut meta), v.to_string()));
         }
     }
     out
@@ -111,7 +111,10 @@ fn init_and_validation_read_one_definition() {
             assert!(!meta.contains("allowed"), "{path}: {meta}");
         }
         if doc.source != "-" {
-            assert!(meta.contains(&format!("source: {}", doc.source)), "{path}: {meta}");
+            assert!(
+                meta.contains(&format!("source: {}", doc.source)),
+                "{path}: {meta}"
+            );
         }
         // Validation at the bounds (the range check of Case::validate).
         if !doc.has_range() {
@@ -158,16 +161,25 @@ fn gear_face_width_has_one_definition() {
         .find(|(p, _, _)| p == "vehicle.locomotive.gear.face_width_mm")
         .unwrap();
     assert_eq!(value, "140.0");
-    assert!(meta.contains("default 140.0; allowed > 1 and <= 2000;"), "{meta}");
+    assert!(
+        meta.contains("default 140.0; allowed > 1 and <= 2000;"),
+        "{meta}"
+    );
 
     let key = "vehicle.locomotive.gear.face_width_mm";
     // In a case file (a dotted key) and through --set: the boundary 1 mm is excluded.
     let e = Case::from_toml_str(&format!("{key} = 1.0"), &[]).unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains(key) && msg.contains("> 1 and ≤ 2000 mm"), "{msg}");
+    assert!(
+        msg.contains(key) && msg.contains("> 1 and ≤ 2000 mm"),
+        "{msg}"
+    );
     let e = Case::from_toml_str("", &[format!("{key}=1.0")]).unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains(key) && msg.contains("> 1 and ≤ 2000 mm"), "{msg}");
+    assert!(
+        msg.contains(key) && msg.contains("> 1 and ≤ 2000 mm"),
+        "{msg}"
+    );
     assert!(Case::from_toml_str("", &[format!("{key}=2000")]).is_ok());
     assert!(Case::from_toml_str("", &[format!("{key}=2000.5")]).is_err());
 
@@ -181,11 +193,21 @@ fn gear_face_width_has_one_definition() {
     assert!(line.contains("[default: 140]"), "{line}");
     let out = dir.path().join("t");
     let (code, _, stderr) = locodyn(
-        &["gear", "tvms", "--face-width-mm", "1", "--out", out.to_str().unwrap()],
+        &[
+            "gear",
+            "tvms",
+            "--face-width-mm",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         dir.path(),
     );
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("--face-width-mm") && stderr.contains("> 1 and ≤ 2000 mm"), "{stderr}");
+    assert!(
+        stderr.contains("--face-width-mm") && stderr.contains("> 1 and ≤ 2000 mm"),
+        "{stderr}"
+    );
     assert!(stderr.contains(key), "{stderr}");
 }
 
@@ -210,7 +232,9 @@ fn calculator_defaults_are_the_library_defaults() {
         args.push("--help");
         let (code, help, _) = locodyn(&args, dir.path());
         assert_eq!(code, 0);
-        let mut lines = help.lines().skip_while(|l| !l.trim_start().starts_with(flag));
+        let mut lines = help
+            .lines()
+            .skip_while(|l| !l.trim_start().starts_with(flag));
         let mut text = lines.next().unwrap_or_default().to_string();
         for l in lines {
             if l.trim_start().starts_with("--") {
@@ -218,7 +242,10 @@ fn calculator_defaults_are_the_library_defaults() {
             }
             text.push_str(l);
         }
-        let start = text.find("[default: ").unwrap_or_else(|| panic!("{flag}: {text}")) + 10;
+        let start = text
+            .find("[default: ")
+            .unwrap_or_else(|| panic!("{flag}: {text}"))
+            + 10;
         text[start..].split(']').next().unwrap().to_string()
     };
     let g = "vehicle.locomotive.gear";
@@ -232,8 +259,14 @@ fn calculator_defaults_are_the_library_defaults() {
         ("--face-width-mm", format!("{g}.face_width_mm")),
         ("--poisson-ratio", format!("{g}.poisson_ratio")),
         ("--speed-kmh", "run.speed_kmh".into()),
-        ("--samples-per-pitch", "numerics.tvms_samples_per_pitch".into()),
-        ("--quadrature-points", "numerics.tvms_quadrature_points".into()),
+        (
+            "--samples-per-pitch",
+            "numerics.tvms_samples_per_pitch".into(),
+        ),
+        (
+            "--quadrature-points",
+            "numerics.tvms_quadrature_points".into(),
+        ),
     ] {
         assert_eq!(flag_default(&["gear", "tvms"], flag), d(&key), "{flag}");
     }
@@ -250,13 +283,27 @@ fn calculator_defaults_are_the_library_defaults() {
         ("--max-wavelength-m", "irregularity.max_wavelength_m"),
         ("--seed", "irregularity.seed"),
     ] {
-        assert_eq!(flag_default(&["track", "irregularity"], flag), d(key), "{flag}");
+        assert_eq!(
+            flag_default(&["track", "irregularity"], flag),
+            d(key),
+            "{flag}"
+        );
     }
     // Range checks of the calculators use the same ranges (λ: one range (0, 1.5]).
     let doc = param_doc(&format!("{mb}.lundberg_palmgren_lambda")).unwrap();
     let (code, _, stderr) = locodyn(
-        &["bearing", "life", "--preset", "NU214EG15", "--radial-load-n", "1e4", "--speed-rpm",
-          "1000", "--lambda", "1.6"],
+        &[
+            "bearing",
+            "life",
+            "--preset",
+            "NU214EG15",
+            "--radial-load-n",
+            "1e4",
+            "--speed-rpm",
+            "1000",
+            "--lambda",
+            "1.6",
+        ],
         dir.path(),
     );
     assert_eq!(code, 2, "{stderr}");

@@ -16,14 +16,22 @@ fn every_v0_1_case_key_still_accepted() {
     let case = Case::from_toml_str(V0_1, &[]).expect("the v0.1 case file parses");
     // The three deprecated keys of v0.1 are reported.
     let notes = case.deprecations();
-    for old in ["run.time_step_s", "motor_bearings.substeps", "drive_end_preset"] {
+    for old in [
+        "run.time_step_s",
+        "motor_bearings.substeps",
+        "drive_end_preset",
+    ] {
         assert!(notes.iter().any(|n| n.contains(old)), "{old}: {notes:?}");
     }
     // v0.1 stored SI values × 10^k in its case struct, so its default clearance was written as
     // 30.000000000000004 µm (30e-6 m × 1e6); today's default is exactly 30 µm. That is the
     // only difference from the default case.
     let mut expected = Case::default();
-    expected.vehicle.locomotive.motor_bearings.operating_clearance_m = 30.000000000000004e-6;
+    expected
+        .vehicle
+        .locomotive
+        .motor_bearings
+        .operating_clearance_m = 30.000000000000004e-6;
     assert_eq!(case, expected);
 
     let old: toml::Table = toml::from_str(V0_1).unwrap();
@@ -119,7 +127,11 @@ fn deprecated_keys_give_the_same_case() {
     assert_eq!(old.deprecations().len(), 4, "{:?}", old.deprecations());
     assert!(new.deprecations().is_empty());
     let written = old.to_toml_string();
-    for k in ["drive_end_preset", "\nsubsteps =", "\ntime_step_s = 2.5e-5\noutput"] {
+    for k in [
+        "drive_end_preset",
+        "\nsubsteps =",
+        "\ntime_step_s = 2.5e-5\noutput",
+    ] {
         assert!(!written.contains(k), "{k} written:\n{written}");
     }
     assert_eq!(Case::from_toml_str(&written, &[]).unwrap(), new);
@@ -136,7 +148,10 @@ fn deprecated_keys_give_the_same_case() {
     )
     .unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("run.time_step_s") && msg.contains("numerics.time_step_s"), "{msg}");
+    assert!(
+        msg.contains("run.time_step_s") && msg.contains("numerics.time_step_s"),
+        "{msg}"
+    );
 }
 
 /// A 0 mm flat is no flat (a healthy wheel): the case validates, and the run equals the run
@@ -204,9 +219,7 @@ fn inline_geometry_equals_its_preset() {
     }
     // A bad inline geometry names its key.
     let e = Case::from_toml_str(
-        &format!(
-            "{base}[vehicle.locomotive.motor_bearings.drive_end]\nroller_diameter_mm = 0.0\n"
-        ),
+        &format!("{base}[vehicle.locomotive.motor_bearings.drive_end]\nroller_diameter_mm = 0.0\n"),
         &[],
     )
     .unwrap_err();
@@ -230,7 +243,12 @@ fn dynamics_table_reaches_the_bearing() {
     let mb = &c.vehicle.locomotive.motor_bearings;
     let b = mb.bearing(true, "m").unwrap();
     assert_eq!(b.dynamics.pocket_friction, 0.05);
-    let d = Case::default().vehicle.locomotive.motor_bearings.bearing(true, "m").unwrap();
+    let d = Case::default()
+        .vehicle
+        .locomotive
+        .motor_bearings
+        .bearing(true, "m")
+        .unwrap();
     assert_eq!(
         d.dynamics,
         locodyn::bearing::dynamics::BearingDynamicsParams::for_geometry(&d.geometry)

@@ -14,7 +14,7 @@ use crate::solver::numerics::NumericsParams;
 use crate::{Error, Result};
 
 pub use crate::params::ParamDoc;
-pub use params::{is_case_key, param_doc};
+pub use params::{DEPRECATED_KEYS, is_case_key, param_doc};
 
 pub use crate::vehicle::SingleWheelParams;
 /// The parameter tables of the vehicle models, which are their case tables.
