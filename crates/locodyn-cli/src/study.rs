@@ -824,6 +824,9 @@ pub fn expand(spec: &StudySpec, cli_set: &[String], seeds: Option<u32>) -> Resul
     let context = |what: String| move || format!("study `{}`: {what}", spec.name);
     let base = build_case(&spec.base_text, &set)
         .with_context(context("the base case with its overrides".into()))?;
+    for note in base.deprecations() {
+        eprintln!("warning: study `{}`: {note}", spec.name);
+    }
     // The reported wheel when a case has no flat: the study's, else the base case's first defect.
     let default_wheel = match spec.wheel {
         Some(w) => {
