@@ -11,7 +11,7 @@ use locodyn::bearing::kinematics::{BearingFrequencies, KinematicFactors};
 use locodyn::bearing::load_distribution::{StaticLoadDistribution, StiffnessModel};
 use locodyn::bearing::presets::{self, BearingPreset, Clearance, ClearanceClass};
 use locodyn::bearing::rating::Ratings;
-use locodyn::case::MotorBearingsParams;
+use locodyn::case::{InlineBearingGeometry, MotorBearingsParams};
 use locodyn::life::iso281::{
     Cleanliness, Contamination, Iso281Life, Iso281Params, Lubrication, life_hours,
     reference_viscosity_mm2_s,
@@ -66,7 +66,7 @@ struct GeometryArgs {
     #[arg(long = "dpw-mm")]
     dpw_mm: Option<f64>,
     /// Number of roller rows i [count, 1..=8].
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = InlineBearingGeometry::default().rows)]
     rows: usize,
     /// Nominal contact angle α [degrees, 0 ≤ α < 45; 0 for NU/NJ/N].
     #[arg(long = "contact-angle-deg", default_value_t = 0.0)]

@@ -184,18 +184,16 @@ pub fn pair_stiffness(pair: &GearPair, s_m: f64, rule: &GaussLegendre) -> PairSt
 /// Numerical settings of the mesh-stiffness table.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TvmsOptions {
-    /// Table samples per base pitch (per mesh cycle), N. Default 512.
+    /// Table samples per base pitch (per mesh cycle), N. Default: `numerics.tvms_samples_per_pitch`.
     pub samples_per_pitch: usize,
-    /// Gauss–Legendre points of the tooth-compliance integrals. Default 32.
+    /// Gauss–Legendre points of the tooth-compliance integrals. Default: `numerics.tvms_quadrature_points`.
     pub quadrature_points: usize,
 }
 
 impl Default for TvmsOptions {
+    /// The defaults of `[numerics]` (`tvms_samples_per_pitch`, `tvms_quadrature_points`).
     fn default() -> Self {
-        Self {
-            samples_per_pitch: 512,
-            quadrature_points: 32,
-        }
+        crate::solver::numerics::NumericsParams::default().tvms_options()
     }
 }
 

@@ -86,6 +86,9 @@ mod tests {
         assert_eq!(n.nonfinite_check_interval_steps, 64);
         assert_eq!(n.max_contact_compression_m, 2e-3);
         assert_eq!(n.static_max_iterations, 50);
-        assert_eq!(n.tvms_options(), crate::gear::tvms::TvmsOptions::default());
+        assert_eq!(
+            (n.tvms_samples_per_pitch, n.tvms_quadrature_points),
+            (512, 32)
+        );
     }
 }
