@@ -91,14 +91,13 @@ pub fn commented(case: &Case) -> String {
                 format!("{table}.{key}")
             };
             if let Some(p) = param_doc(&path) {
-                out.push_str(&format!("# {} [{}]\n", p.doc, p.unit));
+                out.push_str(&format!("# {} [{}]\n", p.doc.trim(), p.unit));
                 let mut meta = String::new();
                 if let Some(d) = default_value(&path) {
                     meta.push_str(&format!("default {d}"));
                 }
-                if !p.min.is_nan() {
-                    let lo = if p.min_inclusive { ">=" } else { ">" };
-                    meta.push_str(&format!("; allowed {lo} {} and <= {}", p.min, p.max));
+                if p.has_range() {
+                    meta.push_str(&format!("; allowed {}", p.range_ascii()));
                 }
                 if p.source != "-" {
                     meta.push_str(&format!("; source: {}", p.source));
@@ -110,6 +109,10 @@ pub fn commented(case: &Case) -> String {
         }
         out.push_str(line);
         out.push('\n');
+    }
+    out.push_str("\n# Deprecated keys, still read (a run writes the new key to case.toml):\n");
+    for (old, new) in locodyn::case::DEPRECATED_KEYS {
+        out.push_str(&format!("#   {old} -> {new}\n"));
     }
     if case.defects.is_empty() {
         out.push_str(

@@ -108,6 +108,12 @@ pub fn run(args: StudyArgs) -> Result<()> {
         ));
     }
     let mut plan = locodyn::study::expand(&spec, &args.set, args.seeds)?;
+    // Deprecated keys of the base case (every case shares them).
+    if let Some(case) = plan.cases.first() {
+        for note in case.deprecations() {
+            eprintln!("warning: study `{}`: {note}", spec.name);
+        }
+    }
     plan.full_output |= args.full;
     if plan.manifest.seeds.is_some_and(|n| n > 1)
         && !plan.manifest.cases.iter().any(|c| c.irregularity)

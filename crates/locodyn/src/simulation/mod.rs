@@ -10,6 +10,6 @@ pub mod time_loop;
 
 pub use damage::MinerObserver;
 pub use observer::{ChannelStats, Observer, Recorder, StatsObserver};
-pub use scenario::{ExternalInputs, RunOutput, Simulation};
+pub use scenario::{ExternalInputs, RunOutput, Simulation, locomotive_params};
 pub use system::{System, SystemLayout};
 pub use time_loop::{Integrator, RunSettings, RunStats, run};

@@ -8,6 +8,7 @@
 //! Both second-order integrators drive the sub-models of a [`SecondOrderModel`] through the one
 //! multi-rate mechanism of that trait: once per accepted step.
 
+pub mod numerics;
 pub mod rk4;
 pub mod zhai;
 

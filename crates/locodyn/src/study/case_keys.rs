@@ -33,18 +33,13 @@ pub fn doc_key(key: &str) -> String {
 }
 
 /// The documentation of a case key path: the adapter over [`crate::case::param_doc`] and
-/// [`crate::case::PARAMS`].
+/// [`crate::case::is_case_key`] (the parameter tables' own documentation).
 pub fn case_key_doc(key: &str) -> KeyDoc {
     let k = doc_key(key);
     if let Some(p) = crate::case::param_doc(&k) {
         return KeyDoc::Param { unit: p.unit };
     }
-    let holds = crate::case::PARAMS.iter().any(|p| {
-        p.key
-            .strip_prefix(k.as_str())
-            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with("[]"))
-    });
-    if holds {
+    if crate::case::is_case_key(&k) {
         KeyDoc::Table
     } else {
         KeyDoc::Unknown
