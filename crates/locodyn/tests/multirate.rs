@@ -18,7 +18,7 @@ fn short_case(duration_s: f64, extra: &[&str]) -> Case {
 
 fn run_with(case: &Case, integrator: Integrator) -> RunOutput {
     let mut sim = Simulation::from_case(case, &ExternalInputs::default()).unwrap();
-    sim.settings.integrator = integrator;
+    sim.settings.numerics.integrator = integrator;
     sim.run(&mut |_| {}).unwrap()
 }
 

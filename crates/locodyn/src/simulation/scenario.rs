@@ -4,7 +4,7 @@ use super::damage::MinerObserver;
 use super::observer::{ChannelStats, Observer, Recorder, StatsObserver};
 use super::static_solve::static_equilibrium;
 use super::system::System;
-use super::time_loop::{Integrator, RunSettings, RunStats, run};
+use super::time_loop::{RunSettings, RunStats, run};
 use crate::case::{Case, DefectKind, IrregularityKind, VehicleModel};
 use crate::channels::{ChannelDesc, ChannelWriter, Entity, Quantity};
 use crate::contact::defect::{chord_flat_depth_m, rounded_flat_depth_m};
@@ -168,6 +168,7 @@ pub fn locomotive_params(case: &Case) -> LocomotiveParams {
     LocomotiveParams {
         speed_m_s: case.run.speed_kmh / 3.6,
         bearing_substeps: case.numerics.bearing_substeps,
+        tvms_options: case.numerics.tvms_options(),
         ..case.vehicle.locomotive.clone()
     }
 }
@@ -229,8 +230,9 @@ impl Simulation {
         // Zhai's method is stable for ω·Δt < 2 (dynamics.md §1.2); keep a margin for damping.
         let omega_dt =
             2.0 * std::f64::consts::PI * track.max_rail_frequency_hz() * case.numerics.time_step_s;
-        if omega_dt > 1.8 {
-            let limit = 1.8 / (2.0 * std::f64::consts::PI * track.max_rail_frequency_hz());
+        let margin = case.numerics.stability_margin;
+        if omega_dt > margin {
+            let limit = margin / (2.0 * std::f64::consts::PI * track.max_rail_frequency_hz());
             return Err(Error::invalid(
                 "numerics.time_step_s",
                 case.numerics.time_step_s,
@@ -279,6 +281,7 @@ impl Simulation {
         }
         let irregularity = build_irregularity(case, inputs, speed_m_s, span_m)?;
         let mut system = System::new(vehicle, track, wheels, hertz, irregularity);
+        system.max_compression_m = case.numerics.max_contact_compression_m;
 
         // Static equilibrium without excitations, starting with the wheels pressed into a rail
         // lifted by the static Hertz compression (so every contact starts closed).
@@ -292,7 +295,8 @@ impl Simulation {
         let vr = system.layout().vehicle.clone();
         for stage in 0..system.vehicle.static_stages() {
             system.vehicle.set_static_stage(stage, &mut x[vr.clone()]);
-            static_iterations += static_equilibrium(&mut system, &mut x, &v, &free)?;
+            static_iterations +=
+                static_equilibrium(&mut system, &mut x, &v, &free, &case.numerics)?;
         }
         let running = system.vehicle.static_stages();
         system.vehicle.set_static_stage(running, &mut x[vr.clone()]);
@@ -307,8 +311,7 @@ impl Simulation {
             state,
             settings: RunSettings {
                 duration_s: case.run.duration_s,
-                time_step_s: case.numerics.time_step_s,
-                integrator: Integrator::Zhai,
+                numerics: case.numerics.clone(),
             },
             static_wheel_forces_n,
             static_iterations,

@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::solver::SecondOrderModel;
+use crate::solver::numerics::NumericsParams;
 use crate::{Error, Result};
 
 /// Solves `a(x, v) = 0` for the DOFs marked in `free` at the nominal velocities `v` (zero, or
@@ -14,6 +15,7 @@ pub fn static_equilibrium<M: SecondOrderModel>(
     x: &mut [f64],
     v: &[f64],
     free: &[bool],
+    numerics: &NumericsParams,
 ) -> Result<usize> {
     let n = x.len();
     let idx: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
@@ -23,7 +25,7 @@ pub fn static_equilibrium<M: SecondOrderModel>(
     let norm = |a: &[f64]| idx.iter().map(|&i| a[i] * a[i]).sum::<f64>().sqrt();
     model.accelerations(0.0, x, v, &mut a)?;
     let mut r0 = norm(&a);
-    for iteration in 1..=50 {
+    for iteration in 1..=numerics.static_max_iterations {
         let mut jac = DMatrix::<f64>::zeros(m, m);
         for (col, &j) in idx.iter().enumerate() {
             // Not too small: contact laws evaluated with fast exp/ln carry ~1e-7 relative noise.
@@ -81,13 +83,16 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             scale *= 0.5;
         }
         let step = dx.amax() * scale;
-        if step < 1e-13 || r0 < 1e-9 {
+        if step < numerics.static_step_tolerance_m || r0 < numerics.static_residual_tolerance_m_s2 {
             return Ok(iteration);
         }
     }
     Err(Error::Numerical {
         time_s: 0.0,
-        what: "the static equilibrium did not converge in 50 Newton iterations".into(),
+        what: format!(
+            "the static equilibrium did not converge in {} Newton iterations (numerics.static_max_iterations)",
+            numerics.static_max_iterations
+        ),
         advice: "Check the masses, stiffnesses and contact constants for unphysical values".into(),
     })
 }

@@ -32,10 +32,6 @@ pub struct ContactState {
     pub defect_m: f64,
 }
 
-/// Largest admissible contact compression before the run is stopped, m. Far above any physical
-/// value (2 mm is a force of several MN); reaching it means the step is too large.
-const MAX_COMPRESSION_M: f64 = 2e-3;
-
 /// The coupled vehicle–track system.
 pub struct System<V: Vehicle> {
     /// The vehicle.
@@ -50,6 +46,10 @@ pub struct System<V: Vehicle> {
     pub irregularity: Option<IrregularityProfile>,
     /// When false, defects and irregularity are switched off (static equilibrium).
     pub excitations: bool,
+    /// Largest admissible contact compression before the run is stopped, m
+    /// (`numerics.max_contact_compression_m`; far above any physical value, reaching it means
+    /// the step is too large or the case unphysical).
+    pub max_compression_m: f64,
     layout: SystemLayout,
     shapes: Vec<Vec<f64>>,
     forces: Vec<WheelForce>,
@@ -80,6 +80,8 @@ impl<V: Vehicle> System<V> {
             hertz,
             irregularity,
             excitations: true,
+            max_compression_m: crate::solver::numerics::NumericsParams::default()
+                .max_contact_compression_m,
             layout,
             shapes: vec![vec![0.0; modes]; nw],
             forces: vec![WheelForce::default(); nw],
@@ -184,17 +186,17 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
                 (0.0, 0.0)
             };
             let compression = k.z_m - rail - irr - defect;
-            if compression > MAX_COMPRESSION_M || !compression.is_finite() {
+            if compression > self.max_compression_m || !compression.is_finite() {
                 return Err(Error::Numerical {
                     time_s: t_s,
                     what: format!(
                         "wheel {} compresses the rail by {:.3} mm (limit {:.1} mm)",
                         j + 1,
                         compression * 1e3,
-                        MAX_COMPRESSION_M * 1e3
+                        self.max_compression_m * 1e3
                     ),
                     advice: "The time step is too large for the contact stiffness or the case is \
-                             unphysical: reduce run.time_step_s (e.g. halve it) and check the \
+                             unphysical: reduce numerics.time_step_s (e.g. halve it) and check the \
                              masses and stiffnesses"
                         .into(),
                 });

@@ -9,6 +9,7 @@ use super::damage::MinerObserver;
 use super::observer::Observer;
 use super::system::System;
 use crate::channels::{self, Entity, Quantity};
+use crate::solver::numerics::NumericsParams;
 use crate::solver::rk4::Rk4Second;
 use crate::solver::zhai::{State, Zhai};
 use crate::vehicle::Vehicle;
@@ -19,10 +20,8 @@ use crate::{Error, Result};
 pub struct RunSettings {
     /// Simulated duration, s.
     pub duration_s: f64,
-    /// Vehicle–track time step, s.
-    pub time_step_s: f64,
-    /// Time integrator.
-    pub integrator: Integrator,
+    /// Time step, integrator and guards (`[numerics]`).
+    pub numerics: NumericsParams,
 }
 
 /// Time integrators of the vehicle–track system.
@@ -97,12 +96,15 @@ pub fn run<V: Vehicle>(
     observers: &mut [&mut dyn Observer],
     progress: &mut dyn FnMut(f64),
 ) -> Result<RunStats> {
-    let steps = (settings.duration_s / settings.time_step_s).round() as u64;
+    let num = &settings.numerics;
+    let dt_s = num.time_step_s;
+    let steps = (settings.duration_s / dt_s).round() as u64;
     let n = state.x.len();
-    let mut stepper = match settings.integrator {
-        Integrator::Zhai => Stepper::Zhai(Zhai::new(n)),
+    let mut stepper = match num.integrator {
+        Integrator::Zhai => Stepper::Zhai(Zhai::with_parameters(n, num.zhai_psi, num.zhai_phi)),
         Integrator::Rk4 => Stepper::Rk4(Rk4Second::new(n)),
     };
+    let check_every = num.nonfinite_check_interval_steps.max(1);
     let mut channels = vec![0.0; system.channel_count()];
     let damage_at = damage_channels(system, damage);
     let started = Instant::now();
@@ -114,7 +116,7 @@ pub fn run<V: Vehicle>(
     }
     let mut t_prev = state.t_s;
     for step in 1..=steps {
-        stepper.step(system, state, settings.time_step_s)?;
+        stepper.step(system, state, dt_s)?;
         // The accepted interval as the clock represents it (the sub-models step over the same).
         damage.observe(state.t_s, state.t_s - t_prev, &system.vehicle);
         t_prev = state.t_s;
@@ -125,12 +127,12 @@ pub fn run<V: Vehicle>(
             channels[iso] = r[1];
         }
         if channels.iter().any(|c| !c.is_finite())
-            || (step % 64 == 0 && state.x.iter().chain(&state.v).any(|c| !c.is_finite()))
+            || (step % check_every == 0 && state.x.iter().chain(&state.v).any(|c| !c.is_finite()))
         {
             return Err(Error::Numerical {
                 time_s: state.t_s,
                 what: "the state became non-finite (NaN or infinity)".into(),
-                advice: "The integration is unstable: reduce run.time_step_s, or reduce \
+                advice: "The integration is unstable: reduce numerics.time_step_s, or reduce \
                          track.rail_min_wavelength_m's mode count (a longer shortest wavelength)"
                     .into(),
             });

@@ -2,10 +2,11 @@
 //! the manner of rapier's `IntegrationParameters`): time steps, integrator parameters,
 //! stability and failure checks, the static solve, and table resolutions.
 //!
-//! `time_step_s` and `bearing_substeps` drive the run (they replace the deprecated keys
-//! `run.time_step_s` and `vehicle.locomotive.motor_bearings.substeps`). The other fields
-//! document the values the integrator, the time loop, the contact check, the static solve and
-//! the mesh-stiffness table use today; they are wired to those places separately.
+//! `time_step_s` and `bearing_substeps` replace the deprecated keys `run.time_step_s` and
+//! `vehicle.locomotive.motor_bearings.substeps`. Every field is read where it acts: the
+//! integrator and its ψ, φ (time loop), the stability pre-check and the static solve
+//! (simulation builder), the contact and non-finite guards, and the mesh-stiffness table of the
+//! locomotive.
 
 crate::param_table! {
     /// Numerical settings of a run (`[numerics]`).
@@ -13,6 +14,12 @@ crate::param_table! {
         /// Vehicle–track time step of Zhai's explicit method (stable for ω_max·Δt < 2)
         time_step_s: f64 = 5e-5 => "time_step_s" via "crate::params::units::si" ["s"]
             (> 1e-7, <= 1e-3) "paper §2.4: 5e-5 s";
+        /// Time integrator of the vehicle–track system: `zhai` (Zhai's explicit two-step method,
+        /// one derivative per step) or `rk4` (classical Runge–Kutta, four derivatives per step,
+        /// a cross-check: its stages hold the roller–cage states, docs/architecture.md)
+        integrator: crate::simulation::Integrator = crate::simulation::Integrator::Zhai
+            => "integrator" via "crate::params::units::si" ["-"] (-)
+            "Zhai (1996), dynamics.md §1.2";
         /// Roller-bearing substeps per vehicle step (the paper uses 1e-5 s inside 5e-5 s). One
         /// range with the bearing model's own guard (RollerBearing::advance accepts 1 to 10000
         /// substeps): a convergence study may go to 5e-9 s substeps

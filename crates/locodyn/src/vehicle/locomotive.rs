@@ -28,7 +28,7 @@ use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
 use crate::gear::geometry::GearPair;
 use crate::gear::mesh::{GearMesh, MeshExcitation, MeshState, equivalent_mass, mesh_damping};
-use crate::gear::tvms::{LoadedMeshTable, MeshStiffness, ProfileDeviation, TvmsOptions};
+use crate::gear::tvms::{LoadedMeshTable, MeshStiffness, ProfileDeviation};
 use crate::{Error, Result};
 
 pub use super::locomotive_params::{
@@ -134,7 +134,7 @@ impl Locomotive {
             ));
         }
         let pair = GearPair::new(p.gear.pair())?;
-        let stiffness = MeshStiffness::new(&pair, &TvmsOptions::default())?;
+        let stiffness = MeshStiffness::new(&pair, &p.tvms_options)?;
         let rb1 = pair.pinion.base_radius_m;
         let rb2 = pair.gear.base_radius_m;
         let centre_distance = pair.centre_distance_m;

@@ -201,6 +201,9 @@ crate::param_table! {
         /// Bearing substeps per vehicle step (from `numerics.bearing_substeps`, set by the
         /// simulation builder).
         bearing_substeps: usize = NumericsParams::default().bearing_substeps;
+        /// Resolution of the mesh-stiffness table (from `numerics.tvms_*`, set by the
+        /// simulation builder).
+        tvms_options: crate::gear::tvms::TvmsOptions = NumericsParams::default().tvms_options();
     }
 }
 
