@@ -991,7 +991,7 @@ fn history_damage(
             }
             continue;
         }
-        // L-P: roller loads with a roller on the load line (bearing.md §5.4 convention).
+        // L-P: roller loads with a roller on the load line (docs/bearing.md §5.4 convention).
         let cage = r.fz_n.atan2(r.fx_n);
         s.dist.solve(r.fx_n, r.fz_n, cage, &mut q)?;
         lp_acc.add_rate(revs, s.lp.damage_per_rev(&q));

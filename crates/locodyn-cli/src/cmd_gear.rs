@@ -48,7 +48,7 @@ enum GearCommand {
     /// method with the Sainsot fillet-foundation term), contact ratio and the ISO 6336-1
     /// (method B) cross-check. Writes tvms.csv, tvms.svg, tvms.png and summary.json.
     ///
-    /// Defaults are the HXD1C-class traction gear of dynamics.md §3.2–3.4; module, face width and
+    /// Defaults are the HXD1C-class traction gear of docs/dynamics.md §3.2–3.4; module, face width and
     /// bores are estimates, not published values.
     #[command(allow_negative_numbers = true)]
     Tvms(Box<TvmsArgs>),
@@ -463,7 +463,7 @@ fn tvms(a: TvmsArgs) -> Result<()> {
             "root_radius_gear_mm": pair.gear.root_radius_m * 1e3,
             "base_pitch_mm": pair.base_pitch_m * 1e3,
             "path_of_contact_mm": pair.path_length_m() * 1e3,
-            "estimates": "module, face width and bore radii of the defaults are estimates (dynamics.md §3.4)",
+            "estimates": "module, face width and bore radii of the defaults are estimates (docs/dynamics.md §3.4)",
         },
         "contact_ratio": pair.contact_ratio,
         "pairs_in_contact": [pair.contact_ratio.floor(), pair.contact_ratio.ceil()],

@@ -141,7 +141,7 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-/// The summary.json document (DESIGN.md schema): the library's typed summary.
+/// The summary.json document (schema in docs/architecture.md): the library's typed summary.
 pub fn summary(case: &Case, out: &RunOutput) -> Summary {
     Summary::new(case, out)
 }

@@ -487,7 +487,7 @@ mod tests {
     }
 
     /// End to end: every file is written, the sample starts at zero (fade-in), and the RMS after
-    /// the fade matches √∫S dΩ within a few per cent (VALIDATION.md "Irregularity").
+    /// the fade matches √∫S dΩ within a few per cent (docs/validation.md "Irregularity").
     #[test]
     fn irregularity_writes_everything() {
         let root = tempfile::tempdir().unwrap();

@@ -793,7 +793,7 @@ fn report_html(
         rows.len() - ok - failed,
         esc(note)
     );
-    h.push_str("<h2>The paper's values beside ours</h2><p>Paper: Guo et al. (2021), as summarised in MODEL.md §8. \
+    h.push_str("<h2>The paper's values beside ours</h2><p>Paper: Guo et al. (2021), as summarised in docs/model.md §8. \
         The parameters differ from the paper's, so these are checks of behaviour, not of exact numbers. \
         Means over seeds where a point has several.</p>\
         <table><tr><th>quantity</th><th>paper</th><th>locodyn</th></tr>");

@@ -109,7 +109,7 @@ fn bad_input_corpus() {
     assert!(stderr.contains("run.time_step_s"), "{stderr}");
 }
 
-/// A short run writes every promised file; summary.json has the DESIGN.md fields.
+/// A short run writes every promised file; summary.json has the fields of its schema (docs/architecture.md).
 #[test]
 fn short_run_writes_results() {
     let dir = tempfile::tempdir().unwrap();

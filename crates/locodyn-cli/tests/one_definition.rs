@@ -3,7 +3,7 @@
 //! parameter's single definition (its `ParamDoc` and its struct's `Default`). Expected values
 //! come from that definition (`locodyn::case::param_doc`, `Case::default()`), never from
 //! literals repeated here — except the gear face width, whose numbers are spelled out once as
-//! the worked example (140 mm: GearParams default, estimate within 120–150 mm, dynamics.md
+//! the worked example (140 mm: GearParams default, estimate within 120–150 mm, docs/dynamics.md
 //! §3.4; range (1, 2000] mm).
 
 use std::path::Path;

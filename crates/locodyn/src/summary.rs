@@ -1,5 +1,5 @@
 //! The headline numbers of a run: a typed [`Summary`], built from a [`RunOutput`] and its
-//! [`Case`]. Its JSON serialisation is `summary.json` (schema in `DESIGN.md`).
+//! [`Case`]. Its JSON serialisation is `summary.json` (schema in `docs/architecture.md`).
 //!
 //! Non-finite numbers (an infinite life of a bearing that took no damage, the extremes of a
 //! channel without samples) are written as JSON `null` and read back as NaN.

@@ -1,10 +1,10 @@
 //! Behaviour of the roller–cage dynamics model of the traction-motor bearing against references:
-//! the static load distribution (bearing.md §5.4, NSK/Stribeck 4.08), pure-rolling kinematics
-//! (bearing.md §4.4 and the NTN catalogue factors of §3), the skidding behaviour required by
-//! MODEL.md §5 / VALIDATION.md "Bearing → Dynamics", momentum balance, convergence in the
+//! the static load distribution (docs/bearing.md §5.4, NSK/Stribeck 4.08), pure-rolling kinematics
+//! (docs/bearing.md §4.4 and the NTN catalogue factors of §3), the skidding behaviour required by
+//! docs/model.md §5 / docs/validation.md "Bearing → Dynamics", momentum balance, convergence in the
 //! bearing substep and stability far beyond the explicit limit.
 //!
-//! Geometry: NU 214 EG15 (bearing.md §3): Z = 17, D_w = 15, L_we = 14.4, L_w = 16, D_pw = 98.5 mm.
+//! Geometry: NU 214 EG15 (docs/bearing.md §3): Z = 17, D_w = 15, L_we = 14.4, L_w = 16, D_pw = 98.5 mm.
 
 use locodyn::Error;
 use locodyn::bearing::BearingGeometry;
@@ -34,7 +34,7 @@ fn gamma() -> f64 {
 }
 
 /// K_e of ISO/TS 16281 for the whole roller, 35 948·L_we^(8/9) N/mm^(10/9), in SI (the value
-/// bearing.md §5.4's table was computed with).
+/// docs/bearing.md §5.4's table was computed with).
 fn iso_ts_stiffness() -> f64 {
     35_948.0 * 14.4f64.powf(8.0 / 9.0) * 1e3f64.powf(LINE_CONTACT_EXPONENT)
 }
@@ -95,8 +95,8 @@ fn displacement_for_load(b: &mut RollerBearing, load_n: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// Static check (VALIDATION.md "Bearing → Dynamics": with friction off the ring resultant
-/// balances the applied load) against the load distribution of bearing.md §5.4 (NU 214 EG15,
+/// Static check (docs/validation.md "Bearing → Dynamics": with friction off the ring resultant
+/// balances the applied load) against the load distribution of docs/bearing.md §5.4 (NU 214 EG15,
 /// ISO/TS K_e, F_r = 10 kN, a roller on the load line): δ_r, Q_max and Q_max·Z/F_r for
 /// diametral clearances 0, 0.02 and 0.05 mm, and Stribeck's Q_max ≈ 4.08·F_r/Z for zero
 /// clearance (NSK catalogue, line contact).
@@ -120,7 +120,7 @@ fn static_load_distribution_matches_bearing_md_5_4() {
         let f = b.forces_at(&still(0.0, z, 0.0, 0.0));
         let q_max = b.inner_loads_n().iter().cloned().fold(0.0, f64::max);
         let ratio = q_max * 17.0 / fr;
-        // bearing.md gives three significant figures: ±1 % (δ_r to ±0.5 of its last digit).
+        // docs/bearing.md gives three significant figures: ±1 % (δ_r to ±0.5 of its last digit).
         assert!(
             (z * 1e3 - delta_mm).abs() <= 0.5e-4 + 1e-9,
             "e {e_mm}: δ_r {} mm",
@@ -151,7 +151,7 @@ fn static_load_distribution_matches_bearing_md_5_4() {
 
 /// With friction off and the rollers at rest, the inner-ring force for an arbitrary
 /// displacement (X, Z) equals −Σ Q_j n_j with Q_j = K_e (X cos σ_j + Z sin σ_j − e/2)^(10/9)
-/// (MODEL.md §5), evaluated here independently; the outer ring gets the opposite.
+/// (docs/model.md §5), evaluated here independently; the outer ring gets the opposite.
 #[test]
 fn frictionless_resultant_equals_closed_form_sum_of_roller_loads() {
     let e = 30e-6;
@@ -189,8 +189,8 @@ fn frictionless_resultant_equals_closed_form_sum_of_roller_loads() {
     assert!(fx * x + fz * z < 0.0);
 }
 
-/// Pure rolling is an equilibrium (MODEL.md §5) and has the catalogue kinematics (bearing.md
-/// §4.4; NTN factors for NU 214 EG15, bearing.md §3: FTF 0.4239, 2·BSF 6.414 per shaft
+/// Pure rolling is an equilibrium (docs/model.md §5) and has the catalogue kinematics (docs/bearing.md
+/// §4.4; NTN factors for NU 214 EG15, docs/bearing.md §3: FTF 0.4239, 2·BSF 6.414 per shaft
 /// revolution): without drag and gravity, a loaded bearing initialised at pure rolling keeps
 /// its speeds, transmits no traction, and its loads follow the static distribution.
 #[test]
@@ -248,7 +248,7 @@ fn pure_rolling_is_an_equilibrium_with_catalogue_kinematics() {
     assert!((f.inner_force_n[1] / static_force.inner_force_n[1] - 1.0).abs() < 0.05);
 }
 
-/// Outer-ring rotation (bearing.md §4.4: FTF = f_o(1 + γ)/2), and both rings turning: the pure
+/// Outer-ring rotation (docs/bearing.md §4.4: FTF = f_o(1 + γ)/2), and both rings turning: the pure
 /// rolling cage speed (ω_i R_i + ω_o R_o)/(2R_m) is kept.
 #[test]
 fn pure_rolling_with_rotating_outer_ring() {
@@ -270,7 +270,7 @@ fn pure_rolling_with_rotating_outer_ring() {
     }
 }
 
-/// An unloaded bearing skids (MODEL.md §5, VALIDATION.md): no roller touches the inner race,
+/// An unloaded bearing skids (docs/model.md §5, docs/validation.md): no roller touches the inner race,
 /// drag slows rollers and cage, the cage lags the pure-rolling speed ever more, and stays
 /// bounded (positive, below pure rolling).
 #[test]
@@ -297,8 +297,8 @@ fn unloaded_bearing_skids_and_the_cage_lags() {
     assert_eq!(b.forces().inner_torque_n_m, 0.0);
 }
 
-/// Under steady radial load and constant speed the cage settles near ω_i(1 − γ)/2 (MODEL.md §5,
-/// VALIDATION.md), even from rest: the loaded rollers are driven by the inner race and push the
+/// Under steady radial load and constant speed the cage settles near ω_i(1 − γ)/2 (docs/model.md §5,
+/// docs/validation.md), even from rest: the loaded rollers are driven by the inner race and push the
 /// cage. The loaded bearing's slip is far below the unloaded one's.
 #[test]
 fn loaded_cage_settles_near_pure_rolling_from_rest() {
@@ -484,7 +484,7 @@ fn history(substeps: usize, steps: usize) -> History {
         h.cage.push(b.cage_speed_rad_s());
         q4 += b.inner_loads_n().iter().map(|q| q.powi(4)).sum::<f64>() / 17.0;
     }
-    // Lundberg–Palmgren equivalent load of the rotating ring over the run (bearing.md §5.2).
+    // Lundberg–Palmgren equivalent load of the rotating ring over the run (docs/bearing.md §5.2).
     h.damage_load = (q4 / steps as f64).powf(0.25);
     h
 }
@@ -496,7 +496,7 @@ fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Convergence in the bearing substep (VALIDATION.md "Integrators": order on the real model).
+/// Convergence in the bearing substep (docs/validation.md "Integrators": order on the real model).
 /// Over 1 ms from pure rolling (before the rattling cage makes trajectories sensitive to every
 /// impact), roller loads and traction forces converge to the 64-substep reference (second
 /// order for the loads and, between load-zone entries, for the traction), and the

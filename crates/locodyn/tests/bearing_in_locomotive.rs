@@ -1,4 +1,4 @@
-//! The roller-bearing model inside the locomotive (issue 4; MODEL.md §5–6, §8).
+//! The roller-bearing model inside the locomotive (docs/model.md §5–6, §8).
 
 use locodyn::case::Case;
 use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
@@ -20,10 +20,10 @@ fn stat(out: &RunOutput, name: &str) -> locodyn::simulation::ChannelStats {
     out.stats[out.position(name).unwrap()]
 }
 
-/// Under the steady gear and weight loads the cage runs near ω_i(1 − γ)/2 (bearing.md §4.4,
+/// Under the steady gear and weight loads the cage runs near ω_i(1 − γ)/2 (docs/bearing.md §4.4,
 /// NU 2214 EG15: FTF 0.4239), the drive end carries more than the non-drive end (the pinion is
 /// overhung beyond it: lever rule), and the mean damage ratio rises with a 30 mm flat for both
-/// methods (MODEL.md §8: +0.08e-13 L–P, +0.15e-13 ISO in the paper).
+/// methods (docs/model.md §8: +0.08e-13 L–P, +0.15e-13 ISO in the paper).
 #[test]
 fn cage_speed_lever_rule_and_flat_damage() {
     let flat = run(&short(Case::default()));
@@ -57,7 +57,7 @@ fn cage_speed_lever_rule_and_flat_damage() {
         "the flat raises the mean damage ratio: {dlp:e}, {diso:e}"
     );
     assert!(f.lundberg_palmgren.life_km() < h.lundberg_palmgren.life_km());
-    // Life mileage is distance per unit damage (MODEL.md §6).
+    // Life mileage is distance per unit damage (docs/model.md §6).
     let km = f.iso281.distance_m() / 1e3 / f.iso281.damage();
     assert!((f.iso281.life_km() / km - 1.0).abs() < 1e-12);
 }

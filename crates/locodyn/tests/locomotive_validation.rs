@@ -1,4 +1,4 @@
-//! Whole-system checks of the locomotive (VALIDATION.md "Whole system", issue 3).
+//! Whole-system checks of the locomotive (docs/validation.md "Whole system").
 
 use locodyn::case::Case;
 use locodyn::constants::GRAVITY_M_S2;
@@ -42,7 +42,7 @@ fn mean(out: &RunOutput, name: &str) -> f64 {
 }
 
 /// The sum of the static wheel–rail forces equals the locomotive's weight (two wheels per
-/// wheelset) within 0.1 % (VALIDATION.md "Whole system"; Newton's first law).
+/// wheelset) within 0.1 % (docs/validation.md "Whole system"; Newton's first law).
 #[test]
 fn static_wheel_loads_carry_the_weight() {
     let case = Case::default();
@@ -62,7 +62,7 @@ fn static_wheel_loads_carry_the_weight() {
 
 /// Steady running on a smooth rail: the mean mesh force times the pinion base radius balances
 /// the motor torque (within 1 %), and the creep forces of all wheels balance the running
-/// resistance of locomotive and train (within 2 %): the torque path of MODEL.md §2–4.
+/// resistance of locomotive and train (within 2 %): the torque path of docs/model.md §2–4.
 #[test]
 fn torque_and_creep_balance_in_steady_running() {
     let case = short(healthy(), 2.0);
@@ -106,7 +106,7 @@ fn spectrum(out: &RunOutput, name: &str, dt: f64) -> locodyn::signal::Spectrum {
 }
 
 /// f_w = v/(2πR) and f_m = z_gear·f_w appear as spectral lines at the computed values within the
-/// spectral resolution (VALIDATION.md "Frequencies"; paper: 5.7 Hz and 680.5 Hz at 80 km/h).
+/// spectral resolution (docs/validation.md "Frequencies"; paper: 5.7 Hz and 680.5 Hz at 80 km/h).
 #[test]
 fn wheel_and_mesh_frequencies_in_spectra() {
     // A smooth rail, so the flat's lines are not hidden in the irregularity's broadband content.
@@ -145,7 +145,7 @@ fn wheel_and_mesh_frequencies_in_spectra() {
     );
 }
 
-/// Healthy versus a 30 mm rounded flat at 80 km/h (MODEL.md §8; paper: wheel–rail force RMS
+/// Healthy versus a 30 mm rounded flat at 80 km/h (docs/model.md §8; paper: wheel–rail force RMS
 /// +6.45 kN, mesh force RMS +0.26 kN, wheelset and motor respond at f_w and harmonics, car
 /// body hardly changes).
 #[test]
@@ -190,7 +190,7 @@ fn healthy_versus_flat_at_80kmh() {
     }
 }
 
-/// The mesh-force RMS converges in the vehicle time step and in the rail modes (issue 3).
+/// The mesh-force RMS converges in the vehicle time step and in the rail modes.
 #[test]
 fn mesh_force_rms_converges() {
     let base = short(Case::default(), 1.5);
@@ -223,7 +223,7 @@ fn mesh_force_rms_converges() {
 }
 
 /// Another axle layout is a case edit, not new code: the Bo′Bo′ example case builds, carries
-/// its weight on its four wheelsets and runs (issue 3).
+/// its weight on its four wheelsets and runs.
 #[test]
 fn bobo_layout_is_a_case_edit() {
     let text = include_str!("../../../cases/bobo-locomotive.toml");
@@ -246,7 +246,7 @@ fn bobo_layout_is_a_case_edit() {
 }
 
 /// Tooth profile deviations (load sharing) and a manufacturing error enter the mesh force:
-/// the mean force stays the torque's (within 0.5 %) while its fluctuation grows (issue 3).
+/// the mean force stays the torque's (within 0.5 %) while its fluctuation grows.
 #[test]
 fn profile_deviation_and_manufacturing_error_excite_the_mesh() {
     let mut base = short(healthy(), 1.0);

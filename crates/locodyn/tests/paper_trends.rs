@@ -1,4 +1,4 @@
-//! The paper's trends on a reduced study (MODEL.md §8, issue 5): shorter runs (1.5 s, 1.2 s of
+//! The paper's trends on a reduced study (docs/model.md §8): shorter runs (1.5 s, 1.2 s of
 //! statistics, about 7 wheel revolutions at 80 km/h) and one bearing substep (converged to
 //! 0.1 %, docs/convergence.md), otherwise the reference case.
 

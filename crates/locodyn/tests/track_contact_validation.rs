@@ -1,4 +1,4 @@
-//! Track, contact and wheel-flat checks of VALIDATION.md against closed forms.
+//! Track, contact and wheel-flat checks of docs/validation.md against closed forms.
 
 use locodyn::case::{Case, DefectCase, DefectKind, IrregularityKind, VehicleModel};
 use locodyn::simulation::{ExternalInputs, Simulation};
@@ -6,7 +6,7 @@ use locodyn::solver::SecondOrderModel;
 use locodyn::solver::zhai::{State, Zhai};
 use locodyn::track::{BallastedTrack, TrackParams};
 
-/// The single-wheel flat-impact case of issue 2 (the locomotive is the default vehicle).
+/// The single-wheel flat-impact case of the validation (docs/validation.md) (the locomotive is the default vehicle).
 fn single_wheel_case() -> Case {
     let mut c = Case::default();
     c.vehicle.model = VehicleModel::SingleWheel;
@@ -27,7 +27,7 @@ fn static_rail_deflection(case: &Case) -> (f64, f64) {
     (c.rail_displacement_m, sim.static_wheel_forces_n[0])
 }
 
-/// VALIDATION.md "Track": static deflection under a single wheel load against the beam on
+/// docs/validation.md "Track": static deflection under a single wheel load against the beam on
 /// elastic foundation, w0 = P·β/(2k), β = (k/(4EI))^(1/4), k = pad, ballast and subgrade in
 /// series per sleeper spacing (Timoshenko; Winkler foundation). Ballast shear off, because the
 /// Winkler formula has none. Discrete supports: stiffer at a sleeper, softer between sleepers.
@@ -88,7 +88,7 @@ impl SecondOrderModel for TrackOnly {
     }
 }
 
-/// VALIDATION.md "Track": pinned–pinned resonance of the discretely supported rail near
+/// docs/validation.md "Track": pinned–pinned resonance of the discretely supported rail near
 /// (π/l_s)²·√(EI/m)/(2π) (Euler beam): the point receptance midway between sleepers peaks there,
 /// while at a sleeper it does not.
 #[test]
@@ -170,7 +170,7 @@ fn force_extremes(case: &Case) -> (f64, f64) {
     (s.min, s.max)
 }
 
-/// VALIDATION.md "Wheel–rail contact and flat": on a rigid track a haversine flat with
+/// docs/validation.md "Wheel–rail contact and flat": on a rigid track a haversine flat with
 /// D = L²/(16R) first loses contact at V_c = √(8·R·P0/m_u)/π whatever its length (from the
 /// curvature demand (D/2)(2πV/L)² = P0/m_u); with track compliance the threshold rises. On the
 /// default (compliant) track the wheel keeps contact at V_c for 40 and 60 mm flats, and a long
@@ -192,7 +192,7 @@ fn flat_contact_loss_threshold_rises_with_track_compliance() {
     assert_eq!(min, 0.0, "a 120 mm flat loses contact at 3 V_c");
 }
 
-/// The flat's impact repeats once per wheel revolution, at f_w = v/(2πR) (VALIDATION.md).
+/// The flat's impact repeats once per wheel revolution, at f_w = v/(2πR) (docs/validation.md).
 #[test]
 fn flat_impact_repeats_once_per_revolution() {
     let mut case = flat_case(40.0, 80.0);

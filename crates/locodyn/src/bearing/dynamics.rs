@@ -1,4 +1,4 @@
-//! Roller–cage dynamics of the traction-motor cylindrical roller bearing (MODEL.md §5).
+//! Roller–cage dynamics of the traction-motor cylindrical roller bearing (docs/model.md §5).
 //!
 //! # Frame and sign conventions
 //! The bearing plane is the library's x–z plane: x forward, z **downward**. The azimuth σ of a
@@ -21,9 +21,9 @@
 //! * Slip velocities, race surface minus roller surface along t:
 //!   ΔV_i = ω_i R_i + V·t − σ̇_j R_m + ω_rj R_r and ΔV_o' = ω_o R_o − σ̇_j R_m − ω_rj R_r, with V the
 //!   inner-ring translation velocity. With θ̇ = σ̇_j − ω_rj (the spin relative to the orbiting
-//!   roller, positive in the usual rolling sense) these are MODEL.md §5's ΔV_i = (ω_i − σ̇)R_i −
+//!   roller, positive in the usual rolling sense) these are docs/model.md §5's ΔV_i = (ω_i − σ̇)R_i −
 //!   θ̇R_r and ΔV_o = −ΔV_o' = (σ̇ − ω_o)R_o − θ̇R_r. Pure rolling (both zero) gives σ̇ =
-//!   (ω_i R_i + ω_o R_o)/(2R_m), i.e. ω_i(1 − γ)/2 for a fixed outer ring (bearing.md §4.4).
+//!   (ω_i R_i + ω_o R_o)/(2R_m), i.e. ω_i(1 − γ)/2 for a fixed outer ring (docs/bearing.md §4.4).
 //! * Traction on the roller along t: F_i = μ(ΔV_i) N_i, F_o = μ(ΔV_o') N_o ([`TractionCurve`]); the
 //!   rings get the reactions −F_i t, −F_o t.
 //! * Pocket contact: u_j = R_m(σ_j − σ_c − 2πj/Z) is the roller's tangential offset in its pocket,
@@ -95,18 +95,18 @@ use std::f64::consts::TAU;
 pub const LINE_CONTACT_EXPONENT: f64 = 10.0 / 9.0;
 
 /// Palmgren's line-contact constant: δ = 3.84·10⁻⁵ Q^0.9 / l^0.8 (δ mm, Q N, l mm), steel on
-/// steel (Harris & Kotzalas, *Rolling Bearing Analysis*; bearing.md §4.1).
+/// steel (Harris & Kotzalas, *Rolling Bearing Analysis*; docs/bearing.md §4.1).
 const PALMGREN_MM: f64 = 3.84e-5;
 
 /// Stiffness K of one steel roller–raceway line contact of effective length `length_m`,
 /// Q = K δ^(10/9), in N/m^(10/9): K = (l^0.8 / 3.84·10⁻⁵)^(10/9) N/mm^(10/9) (Palmgren,
-/// bearing.md §4.1), converted to SI (× 1000^(10/9)).
+/// docs/bearing.md §4.1), converted to SI (× 1000^(10/9)).
 pub fn palmgren_contact_stiffness(length_m: f64) -> f64 {
     let l_mm = length_m * 1e3;
     (l_mm.powf(0.8) / PALMGREN_MM).powf(LINE_CONTACT_EXPONENT) * 1e3f64.powf(LINE_CONTACT_EXPONENT)
 }
 
-/// Stiffness of two line contacts in series (bearing.md §4.2), N/m^(10/9):
+/// Stiffness of two line contacts in series (docs/bearing.md §4.2), N/m^(10/9):
 /// K_e = [K_i^(−1/n) + K_o^(−1/n)]^(−n), n = 10/9.
 pub fn series_contact_stiffness(k_inner: f64, k_outer: f64) -> f64 {
     let inv_n = 1.0 / LINE_CONTACT_EXPONENT;
@@ -119,30 +119,30 @@ pub fn series_contact_stiffness(k_inner: f64, k_outer: f64) -> f64 {
 pub struct BearingDynamicsParams {
     /// Roller–races stiffness K_e of one roller (inner and outer contact in series),
     /// N/m^(10/9). Default: Palmgren line contact for L_we, both contacts in series
-    /// (bearing.md §4.1–4.2; 8.61·10⁸ N/m^(10/9) = 4.00·10⁵ N/mm^(10/9) for NU 214 EG15).
+    /// (docs/bearing.md §4.1–4.2; 8.61·10⁸ N/m^(10/9) = 4.00·10⁵ N/mm^(10/9) for NU 214 EG15).
     pub contact_stiffness_n_per_m10_9: f64,
     /// Lubricant traction curve of the roller–race contacts. Default: the unverified
-    /// placeholder set of bearing.md §4.5.
+    /// placeholder set of docs/bearing.md §4.5.
     pub traction: TractionCurve,
     /// Circumferential pocket clearance (total play of a roller in its pocket), m.
     /// Default 0.2 mm — estimate, middle of 0.1–0.3 mm for machined cages of this size
-    /// (bearing.md §4.6).
+    /// (docs/bearing.md §4.6).
     pub pocket_clearance_m: f64,
     /// Roller–pocket contact stiffness K_c (linear, as in the paper), N/m. Default 5·10⁷ N/m —
     /// estimate: a brass cage bar (3.2 × 6 mm, 16 mm long, clamped–clamped, E = 105 GPa) in bending,
     /// 8·10⁷ N/m, in series with the brass–steel line contact linearised at 10 N, 2·10⁸ N/m
-    /// (bearing.md §4.6).
+    /// (docs/bearing.md §4.6).
     pub pocket_stiffness_n_per_m: f64,
     /// Roller–pocket contact damping C_c, N·s/m. Default 2ζ√(K_c m_r) with ζ = 0.1 — estimate
-    /// (bearing.md §4.6: ζ ≈ 0.05–0.2).
+    /// (docs/bearing.md §4.6: ζ ≈ 0.05–0.2).
     pub pocket_damping_n_s_per_m: f64,
     /// Roller–pocket friction coefficient μ_c (dimensionless). Default 0.1 — estimate
-    /// (bearing.md §4.6: 0.05–0.1).
+    /// (docs/bearing.md §4.6: 0.05–0.1).
     pub pocket_friction: f64,
     /// Sliding speed below which the pocket friction is regularised (ρ = v/√(v² + v_r²)), m/s.
     /// Default 0.01 m/s — numerical choice; rollers normally slide at metres per second.
     pub pocket_friction_regularisation_m_s: f64,
-    /// Mass of one roller m_r, kg. Default ρ_steel π D_we²/4 L_w (bearing.md §4.3).
+    /// Mass of one roller m_r, kg. Default ρ_steel π D_we²/4 L_w (docs/bearing.md §4.3).
     pub roller_mass_kg: f64,
     /// Moment of inertia of one roller about its own axis I_r, kg·m². Default m_r D_we²/8 (solid
     /// cylinder).
@@ -1153,7 +1153,7 @@ impl RollerBearing {
 
     /// Puts every roller and the cage at pure rolling for the given ring speeds (rad/s), rollers
     /// centred in their pockets; the cage angle is kept. Cage speed (ω_i R_i + ω_o R_o)/(2R_m),
-    /// roller spin from zero slip at the inner race (bearing.md §4.4).
+    /// roller spin from zero slip at the inner race (docs/bearing.md §4.4).
     pub fn initialise(&mut self, inner_speed_rad_s: f64, outer_speed_rad_s: f64) -> Result<()> {
         for (key, v) in [
             ("bearing.inner_speed_rad_s", inner_speed_rad_s),
@@ -1386,7 +1386,7 @@ impl RollerBearing {
     }
 
     /// Absolute spin speed ω_rj of each roller about its own axis, rad/s (negative for ω_i > 0
-    /// under rolling). The spin relative to the orbiting roller, MODEL.md's θ̇, is σ̇_j − ω_rj.
+    /// under rolling). The spin relative to the orbiting roller, docs/model.md's θ̇, is σ̇_j − ω_rj.
     pub fn spin_speeds_rad_s(&self) -> &[f64] {
         let z = self.model.c.z;
         &self.state[2 + 2 * z..]
@@ -1415,14 +1415,14 @@ impl RollerBearing {
     }
 
     /// Cage speed under pure rolling, (ω_i R_i + ω_o R_o)/(2R_m), rad/s — ω_i(1 − γ)/2 for a
-    /// fixed outer ring (bearing.md §4.4).
+    /// fixed outer ring (docs/bearing.md §4.4).
     pub fn pure_rolling_cage_speed(&self, inner_speed_rad_s: f64, outer_speed_rad_s: f64) -> f64 {
         let c = &self.model.c;
         (inner_speed_rad_s * c.r_i + outer_speed_rad_s * c.r_o) / (c.r_i + c.r_o)
     }
 
     /// Cage slip ratio S = 1 − (σ̇_c − ω_o)/(σ̇_c,pure − ω_o) at the ring speeds of the last step
-    /// (bearing.md §4.4); 0 when the rings turn together.
+    /// (docs/bearing.md §4.4); 0 when the rings turn together.
     pub fn slip_ratio(&self) -> f64 {
         let (wi, wo) = (
             self.last_motion.inner_speed_rad_s,
@@ -1784,7 +1784,7 @@ mod tests {
     }
 
     /// Palmgren line contact for NU 214 EG15 (L_we = 14.4 mm): K = 8.63·10⁵ N/mm^(10/9) per
-    /// contact, K_e = 4.00·10⁵ N/mm^(10/9) in series (bearing.md §4.1–4.2).
+    /// contact, K_e = 4.00·10⁵ N/mm^(10/9) in series (docs/bearing.md §4.1–4.2).
     #[test]
     fn palmgren_stiffness_nu214() {
         let mm = 1e3f64.powf(LINE_CONTACT_EXPONENT);

@@ -17,10 +17,10 @@ use std::f64::consts::TAU;
 /// Density of the machined brass cage, kg/m³ (estimate).
 const BRASS_DENSITY_KG_M3: f64 = 8500.0;
 /// Damping ratio of the roller–pocket contact when its damping is derived (estimate,
-/// bearing.md §4.6: ζ ≈ 0.05–0.2).
+/// docs/bearing.md §4.6: ζ ≈ 0.05–0.2).
 pub const POCKET_DAMPING_RATIO: f64 = 0.1;
 
-const TRACTION_SRC: &str = "UNVERIFIED placeholder (bearing.md §4.5 [M]): Tu, Shao & Mechefske 2012; \
+const TRACTION_SRC: &str = "UNVERIFIED placeholder (docs/bearing.md §4.5 [M]): Tu, Shao & Mechefske 2012; \
      Liu, Chen et al. 2021, not checked against the originals";
 
 crate::param_table! {
@@ -31,7 +31,7 @@ crate::param_table! {
         /// Palmgren line contact for L_we, both contacts in series
         contact_stiffness_n_per_m10_9: f64 = 0.0 => "contact_stiffness_n_m10_9"
             via "crate::params::units::si" ["N/m^(10/9)"] (>= 0.0, <= 1e13)
-            "0 = derived: Palmgren line contact (bearing.md §4.1-4.2)";
+            "0 = derived: Palmgren line contact (docs/bearing.md §4.1-4.2)";
         /// Traction curve mu(dV) = (a + b dV) exp(-c dV) + d with a = -d: coefficient b
         traction_b_s_per_m: f64 = 22.0 => "traction_b_s_m" via "crate::params::units::si" ["s/m"]
             (>= 0.0, <= 1e4) TRACTION_SRC;
@@ -44,24 +44,24 @@ crate::param_table! {
         /// Circumferential pocket clearance (total play of a roller in its pocket)
         pocket_clearance_m: f64 = 0.2e-3 => "pocket_clearance_mm" via "crate::params::units::mm"
             ["mm"] (>= 0.0, <= 5.0)
-            "estimate: middle of 0.1-0.3 mm for machined cages of this size (bearing.md §4.6)";
+            "estimate: middle of 0.1-0.3 mm for machined cages of this size (docs/bearing.md §4.6)";
         /// Roller–pocket contact stiffness K_c (linear)
         pocket_stiffness_n_per_m: f64 = 5e7 => "pocket_stiffness_n_m" via "crate::params::units::si"
             ["N/m"] (>= 0.0, <= 1e11)
-            "estimate: brass cage bar in bending in series with the line contact (bearing.md §4.6)";
+            "estimate: brass cage bar in bending in series with the line contact (docs/bearing.md §4.6)";
         /// Roller–pocket contact damping C_c; 0 = 2 zeta sqrt(K_c m_r) with zeta = 0.1
         pocket_damping_n_s_per_m: f64 = 0.0 => "pocket_damping_ns_m" via "crate::params::units::si"
-            ["N*s/m"] (>= 0.0, <= 1e6) "0 = derived, zeta = 0.1: estimate (bearing.md §4.6)";
+            ["N*s/m"] (>= 0.0, <= 1e6) "0 = derived, zeta = 0.1: estimate (docs/bearing.md §4.6)";
         /// Roller–pocket friction coefficient
         pocket_friction: f64 = 0.1 => "pocket_friction" via "crate::params::units::si" ["-"]
-            (>= 0.0, <= 1.0) "estimate (bearing.md §4.6: 0.05-0.1)";
+            (>= 0.0, <= 1.0) "estimate (docs/bearing.md §4.6: 0.05-0.1)";
         /// Sliding speed below which the pocket friction is regularised
         pocket_friction_regularisation_m_s: f64 = 0.01 => "pocket_friction_regularisation_m_s"
             via "crate::params::units::si" ["m/s"] (> 0.0, <= 10.0)
             "numerical choice: rollers normally slide at metres per second";
         /// Mass of one roller; 0 = steel cylinder of D_we and L_w
         roller_mass_kg: f64 = 0.0 => "roller_mass_kg" via "crate::params::units::si" ["kg"]
-            (>= 0.0, <= 100.0) "0 = derived (bearing.md §4.3)";
+            (>= 0.0, <= 100.0) "0 = derived (docs/bearing.md §4.3)";
         /// Moment of inertia of one roller about its axis; 0 = m_r D_we^2/8 (solid cylinder)
         roller_inertia_kg_m2: f64 = 0.0 => "roller_inertia_kg_m2" via "crate::params::units::si"
             ["kg*m^2"] (>= 0.0, <= 10.0) "0 = derived";

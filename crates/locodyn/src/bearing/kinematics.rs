@@ -1,8 +1,8 @@
 //! Pure-rolling kinematics of a radial roller bearing: cage and roller speeds and the
-//! characteristic defect frequencies (bearing.md §4.4; Harris & Kotzalas, Rolling Bearing
+//! characteristic defect frequencies (docs/bearing.md §4.4; Harris & Kotzalas, Rolling Bearing
 //! Analysis, kinematics chapter).
 //!
-//! Sign convention (MODEL.md §5): ring and cage angular speeds are positive in the same sense;
+//! Sign convention (docs/model.md §5): ring and cage angular speeds are positive in the same sense;
 //! the roller spin θ̇ is counted so that pure rolling at the inner contact reads
 //! (ω_i − σ̇_c)·R_i = θ̇·R_r and at the outer contact (σ̇_c − ω_o)·R_o = θ̇·R_r, with
 //! R_i = (D_pw − D_w)/2, R_o = (D_pw + D_w)/2 the raceway radii and R_r = D_w/2.
@@ -97,8 +97,8 @@ mod tests {
             .unwrap()
     }
 
-    /// NTN catalogue factors of NU 214 EG15 (bearing.md §3): FTF 0.4239, BPFO 7.206,
-    /// BPFI 9.794, 2·BSF 6.414 — VALIDATION.md "Bearing": within 0.1 %.
+    /// NTN catalogue factors of NU 214 EG15 (docs/bearing.md §3): FTF 0.4239, BPFO 7.206,
+    /// BPFI 9.794, 2·BSF 6.414 — docs/validation.md "Bearing": within 0.1 %.
     #[test]
     fn catalogue_frequency_factors_nu214eg15() {
         let k = KinematicFactors::from_geometry(&nu214());
@@ -115,7 +115,7 @@ mod tests {
         assert_eq!(KinematicFactors::from_geometry(&g2), k);
     }
 
-    /// Pure rolling: the spin satisfies both no-slip conditions of MODEL.md §5, for any
+    /// Pure rolling: the spin satisfies both no-slip conditions of docs/model.md §5, for any
     /// combination of ring speeds (checks the cage and spin formulas against each other).
     #[test]
     fn pure_rolling_has_zero_slip_at_both_contacts() {
@@ -136,7 +136,7 @@ mod tests {
     }
 
     /// Outer ring rotating, inner fixed: FTF = f_o(1 + γ)/2 and the pass frequencies follow
-    /// the relative speed (bearing.md §4.4).
+    /// the relative speed (docs/bearing.md §4.4).
     #[test]
     fn outer_ring_rotation() {
         let g = nu214();

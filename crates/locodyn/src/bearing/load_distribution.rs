@@ -1,6 +1,6 @@
 //! Static load distribution of a radial roller bearing with rigid rings: roller–raceway line
 //! contacts Q = K_e·δ^(10/9), diametral clearance, a radial load in any direction of the bearing
-//! plane (bearing.md §4.1–4.3, MODEL.md §5).
+//! plane (docs/bearing.md §4.1–4.3, docs/model.md §5).
 //!
 //! Geometry of the plane: roller j sits at azimuth ψ_j = ψ_0 + 2π·j/Z, measured from the +x
 //! axis towards +z. For an inner-ring displacement (x, z) relative to the outer ring the roller's
@@ -22,28 +22,28 @@ pub fn stiffness_mm_to_si() -> f64 {
 /// Palmgren's empirical steel line-contact stiffness of ONE roller–raceway contact, N/m^(10/9):
 /// δ = 3.84·10⁻⁵·Q^0.9/l^0.8 (δ mm, Q N, l mm) inverted to Q = K·δ^(10/9),
 /// K = (l^0.8/3.84·10⁻⁵)^(10/9) ≈ 8.08·10⁴·l^(8/9) N/mm^(10/9) (Harris & Kotzalas, Rolling Bearing
-/// Analysis, line-contact deformation; bearing.md §4.1). `length_m` is the contact length, m.
+/// Analysis, line-contact deformation; docs/bearing.md §4.1). `length_m` is the contact length, m.
 pub fn palmgren_contact_stiffness(length_m: f64) -> f64 {
     let l_mm = length_m * 1e3;
     (l_mm.powf(0.8) / 3.84e-5).powf(LINE_CONTACT_EXPONENT) * stiffness_mm_to_si()
 }
 
 /// Two contacts with Q = K_i·δ_i^n = K_o·δ_o^n in series (n = 10/9), N/m^(10/9):
-/// K_e = [K_i^(−1/n) + K_o^(−1/n)]^(−n) (bearing.md §4.2).
+/// K_e = [K_i^(−1/n) + K_o^(−1/n)]^(−n) (docs/bearing.md §4.2).
 pub fn series_stiffness(k_inner: f64, k_outer: f64) -> f64 {
     let n = LINE_CONTACT_EXPONENT;
     (k_inner.powf(-1.0 / n) + k_outer.powf(-1.0 / n)).powf(-n)
 }
 
 /// Palmgren roller stiffness (inner and outer contact in series, equal lengths), N/m^(10/9):
-/// K_e = 2^(−10/9)·K ≈ 3.74·10⁴·l^(8/9) N/mm^(10/9) (bearing.md §4.2).
+/// K_e = 2^(−10/9)·K ≈ 3.74·10⁴·l^(8/9) N/mm^(10/9) (docs/bearing.md §4.2).
 pub fn palmgren_roller_stiffness(length_m: f64) -> f64 {
     let k = palmgren_contact_stiffness(length_m);
     series_stiffness(k, k)
 }
 
 /// ISO/TS 16281 roller stiffness (both contacts in series, steel), N/m^(10/9):
-/// c_L = 35 948·L_we^(8/9) N/mm^(10/9) with L_we in mm (bearing.md §2 item 2).
+/// c_L = 35 948·L_we^(8/9) N/mm^(10/9) with L_we in mm (docs/bearing.md §2 item 2).
 pub fn iso16281_roller_stiffness(length_m: f64) -> f64 {
     35_948.0 * (length_m * 1e3).powf(8.0 / 9.0) * stiffness_mm_to_si()
 }
@@ -51,7 +51,7 @@ pub fn iso16281_roller_stiffness(length_m: f64) -> f64 {
 /// Which roller stiffness K_e to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum StiffnessModel {
-    /// ISO/TS 16281: 35 948·L_we^(8/9) N/mm^(10/9) (the value of the bearing.md §5.4 table).
+    /// ISO/TS 16281: 35 948·L_we^(8/9) N/mm^(10/9) (the value of the docs/bearing.md §5.4 table).
     #[default]
     Iso16281,
     /// Palmgren's empirical formula, two contacts in series (4 % stiffer than ISO/TS).
@@ -305,7 +305,7 @@ impl StaticLoadDistribution {
     }
 
     /// Solves for a radial load of magnitude `radial_n` (N) with roller 0 on the load line (the
-    /// convention of bearing.md §5.4); returns the roller loads (allocates the result).
+    /// convention of docs/bearing.md §5.4); returns the roller loads (allocates the result).
     pub fn solve_radial(&self, radial_n: f64) -> Result<(Equilibrium, Vec<f64>)> {
         if !(radial_n.is_finite() && radial_n >= 0.0) {
             return Err(Error::invalid(
@@ -332,14 +332,14 @@ mod tests {
             .unwrap()
     }
 
-    /// bearing.md §4.1–4.2: Palmgren K ≈ 8.08·10⁴·l^(8/9) N/mm^(10/9); NU 214 EG15 (l = 14.4 mm):
+    /// docs/bearing.md §4.1–4.2: Palmgren K ≈ 8.08·10⁴·l^(8/9) N/mm^(10/9); NU 214 EG15 (l = 14.4 mm):
     /// K = 8.63·10⁵, K_e = 4.00·10⁵ (Palmgren), 3.85·10⁵ (ISO/TS) N/mm^(10/9).
     #[test]
     fn palmgren_and_iso_stiffness_values() {
         let si = stiffness_mm_to_si();
         let l = 14.4e-3;
         let k = palmgren_contact_stiffness(l) / si;
-        // bearing.md rounds the coefficient (1/3.84e-5)^(10/9) = 8.059e4 up to 8.08e4.
+        // docs/bearing.md rounds the coefficient (1/3.84e-5)^(10/9) = 8.059e4 up to 8.08e4.
         assert!((k / (8.059e4 * 14.4f64.powf(8.0 / 9.0)) - 1.0).abs() < 2e-4);
         assert!((k / 8.63e5 - 1.0).abs() < 2e-3, "K = {k}");
         assert!((palmgren_roller_stiffness(l) / si / 4.00e5 - 1.0).abs() < 3e-3);
@@ -348,7 +348,7 @@ mod tests {
         assert!((series_stiffness(1.0, 1.0) - 2f64.powf(-10.0 / 9.0)).abs() < 1e-15);
     }
 
-    /// bearing.md §5.4 (K_e = 35 948·14.4^(8/9) N/mm^(10/9), F_r = 10 kN, roller at ψ = 0):
+    /// docs/bearing.md §5.4 (K_e = 35 948·14.4^(8/9) N/mm^(10/9), F_r = 10 kN, roller at ψ = 0):
     /// clearance 0 / 0.02 / 0.05 mm → δ_r 0.0104 / 0.0226 / 0.0395 mm,
     /// Q_max 2 405 / 2 984 / 3 494 N, Q_max·Z/F_r 4.09 / 5.07 / 5.94.
     #[test]
@@ -379,7 +379,7 @@ mod tests {
         }
     }
 
-    /// Stribeck/NSK (bearing.md §3): zero clearance line contact, Q_max ≈ 4.08·F_r/Z with a
+    /// Stribeck/NSK (docs/bearing.md §3): zero clearance line contact, Q_max ≈ 4.08·F_r/Z with a
     /// roller on the load line; with the load between two rollers the factor is lower for few
     /// rollers and tends to the same 4.08 as Z grows.
     #[test]
@@ -439,7 +439,7 @@ mod tests {
         assert!(eq0.displacement_z_m.abs() > 0.0);
     }
 
-    /// VALIDATION.md "Bearing": with clearance the load zone narrows and the factor grows.
+    /// docs/validation.md "Bearing": with clearance the load zone narrows and the factor grows.
     #[test]
     fn clearance_narrows_the_load_zone() {
         let mut last_factor = 0.0;

@@ -1,6 +1,6 @@
 //! Bearing presets with their sources, and the ISO 5753-1 radial internal clearance groups.
 //!
-//! The two NTN EG15 rows are catalogue data with published internal geometry (bearing.md §3,
+//! The two NTN EG15 rows are catalogue data with published internal geometry (docs/bearing.md §3,
 //! **[V]**: our ISO 281 / ISO 76 ratings reproduce the catalogue within 0.3 %). The drive-end
 //! size classes are **estimates**: no published internal geometry was found, so their geometry
 //! is scaled from the envelope by the proportions of the NU 214 EG15 / NU 2214 EG15 roller set
@@ -52,11 +52,11 @@ pub struct BearingPreset {
 
 const NTN_SOURCE: &str = "NTN catalogue (EG15 high-capacity design): envelope, ratings, speeds; \
      internal geometry (Z, Dw, Lw, Lwe, Dpw) as published in a public NTN data set; \
-     bearing.md §3 [V]";
+     docs/bearing.md §3 [V]";
 
 const ESTIMATE_SOURCE: &str = "ESTIMATE: ISO 15 envelope; internal geometry scaled from the \
      NU 214 EG15 / NU 2214 EG15 roller set by `estimate_from_envelope` (no published internal \
-     geometry found, bearing.md §6); ratings are ISO 281 of this estimate, not a catalogue";
+     geometry found, docs/bearing.md §6); ratings are ISO 281 of this estimate, not a catalogue";
 
 /// All presets.
 pub const PRESETS: &[BearingPreset] = &[
@@ -263,7 +263,7 @@ impl FromStr for ClearanceClass {
 
 /// Radial internal clearance of cylindrical roller bearings with cylindrical bore, unmounted,
 /// µm: rows (d over, d incl, [C2, CN, C3, C4, C5] as (min, max)). ISO 5753-1 values as carried in
-/// a public data set, bearing.md §3 **[S]**.
+/// a public data set, docs/bearing.md §3 **[S]**.
 type ClearanceRow = (f64, f64, [(f64, f64); 5]);
 
 const CLEARANCE_TABLE_UM: [ClearanceRow; 5] = [
@@ -326,7 +326,7 @@ const CLEARANCE_TABLE_UM: [ClearanceRow; 5] = [
 
 /// Unmounted radial internal clearance range (min, max) of a clearance group for bore d, µm.
 /// The table covers 50 < d ≤ 140 mm. The *operating* clearance after fits and thermal effects is
-/// smaller (typically 20–50 µm for traction motors, bearing.md §3 **[E]**).
+/// smaller (typically 20–50 µm for traction motors, docs/bearing.md §3 **[E]**).
 pub fn radial_clearance_range_um(bore_mm: f64, class: ClearanceClass) -> Result<(f64, f64)> {
     let idx = class as usize;
     CLEARANCE_TABLE_UM
@@ -429,7 +429,7 @@ mod tests {
         assert!((lw2 - 23.0).abs() < 1e-9 && (lwe2 - 21.2).abs() < 0.11);
     }
 
-    /// ISO 5753-1 (bearing.md §3): C3 for d = 70 mm is 65–100 µm, mid 82.5 µm; d = 90 mm C3
+    /// ISO 5753-1 (docs/bearing.md §3): C3 for d = 70 mm is 65–100 µm, mid 82.5 µm; d = 90 mm C3
     /// 75–110 µm.
     #[test]
     fn clearance_groups() {

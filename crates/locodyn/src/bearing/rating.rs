@@ -9,10 +9,10 @@ use super::BearingGeometry;
 use crate::{Error, Result};
 
 /// Rating factor b_m for radial cylindrical (and tapered, machined-ring needle) roller bearings,
-/// dimensionless (ISO 281:2007 Table 6; reproduces NTN EG15 catalogue C, bearing.md §1.1, §3).
+/// dimensionless (ISO 281:2007 Table 6; reproduces NTN EG15 catalogue C, docs/bearing.md §1.1, §3).
 pub const B_M_RADIAL_CYLINDRICAL: f64 = 1.1;
 
-/// ISO 281:2007 f_c for radial roller bearings at γ = 0.01, 0.02, …, 0.30 (bearing.md §1.2).
+/// ISO 281:2007 f_c for radial roller bearings at γ = 0.01, 0.02, …, 0.30 (docs/bearing.md §1.2).
 const FC_TABLE: [f64; 30] = [
     52.1, 60.8, 66.5, 70.7, 74.1, 76.9, 79.2, 81.2, 82.8, 84.2, // 0.01 … 0.10
     85.4, 86.4, 87.1, 87.7, 88.2, 88.5, 88.7, 88.8, 88.8, 88.7, // 0.11 … 0.20
@@ -44,7 +44,7 @@ pub fn fc_radial_roller(gamma: f64) -> Result<f64> {
 
 /// Closed form behind the f_c table (ISO/TR 1281-1 derivation, λν = 0.83), dimensionless.
 ///
-/// Informative only: it reproduces every table entry to ±0.05 (bearing.md §1.2); ratings use
+/// Informative only: it reproduces every table entry to ±0.05 (docs/bearing.md §1.2); ratings use
 /// the normative table ([`fc_radial_roller`]).
 pub fn fc_radial_roller_closed_form(gamma: f64) -> f64 {
     let lambda_nu = 0.83;
@@ -126,7 +126,7 @@ impl Ratings {
 /// ISO 281 dynamic equivalent radial load of a single-row radial roller bearing, N.
 ///
 /// α = 0 (NU, N, NJ without axial load): P = F_r **[S]**. α ≠ 0 (ISO 281 general radial roller
-/// bearings, bearing.md §1.4 **[M]**): e = 1.5·tan α; F_a/F_r ≤ e → P = F_r, otherwise
+/// bearings, docs/bearing.md §1.4 **[M]**): e = 1.5·tan α; F_a/F_r ≤ e → P = F_r, otherwise
 /// P = 0.4·F_r + 0.4·cot α·F_a. `radial_n` F_r ≥ 0 and `axial_n` F_a ≥ 0 in N, α in rad.
 pub fn equivalent_radial_load_n(radial_n: f64, axial_n: f64, contact_angle_rad: f64) -> f64 {
     if contact_angle_rad <= 0.0 || axial_n <= 0.0 {
@@ -145,7 +145,7 @@ mod tests {
     use super::*;
     use crate::bearing::presets::preset;
 
-    /// bearing.md §1.2: the closed form reproduces every table entry to ±0.05.
+    /// docs/bearing.md §1.2: the closed form reproduces every table entry to ±0.05.
     #[test]
     fn fc_table_matches_iso_tr_1281_closed_form() {
         for k in 1..=30 {
@@ -167,8 +167,8 @@ mod tests {
         assert!(fc_radial_roller(f64::NAN).is_err());
     }
 
-    /// NTN catalogue, bearing.md §3: NU 214 EG15 C_r 119 kN, C_0r 137 kN, C_u 16.7 kN;
-    /// VALIDATION.md "Bearing": C, C_0 within 1 %, C_u within 0.5 %.
+    /// NTN catalogue, docs/bearing.md §3: NU 214 EG15 C_r 119 kN, C_0r 137 kN, C_u 16.7 kN;
+    /// docs/validation.md "Bearing": C, C_0 within 1 %, C_u within 0.5 %.
     #[test]
     fn iso281_catalogue_nu214eg15() {
         let p = preset("NU214EG15").unwrap();
@@ -192,7 +192,7 @@ mod tests {
         assert!((fatigue_load_limit_n(137e3, 98.5) / 16.7e3 - 1.0).abs() < 0.005);
     }
 
-    /// NTN catalogue, bearing.md §3: NU 2214 EG15 C_r 160 kN, C_0r 202 kN, C_u 24.6 kN.
+    /// NTN catalogue, docs/bearing.md §3: NU 2214 EG15 C_r 160 kN, C_0r 202 kN, C_u 24.6 kN.
     #[test]
     fn iso281_catalogue_nu2214eg15() {
         let p = preset("NU2214EG15").unwrap();

@@ -3,7 +3,7 @@
 //! μ(ΔV) = sgn(ΔV)·[(a + b·|ΔV|)·e^(−c·|ΔV|) + d], ΔV the slip velocity (m/s) of the race surface
 //! relative to the roller surface at the contact. The form is the one of the source paper
 //! (Guo et al. 2021, eq. for μ; its minus sign was lost in the text conversion) and of the
-//! skidding literature it cites. Constraints (`bearing.md` §4.5): μ(0) = a + d = 0 (pure
+//! skidding literature it cites. Constraints (`docs/bearing.md` §4.5): μ(0) = a + d = 0 (pure
 //! rolling transmits no traction), so a = −d; μ(∞) = d, the limiting traction; the peak lies at
 //! ΔV* = 1/c − a/b. The function is odd, continuous, and its slope μ'(ΔV) = [b − c·(a + b|ΔV|)]·
 //! e^(−c|ΔV|) is even and continuous, which the linearly implicit roller step relies on.
@@ -25,7 +25,7 @@ impl TractionCurve {
     /// Placeholder set a = −0.1, b = 22 s/m, c = 77 s/m, d = 0.1 (ΔV in m/s).
     ///
     /// **Unverified**: recalled from memory of Tu, Shao & Mechefske (J. Mech. Sci. Technol. 2012)
-    /// and Liu, Chen et al. (MSSP 2021), not checked against the originals (`bearing.md` §4.5,
+    /// and Liu, Chen et al. (MSSP 2021), not checked against the originals (`docs/bearing.md` §4.5,
     /// tag \[M\]). It gives μ(0) = 0, a slope 29.7 s/m at zero slip, a peak μ ≈ 0.174 at
     /// ΔV ≈ 0.018 m/s and μ → 0.1 at large slip. Replace it by measured values when available.
     pub fn placeholder() -> Self {
@@ -47,7 +47,7 @@ impl TractionCurve {
         }
     }
 
-    /// Builds a curve from its four coefficients and checks the constraints of `bearing.md` §4.5.
+    /// Builds a curve from its four coefficients and checks the constraints of `docs/bearing.md` §4.5.
     ///
     /// * `a` — dimensionless, must equal −`d` (so that μ(0) = 0), relative tolerance 1e−9;
     /// * `b_s_per_m` — s/m, ≥ 0;
@@ -69,7 +69,7 @@ impl TractionCurve {
                 "traction.a",
                 a,
                 format!(
-                    "a must equal −d = {} so that μ(0) = a + d = 0 (bearing.md §4.5; dimensionless)",
+                    "a must equal −d = {} so that μ(0) = a + d = 0 (docs/bearing.md §4.5; dimensionless)",
                     -d
                 ),
             ));
@@ -230,7 +230,7 @@ impl Default for TractionCurve {
 mod tests {
     use super::*;
 
-    /// bearing.md §4.5 constraints and the quoted figures of the placeholder set:
+    /// docs/bearing.md §4.5 constraints and the quoted figures of the placeholder set:
     /// μ(0) = 0, μ(∞) = d, μ_max ≈ 0.174 at ΔV ≈ 0.018 m/s.
     #[test]
     fn placeholder_matches_bearing_md_4_5_figures() {

@@ -114,10 +114,10 @@ crate::param_table! {
         /// Tread type for the Hertz constant: conical (G = 4.57 R^-0.149 1e-8) or worn
         /// (G = 3.86 R^-0.115 1e-8)
         tread: Tread = Tread::Conical => "tread" via "crate::params::units::si" ["-"] (-)
-            "Zhai's model (dynamics.md §2.3) [C]";
+            "Zhai's model (docs/dynamics.md §2.3) [C]";
         /// Hertz contact constant G; 0 = from the tread formula
         hertz_constant_m_n23: f64 = 0.0 => "hertz_constant_m_n23" via "crate::params::units::si"
-            ["m/N^(2/3)"] (>= 0.0, <= 1e-6) "dynamics.md §2.3";
+            ["m/N^(2/3)"] (>= 0.0, <= 1e-6) "docs/dynamics.md §2.3";
     }
 }
 
@@ -131,19 +131,19 @@ crate::param_table! {
         /// PSD with kind = spectrum: fra-1 ... fra-6, german-low, german-high, chinese-trunk,
         /// chinese-trunk-right, chinese-cwr60-left, chinese-cwr60-right
         spectrum: String = "fra-6".into() => "spectrum" via "crate::params::units::si" ["-"] (-)
-            "FRA class 6 (dynamics.md §5.1 [C])";
+            "FRA class 6 (docs/dynamics.md §5.1 [C])";
         /// Shortest wavelength of the random sample
         min_wavelength_m: f64 = 1.0 => "min_wavelength_m" via "crate::params::units::si" ["m"]
-            (> 0.01, <= 1000.0) "dynamics.md §5.4: 0.5-50 m or 1-50 m common";
+            (> 0.01, <= 1000.0) "docs/dynamics.md §5.4: 0.5-50 m or 1-50 m common";
         /// Longest wavelength of the random sample
         max_wavelength_m: f64 = 50.0 => "max_wavelength_m" via "crate::params::units::si" ["m"]
-            (> 0.01, <= 1000.0) "dynamics.md §5.4";
+            (> 0.01, <= 1000.0) "docs/dynamics.md §5.4";
         /// Seed of the ChaCha random generator
         seed: u64 = 1 => "seed" via "crate::params::units::si" ["-"]
             (>= 0.0, <= 1.8446744073709552e19) "-";
         /// Fade-in length at the start of the track
         fade_in_m: f64 = 20.0 => "fade_in_m" via "crate::params::units::si" ["m"]
-            (>= 0.0, <= 1e5) "estimate (dynamics.md §5.4 ramps the first 10-20 %)";
+            (>= 0.0, <= 1e5) "estimate (docs/dynamics.md §5.4 ramps the first 10-20 %)";
         /// Measured profile with kind = measured: CSV, columns position m, elevation m (down),
         /// relative to the case file
         file: String = String::new() => "file" via "crate::params::units::si" ["-"] (-) "-";
@@ -169,13 +169,13 @@ crate::param_table! {
         wheel: usize = 1 => "wheel" via "crate::params::units::si" ["-"] (>= 1.0, <= 64.0) "-";
         /// rounded-flat (haversine), chord-flat (fresh) or polygon
         kind: DefectKind = DefectKind::RoundedFlat => "kind" via "crate::params::units::si" ["-"]
-            (-) "MODEL.md §3.2";
+            (-) "docs/model.md §3.2";
         /// Flat length; 0 = no flat (a healthy wheel: the model builder skips it)
         length_mm: f64 = 30.0 => "length_mm" via "crate::params::units::si" ["mm"]
             (>= 0.0, <= 200.0) "paper §3: 30 mm";
         /// Flat depth; 0 = from the length (L^2/16R rounded, sagitta chord)
         depth_mm: f64 = 0.0 => "depth_mm" via "crate::params::units::si" ["mm"] (>= 0.0, <= 10.0)
-            "dynamics.md §2.4 [M]";
+            "docs/dynamics.md §2.4 [M]";
         /// Wheel rotation angle at which the flat's leading edge reaches the rail
         start_angle_deg: f64 = 90.0 => "start_angle_deg" via "crate::params::units::si" ["deg"]
             (>= -360000.0, <= 360000.0) "estimate";

@@ -1,4 +1,4 @@
-//! Longitudinal wheel–rail creep force for the planar model (dynamics.md §6).
+//! Longitudinal wheel–rail creep force for the planar model (docs/dynamics.md §6).
 //!
 //! Creepage ξ = (V − ω·R)/V (V forward speed of the wheel centre, ω·R the circumferential speed
 //! of the tread). Traction makes ξ < 0 and the rail pushes the wheel forward; the force on the
@@ -36,7 +36,7 @@ pub struct CreepParams {
 }
 
 impl Default for CreepParams {
-    /// Steel wheel on a CN60 rail head (crown radius 0.3 m, dynamics.md §6.2 [M]); friction
+    /// Steel wheel on a CN60 rail head (crown radius 0.3 m, docs/dynamics.md §6.2 [M]); friction
     /// 0.3 (estimate: a typical locomotive adhesion level).
     fn default() -> Self {
         CreepParams {
@@ -79,7 +79,7 @@ impl CreepModel {
         let k_ab = k_c * k_c;
         let k_a = k_c * ratio.sqrt();
         // Kalker C11 fit by the aspect ratio g = a/b (Sebesan & Zakaria, as in Open Rails
-        // Axle.cs; dynamics.md §6.2 [C]).
+        // Axle.cs; docs/dynamics.md §6.2 [C]).
         let c11 = 0.32955 * ratio * ratio + 0.48538 * ratio + 3.4992;
         let shear_pa = p.youngs_modulus_pa / (2.0 * (1.0 + p.poisson_ratio));
         CreepModel {
@@ -125,7 +125,7 @@ impl CreepModel {
                     (0.3, 0.1, 0.30, 0.4, 0.2)
                 };
                 let mu = mu0 * ((1.0 - a_ratio) * (-b_s_m * slip_m_s).exp() + a_ratio);
-                // C = (3/8)(G/a)·C11 (dynamics.md §6.3); ε = (2/3)·C·π·a²·b/(Q·μ)·s.
+                // C = (3/8)(G/a)·C11 (docs/dynamics.md §6.3); ε = (2/3)·C·π·a²·b/(Q·μ)·s.
                 let a = self.k_a * normal_n.cbrt();
                 let ab = self.k_ab * n23;
                 let c = 0.375 * self.shear_pa / a * self.c11;

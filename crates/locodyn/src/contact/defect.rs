@@ -1,4 +1,4 @@
-//! Wheel defects as a radius reduction driven by the wheel's own rotation angle (MODEL.md §3.2).
+//! Wheel defects as a radius reduction driven by the wheel's own rotation angle (docs/model.md §3.2).
 //!
 //! A defect reduces the wheel radius at the contact by `Z_f(α)` (m), with α the wheel rotation
 //! angle (rad, positive rolling forward). The reduction enters the contact compression like a
@@ -23,7 +23,7 @@ pub enum WheelDefect {
     },
     /// Fresh (chord) flat: the wheel pivots over the flat's edges, centre drop
     /// `R·[1 − cos(φ0 − |θ|)]` for `|θ| ≤ φ0 = asin(L/2R)`, θ from the flat centre
-    /// (dynamics.md §2.4), scaled to the given depth (the geometric depth is `R(1 − cos φ0)`).
+    /// (docs/dynamics.md §2.4), scaled to the given depth (the geometric depth is `R(1 − cos φ0)`).
     ChordFlat {
         /// Flat length L (chord), m.
         length_m: f64,
@@ -43,7 +43,7 @@ pub enum WheelDefect {
     },
 }
 
-/// Depth of an edge-rounded flat from its length, D = L²/(16R) (dynamics.md §2.4 [M]), m.
+/// Depth of an edge-rounded flat from its length, D = L²/(16R) (docs/dynamics.md §2.4 [M]), m.
 pub fn rounded_flat_depth_m(length_m: f64, radius_m: f64) -> f64 {
     length_m * length_m / (16.0 * radius_m)
 }
@@ -184,7 +184,7 @@ mod tests {
 
     const R: f64 = 0.625;
 
-    /// MODEL.md §3.2 / VALIDATION.md "Flat geometry": x_L(0) = 0, x_L(2·asin(L/2R)) = L, depth
+    /// docs/model.md §3.2 / docs/validation.md "Flat geometry": x_L(0) = 0, x_L(2·asin(L/2R)) = L, depth
     /// D = L²/(16R) at the flat centre, zero outside, and the same value one revolution later.
     #[test]
     fn rounded_flat_geometry() {
@@ -192,7 +192,7 @@ mod tests {
         let d = rounded_flat_depth_m(l, R);
         assert!(
             (d - 0.16e-3).abs() < 1e-12,
-            "dynamics.md §2.4 example: 0.16 mm, got {d}"
+            "docs/dynamics.md §2.4 example: 0.16 mm, got {d}"
         );
         let w = WheelProfile::new(
             R,
@@ -216,7 +216,7 @@ mod tests {
     }
 
     /// Fresh flat: depth is the sagitta ≈ L²/(8R); the drop is V-shaped with its maximum at the
-    /// centre (dynamics.md §2.4).
+    /// centre (docs/dynamics.md §2.4).
     #[test]
     fn chord_flat_geometry() {
         let l = 0.04;

@@ -1,6 +1,6 @@
 //! Nonlinear Hertz wheel–rail normal contact, P = (δZ/G)^(3/2) for δZ > 0, else 0.
 //!
-//! G from the tread formulas used in Zhai's model (dynamics.md §2.3 [C]), R in m:
+//! G from the tread formulas used in Zhai's model (docs/dynamics.md §2.3 [C]), R in m:
 //! conical tread G = 4.57·R^(−0.149)·10⁻⁸, worn (LM) tread G = 3.86·R^(−0.115)·10⁻⁸, m/N^(2/3).
 
 use serde::{Deserialize, Serialize};
@@ -59,8 +59,8 @@ impl HertzContact {
 mod tests {
     use super::*;
 
-    /// VALIDATION.md "Wheel–rail contact": δ0 = G·P0^(2/3) = 0.10 mm for 122.6 kN, R = 0.625 m,
-    /// worn tread; dynamics.md §2.3 table (worn 0.101 mm, k_H 1.83e9; conical 0.121 mm, 1.52e9).
+    /// docs/validation.md "Wheel–rail contact": δ0 = G·P0^(2/3) = 0.10 mm for 122.6 kN, R = 0.625 m,
+    /// worn tread; docs/dynamics.md §2.3 table (worn 0.101 mm, k_H 1.83e9; conical 0.121 mm, 1.52e9).
     #[test]
     fn hertz_static_compression() {
         let worn = HertzContact {

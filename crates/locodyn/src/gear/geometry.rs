@@ -1,6 +1,6 @@
 //! Involute spur gear pair geometry (rack-generated teeth, ISO 53-type basic rack).
 //!
-//! Formulas: dynamics.md §4.1 and the standard involute relations (ISO 21771 notation):
+//! Formulas: docs/dynamics.md §4.1 and the standard involute relations (ISO 21771 notation):
 //! r = m z / 2, r_b = r cos α₀, r_a = r + (h_a* + x) m, r_f = r − (h_a* + c* − x) m,
 //! inv α_w = inv α₀ + 2 tan α₀ (x₁ + x₂)/(z₁ + z₂) for zero backlash, a_w cos α_w = a cos α₀.
 //!
@@ -85,7 +85,7 @@ pub struct GearPairParams {
 }
 
 impl GearPairParams {
-    /// HXD1C-class traction gear, all values estimates (dynamics.md §3.2–3.4):
+    /// HXD1C-class traction gear, all values estimates (docs/dynamics.md §3.2–3.4):
     /// module 8 mm (estimate: gear-case clearance of a 1.25 m wheel, §3.4), 23/120 teeth
     /// (inferred from the 680.5 Hz mesh frequency, §3.2), 20° (§3.4), h_a* = 1, c* = 0.25
     /// (ISO 53 profile A), face width 140 mm (estimate within §3.4's 120–150 mm), pinion bore
@@ -516,7 +516,7 @@ mod tests {
         }
     }
 
-    /// dynamics.md §3.2 / VALIDATION.md "Gear": ε = 1.731 for 23/120, 20°, h_a* = 1, c* = 0.25.
+    /// docs/dynamics.md §3.2 / docs/validation.md "Gear": ε = 1.731 for 23/120, 20°, h_a* = 1, c* = 0.25.
     #[test]
     fn contact_ratio_23_120_is_1_731() {
         let pair = GearPair::new(GearPairParams::hxd1c_estimate()).unwrap();
@@ -533,7 +533,7 @@ mod tests {
         assert_eq!(pair.normal_backlash_m, 0.0);
     }
 
-    /// Root circle below the base circle for z ≤ 41, above for z ≥ 42 at 20° (dynamics.md §4.1).
+    /// Root circle below the base circle for z ≤ 41, above for z ≥ 42 at 20° (docs/dynamics.md §4.1).
     #[test]
     fn root_base_switch_at_41_42_teeth() {
         let p = |z| GearPair::new(standard(z, 80)).unwrap();
@@ -649,7 +649,7 @@ mod tests {
         assert!(e.contains("centre_distance_m"), "{e}");
     }
 
-    /// 80 km/h, R = 0.6237 m: f_m = 680.5 Hz (MODEL.md §8 / dynamics.md §3.2).
+    /// 80 km/h, R = 0.6237 m: f_m = 680.5 Hz (docs/model.md §8 / docs/dynamics.md §3.2).
     #[test]
     fn mesh_frequency_matches_paper() {
         let pair = GearPair::new(GearPairParams::hxd1c_estimate()).unwrap();

@@ -18,7 +18,7 @@
 //!   the force of the pinion on the gear acts along n_f = t cos α_w − c sin α_w on the forward
 //!   (traction) flanks and along n_b = −t cos α_w − c sin α_w on the back (braking) flanks; both
 //!   push the gears apart.
-//! - Transmission error (dynamics.md §4.4): δ_r = r_b1 θ_p − r_b2 θ_g − e (e the error
+//! - Transmission error (docs/dynamics.md §4.4): δ_r = r_b1 θ_p − r_b2 θ_g − e (e the error
 //!   excitation, m), forward compression Δ_f = δ_r + (u_p − u_g)·n_f, back compression
 //!   Δ_b = −δ_r + (u_p − u_g)·n_b. With b the half backlash, the forward flanks touch when
 //!   Δ_f > b, the back flanks when Δ_b > b; inside the backlash there is no force. In pure
@@ -255,7 +255,7 @@ impl GearMesh {
     }
 }
 
-/// Backlash function f(Δ) = Δ − b for Δ > b, 0 for |Δ| ≤ b, Δ + b for Δ < −b (dynamics.md §4.4);
+/// Backlash function f(Δ) = Δ − b for Δ > b, 0 for |Δ| ≤ b, Δ + b for Δ < −b (docs/dynamics.md §4.4);
 /// `delta_m` and `half_backlash_m` in m.
 #[inline]
 pub fn backlash_function(delta_m: f64, half_backlash_m: f64) -> f64 {
@@ -291,7 +291,7 @@ pub fn line_force(
 }
 
 /// Equivalent mass of the torsional mesh m_e = I_p I_g / (I_p r_b2² + I_g r_b1²), kg
-/// (dynamics.md §4.4); inertias in kg·m², base radii in m.
+/// (docs/dynamics.md §4.4); inertias in kg·m², base radii in m.
 pub fn equivalent_mass(
     pinion_inertia_kg_m2: f64,
     gear_inertia_kg_m2: f64,
@@ -316,7 +316,7 @@ pub fn equivalent_mass(
     Ok(ip * ig / (ip * gear_base_radius_m.powi(2) + ig * pinion_base_radius_m.powi(2)))
 }
 
-/// Mesh damping c_m = 2ζ √(k̄_m m_e), N·s/m (dynamics.md §4.4; ζ ≈ 0.03–0.17, 0.07–0.1 typical
+/// Mesh damping c_m = 2ζ √(k̄_m m_e), N·s/m (docs/dynamics.md §4.4; ζ ≈ 0.03–0.17, 0.07–0.1 typical
 /// [M]). `damping_ratio` ζ in [0, 1], `mean_stiffness_n_m` k̄_m in N/m, `equivalent_mass_kg` m_e
 /// in kg.
 pub fn mesh_damping(
@@ -367,7 +367,7 @@ mod tests {
         }
     }
 
-    /// dynamics.md §4.4 / VALIDATION.md "Gear": zero inside the backlash, side change beyond it.
+    /// docs/dynamics.md §4.4 / docs/validation.md "Gear": zero inside the backlash, side change beyond it.
     #[test]
     fn backlash_dead_zone_and_side_change() {
         let b = 0.1e-3;
@@ -410,7 +410,7 @@ mod tests {
         assert!(f.gear_torque_nm < 0.0 && f.pinion_torque_nm > 0.0);
     }
 
-    /// Static equilibrium (VALIDATION.md "Whole system"): a pinion torque T is balanced by the
+    /// Static equilibrium (docs/validation.md "Whole system"): a pinion torque T is balanced by the
     /// mesh when F·r_b1 = T, at the transmission error δ = b + F/k_m.
     #[test]
     fn static_torque_balance() {
@@ -418,7 +418,7 @@ mod tests {
         let tvms = MeshStiffness::new(&p, &TvmsOptions::default()).unwrap();
         let b = 0.05e-3;
         let mesh = GearMesh::new(&p, 0.1, b, 5e3).unwrap();
-        let torque = 6.5e3; // dynamics.md §3.3, 80 km/h at full power
+        let torque = 6.5e3; // docs/dynamics.md §3.3, 80 km/h at full power
         let theta_g = 3.7;
         let rp = p.pinion.base_radius_m;
         let rg = p.gear.base_radius_m;

@@ -4,8 +4,8 @@
 
 use super::geometry::GearPairParams;
 
-const EST_DYN34: &str = "estimate: gear-case clearance of a 1.25 m wheel (dynamics.md §3.4)";
-const MESH_FREQ: &str = "inferred from the 680.5 Hz mesh frequency (dynamics.md §3.2)";
+const EST_DYN34: &str = "estimate: gear-case clearance of a 1.25 m wheel (docs/dynamics.md §3.4)";
+const MESH_FREQ: &str = "inferred from the 680.5 Hz mesh frequency (docs/dynamics.md §3.2)";
 
 crate::param_table! {
     /// The traction gear pair (SI inside). Defaults: the HXD1C-class estimate.
@@ -21,7 +21,7 @@ crate::param_table! {
             (>= 5, <= 1000) MESH_FREQ;
         /// Pressure angle of the basic rack
         pressure_angle_rad: f64 = 20f64.to_radians() => "pressure_angle_deg"
-            via "crate::params::units::deg" ["deg"] (>= 10.0, <= 35.0) "dynamics.md §3.4";
+            via "crate::params::units::deg" ["deg"] (>= 10.0, <= 35.0) "docs/dynamics.md §3.4";
         /// Addendum coefficient h_a*
         addendum_coeff: f64 = 1.0 => "addendum_coefficient" via "crate::params::units::si" ["-"]
             (>= 0.5, <= 1.5) "ISO 53 profile A";
@@ -30,7 +30,7 @@ crate::param_table! {
             (>= 0.1, <= 0.6) "ISO 53 profile A";
         /// Face width
         face_width_m: f64 = 0.140 => "face_width_mm" via "crate::params::units::mm" ["mm"]
-            (> 1.0, <= 2000.0) "estimate within 120-150 mm (dynamics.md §3.4)";
+            (> 1.0, <= 2000.0) "estimate within 120-150 mm (docs/dynamics.md §3.4)";
         /// Pinion bore radius (motor shaft seat); must stay below the root radius
         bore_radius_pinion_m: f64 = 0.050 => "pinion_bore_radius_mm"
             via "crate::params::units::mm" ["mm"] (> 0.0, <= 1000.0)
@@ -57,7 +57,7 @@ crate::param_table! {
             (>= 0.0, <= 2.0) "estimate";
         /// Mesh damping ratio
         mesh_damping_ratio: f64 = 0.07 => "mesh_damping_ratio" via "crate::params::units::si" ["-"]
-            (>= 0.0, <= 1.0) "dynamics.md §4.4 [M]: 0.07-0.1 typical";
+            (>= 0.0, <= 1.0) "docs/dynamics.md §4.4 [M]: 0.07-0.1 typical";
         /// Tooth profile waviness amplitude of every pinion tooth (load sharing, Chen et al.
         /// 2020); 0 = ideal involutes
         profile_waviness_m: f64 = 0.0 => "profile_waviness_um" via "crate::params::units::um" ["um"]

@@ -1,13 +1,13 @@
 //! Time-varying mesh stiffness (TVMS) by the potential-energy method.
 //!
-//! Per tooth (Yang & Lin 1987, Tian 2004, Chen & Shao 2011; dynamics.md §4.2): bending, shear
+//! Per tooth (Yang & Lin 1987, Tian 2004, Chen & Shao 2011; docs/dynamics.md §4.2): bending, shear
 //! and axial compressive compliance of the tooth as a non-uniform cantilever on its involute
 //! profile, plus a rectangular segment from the base circle down to the root circle when the root
 //! lies below the base circle (z ≤ 41 at 20°), or the involute cut at the root circle
 //! (α₃ = α₂ − √((r_f/r_b)² − 1)) when it lies above; the fillet-foundation (gear body) compliance
 //! of Sainsot, Velex & Duverger (2004, J. Mech. Des. 126:748) with its polynomial fit
-//! (dynamics.md §4.3). Per pair: the Hertzian stiffness k_h = πEL/(4(1 − ν²)) in series with both
-//! teeth. The mesh stiffness is the sum over the pairs in contact (dynamics.md §4.4). Each pair
+//! (docs/dynamics.md §4.3). Per pair: the Hertzian stiffness k_h = πEL/(4(1 − ν²)) in series with both
+//! teeth. The mesh stiffness is the sum over the pairs in contact (docs/dynamics.md §4.4). Each pair
 //! carries its own fillet-foundation term (the usual choice; the coupling of adjacent loaded
 //! teeth through the rim, e.g. Xie et al. 2018, is not modelled, which makes the double-pair
 //! stiffness slightly high).
@@ -33,7 +33,7 @@ pub const MAX_PAIRS: usize = 4;
 
 /// Sainsot, Velex & Duverger (2004) fit coefficients [A, B, C, D, E, F] of
 /// X*(h_f, θ_f) = A/θ_f² + B h_f² + C h_f/θ_f + D/θ_f + E h_f + F, rows L*, M*, P*, Q*
-/// (dynamics.md §4.3, [C2]).
+/// (docs/dynamics.md §4.3, [C2]).
 const SAINSOT: [[f64; 6]; 4] = [
     [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
     [60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086],
@@ -77,7 +77,7 @@ pub struct PairStiffness {
 }
 
 /// Hertzian stiffness of a line contact, same material both sides: πEL/(4(1 − ν²)), N/m
-/// (dynamics.md §4.2; load-independent form of Yang & Sun 1985).
+/// (docs/dynamics.md §4.2; load-independent form of Yang & Sun 1985).
 pub fn hertz_stiffness(params: &GearPairParams) -> f64 {
     PI * params.youngs_modulus_pa * params.face_width_m
         / (4.0 * (1.0 - params.poisson_ratio.powi(2)))
@@ -632,7 +632,7 @@ pub struct LoadSharing {
     pub loaded_pairs: usize,
 }
 
-/// Solves Σ k_i·max(0, δ − e_i) = F for δ (dynamics.md §4.4, after Chen et al. 2020).
+/// Solves Σ k_i·max(0, δ − e_i) = F for δ (docs/dynamics.md §4.4, after Chen et al. 2020).
 ///
 /// The left side is convex, piecewise linear and non-decreasing in δ; Newton's method started at
 /// the first breakpoint overshoots once, then descends monotonically and lands exactly on the
@@ -797,7 +797,7 @@ impl LoadedMeshTable {
     }
 }
 
-/// ISO 6336-1 method B stiffness estimate of a spur pair (dynamics.md §4.5).
+/// ISO 6336-1 method B stiffness estimate of a spur pair (docs/dynamics.md §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Iso6336Stiffness {
     /// Flexibility q′ of a single pair, mm·µm/N.
@@ -812,8 +812,8 @@ pub struct Iso6336Stiffness {
 
 /// ISO 6336-1 method B: q′ = C₁ + C₂/z₁ + C₃/z₂ + C₄x₁ + C₅x₁/z₁ + C₆x₂ + C₇x₂/z₂ + C₈x₁² + C₉x₂²
 /// (mm·µm/N), c′ = C_M C_R C_B c′_th with C_M = 0.8 and C_R = C_B = 1 (solid blanks, standard
-/// basic rack, as dynamics.md §4.5 uses), c_γ = c′(0.75 ε + 0.25). Coefficients C₁…C₃ from
-/// dynamics.md §4.5 [M]; the shift terms C₄…C₉ are from memory of ISO 6336-1 [M]; verify.
+/// basic rack, as docs/dynamics.md §4.5 uses), c_γ = c′(0.75 ε + 0.25). Coefficients C₁…C₃ from
+/// docs/dynamics.md §4.5 [M]; the shift terms C₄…C₉ are from memory of ISO 6336-1 [M]; verify.
 pub fn iso6336_stiffness(pair: &GearPair) -> Iso6336Stiffness {
     const C: [f64; 9] = [
         0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182,
@@ -859,7 +859,7 @@ mod tests {
         .unwrap()
     }
 
-    /// The three rows of dynamics.md §4.5: (pair, c′·b, c_γ·b). Modules and bores are not part of
+    /// The three rows of docs/dynamics.md §4.5: (pair, c′·b, c_γ·b). Modules and bores are not part of
     /// the ISO estimate; those below are plausible choices (8 DP for 19/48, as in the public
     /// 19/48, b = 16 mm examples; bores with h_f = r_f/r_int inside Sainsot's 1.4–7).
     fn iso_rows() -> Vec<(GearPair, f64, f64)> {
@@ -870,7 +870,7 @@ mod tests {
         ]
     }
 
-    /// ISO 6336-1 method B against the table of dynamics.md §4.5 (to its printed precision).
+    /// ISO 6336-1 method B against the table of docs/dynamics.md §4.5 (to its printed precision).
     #[test]
     fn iso6336_matches_reference_table() {
         for (p, single, mesh) in iso_rows() {
@@ -892,8 +892,8 @@ mod tests {
         }
     }
 
-    /// VALIDATION.md "Gear": mean potential-energy TVMS between 0.7 and 1.0 × the ISO 6336-1
-    /// estimate, for every row of dynamics.md §4.5.
+    /// docs/validation.md "Gear": mean potential-energy TVMS between 0.7 and 1.0 × the ISO 6336-1
+    /// estimate, for every row of docs/dynamics.md §4.5.
     #[test]
     fn mean_tvms_within_iso6336_band() {
         for (p, _, _) in iso_rows() {
@@ -929,7 +929,7 @@ mod tests {
         }
     }
 
-    /// Independent check of the closed-form integrands (dynamics.md §4.2): the beam energies
+    /// Independent check of the closed-form integrands (docs/dynamics.md §4.2): the beam energies
     /// ∫[cos α₁(y_L − y) − h_c sin α₁]²/(E I) dy, ∫1.2 cos² α₁/(G A) dy, ∫sin² α₁/(E A) dy
     /// evaluated on the Cartesian involute (point at roll t: radius r_b√(1 + t²), angle
     /// α₂ − inv(atan t) from the centreline) with composite Simpson in t and numerical dy/dt.
@@ -1022,7 +1022,7 @@ mod tests {
         }
     }
 
-    /// Hertzian stiffness πEL/(4(1 − ν²)) (dynamics.md §4.2): 2.489e10 N/m for E = 206 GPa,
+    /// Hertzian stiffness πEL/(4(1 − ν²)) (docs/dynamics.md §4.2): 2.489e10 N/m for E = 206 GPa,
     /// L = 140 mm, ν = 0.3.
     #[test]
     fn hertz_stiffness_closed_form() {
@@ -1031,7 +1031,7 @@ mod tests {
         assert!((k - 2.489e10).abs() < 1e7);
     }
 
-    /// dynamics.md §4.4 / VALIDATION.md "Gear": single/double-pair alternation with period
+    /// docs/dynamics.md §4.4 / docs/validation.md "Gear": single/double-pair alternation with period
     /// 1/f_m in time, double-pair share ε − 1, and higher stiffness in the double-pair zone.
     #[test]
     fn single_double_alternation_period_and_share() {

@@ -1,6 +1,6 @@
 //! ISO/TS 16281:2008 (ISO 16281:2025) reference rating life of a radial cylindrical roller
 //! bearing from the internal load distribution along the rollers ("laminae"): rigid rings,
-//! roller profile, diametral clearance, optional misalignment (bearing.md §2, following the
+//! roller profile, diametral clearance, optional misalignment (docs/bearing.md §2, following the
 //! equation structure of the TS as described there; our implementation).
 //!
 //! Model: every roller is cut into n_s laminae of width L_we/n_s centred at x_k. Lamina k of
@@ -21,7 +21,7 @@ use crate::{Error, Result};
 pub enum RollerProfile {
     /// ISO/TS 16281 default logarithmic profile: p(x) = 0.00035·D_we·ln[1/(1 − (2x/L_we)²)] for
     /// L_we ≤ 2.5·D_we; longer rollers get a flat centre of L_we − 2.5·D_we and logarithmic ends
-    /// of coefficient 0.0005·D_we over the outer 1.25·D_we each side (bearing.md §2 item 4).
+    /// of coefficient 0.0005·D_we over the outer 1.25·D_we each side (docs/bearing.md §2 item 4).
     #[default]
     Logarithmic,
     /// Straight (cylindrical) roller, no crowning: the load is uniform along the roller.
@@ -68,7 +68,7 @@ pub enum RollerPosition {
 /// Options of the ISO/TS 16281 calculation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Iso16281Options {
-    /// Number of laminae per roller n_s (1 … 1000; default 30, bearing.md §2 "typically 30–40").
+    /// Number of laminae per roller n_s (1 … 1000; default 30, docs/bearing.md §2 "typically 30–40").
     pub laminae: usize,
     /// Roller profile (default logarithmic).
     pub profile: RollerProfile,
@@ -76,7 +76,7 @@ pub struct Iso16281Options {
     /// load, rad (default 0; |Θ| ≤ 0.01 rad).
     pub tilt_rad: f64,
     /// Apply the edge-stress factor f_k = 1 − 0.01/ln(1.985·|(2k − n_s − 1)/(2n_s − 2)|) of a
-    /// public implementation of the TS (bearing.md §2 item 7; **not verified against the
+    /// public implementation of the TS (docs/bearing.md §2 item 7; **not verified against the
     /// standard**, default off).
     pub edge_stress_factor: bool,
     /// Ring rotating relative to the load (default inner).
@@ -99,7 +99,7 @@ impl Default for Iso16281Options {
 }
 
 /// Rolling-element (raceway) capacities of ISO/TS 16281 for one row, (Q_ci, Q_ce), N, from the
-/// basic dynamic rating `c_n` C (N) of the whole bearing (bearing.md §2 item 6, λν = 0.83):
+/// basic dynamic rating `c_n` C (N) of the whole bearing (docs/bearing.md §2 item 6, λν = 0.83):
 /// Q_ci = C/(λν·0.378·Z·cos α·i^(7/9))·[1 + (1.038·((1−γ)/(1+γ))^(143/108))^(9/2)]^(2/9),
 /// Q_ce = C/(λν·0.364·Z·cos α·i^(7/9))·[1 + (1.038·((1−γ)/(1+γ))^(143/108))^(−9/2)]^(2/9).
 pub fn capacities_from_rating_n(g: &BearingGeometry, c_n: f64) -> (f64, f64) {
@@ -422,7 +422,7 @@ mod tests {
             .unwrap()
     }
 
-    /// bearing.md §2/§5.3: the TS inner capacity from the catalogue C (119 kN) is 1.099 × the
+    /// docs/bearing.md §2/§5.3: the TS inner capacity from the catalogue C (119 kN) is 1.099 × the
     /// 552-formula capacity with λ = 1, and Q_ce/Q_ci ≈ [(1+γ)/(1−γ)]^(143/108) = 1.50.
     #[test]
     fn capacities_from_rating_match_the_552_formula() {
@@ -516,7 +516,7 @@ mod tests {
 
     /// Crowning and tilt concentrate the load: the log profile gives a shorter L_10r than the
     /// straight roller (for a short roller under moderate load), tilt shortens it further and
-    /// produces a reaction moment; clearance also shortens it (as in bearing.md §5.4).
+    /// produces a reaction moment; clearance also shortens it (as in docs/bearing.md §5.4).
     #[test]
     fn profile_tilt_and_clearance_shorten_life() {
         let g = nu214(0.0);

@@ -33,7 +33,7 @@ pub fn life_hours(life_mrev: f64, speed_rpm: f64) -> f64 {
 
 /// ISO 281:2007 table of the life adjustment factor for reliability: (S %, a_1). The rows
 /// 90/95/96/97/98/99/99.95 are in a public ISO 281 implementation (NREL DG03), the others follow
-/// from the standard's Weibull basis (bearing.md §1.7).
+/// from the standard's Weibull basis (docs/bearing.md §1.7).
 pub const A1_TABLE: [(f64, f64); 14] = [
     (90.0, 1.0),
     (95.0, 0.64),
@@ -80,7 +80,7 @@ pub fn reliability_factor(reliability_percent: f64) -> Result<f64> {
 /// Rated viscosity ν_1 (ISO 281:2007), mm²/s:
 /// ν_1 = 45 000·n^(−0.83)·D_pw^(−0.5) for n < 1 000 r/min,
 /// ν_1 = 4 500·n^(−0.5)·D_pw^(−0.5) for n ≥ 1 000 r/min; `speed_rpm` n > 0, `pitch_diameter_mm`
-/// D_pw > 0 (bearing.md §1.9).
+/// D_pw > 0 (docs/bearing.md §1.9).
 pub fn reference_viscosity_mm2_s(speed_rpm: f64, pitch_diameter_mm: f64) -> Result<f64> {
     if !(speed_rpm.is_finite() && speed_rpm > 0.0) {
         return Err(Error::invalid(
@@ -115,7 +115,7 @@ pub fn viscosity_ratio(
     Ok(viscosity_mm2_s / reference_viscosity_mm2_s(speed_rpm, pitch_diameter_mm)?)
 }
 
-/// Contamination level of the ISO 281 guide table (bearing.md §1.10, MESYS manual).
+/// Contamination level of the ISO 281 guide table (docs/bearing.md §1.10, MESYS manual).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Cleanliness {
     /// Particles of the size of the film thickness, laboratory conditions.
@@ -201,7 +201,7 @@ pub enum GreaseCondition {
 }
 
 impl GreaseCondition {
-    /// Coefficients (c_1, c_2) of the e_C formula (ISO 281 Annex A, bearing.md §1.10).
+    /// Coefficients (c_1, c_2) of the e_C formula (ISO 281 Annex A, docs/bearing.md §1.10).
     pub fn coefficients(&self) -> (f64, f64) {
         match self {
             GreaseCondition::High => (0.0864, 0.6796),
@@ -261,7 +261,7 @@ impl Contamination {
 }
 
 /// a_ISO of radial roller bearings as a function of x = e_C·C_u/P for a fixed viscosity ratio:
-/// a_ISO = 0.1·[1 − t(κ)·x^0.4]^(−9.185), capped (ISO 281:2007 eqs. 34–36, bearing.md §1.8).
+/// a_ISO = 0.1·[1 − t(κ)·x^0.4]^(−9.185), capped (ISO 281:2007 eqs. 34–36, docs/bearing.md §1.8).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AisoCurve {
     /// t(κ) = 1.5859 − b/κ^q of the κ branch, dimensionless.
@@ -296,7 +296,7 @@ impl AisoCurve {
     }
 
     /// The curve with the EP-additive rule: with effective EP additives and e_C ≥ 0.2, κ < 1 may
-    /// be replaced by κ = 1, then a_ISO ≤ 3 (ISO 281:2007, bearing.md §1.8 **[M]**).
+    /// be replaced by κ = 1, then a_ISO ≤ 3 (ISO 281:2007, docs/bearing.md §1.8 **[M]**).
     pub fn with_ep_rule(kappa: f64, contamination_factor: f64) -> Result<Self> {
         let plain = Self::new(kappa)?;
         if kappa < 1.0 && contamination_factor >= 0.2 {
@@ -508,7 +508,7 @@ impl Iso281Life {
 mod tests {
     use super::*;
 
-    /// ISO 281 eqs. 34–36 reference values of bearing.md §1.8 (κ rows, x columns).
+    /// ISO 281 eqs. 34–36 reference values of docs/bearing.md §1.8 (κ rows, x columns).
     #[test]
     fn a_iso_reference_table() {
         let xs = [0.05, 0.1, 0.2, 0.5, 1.0, 2.0];
@@ -530,7 +530,7 @@ mod tests {
         }
     }
 
-    /// bearing.md §1.8: the three branches are continuous at κ = 0.4 and κ = 1.
+    /// docs/bearing.md §1.8: the three branches are continuous at κ = 0.4 and κ = 1.
     #[test]
     fn a_iso_continuous_at_branch_points() {
         for kb in [0.4, 1.0] {
@@ -545,7 +545,7 @@ mod tests {
         }
     }
 
-    /// bearing.md §1.8: at κ = 0.1 the subtracted term is 1.5859, so a_ISO = 0.1 for all loads;
+    /// docs/bearing.md §1.8: at κ = 0.1 the subtracted term is 1.5859, so a_ISO = 0.1 for all loads;
     /// κ < 0.1 is outside the method; κ > 4 counts as 4; a_ISO ≤ 50.
     #[test]
     fn a_iso_limits() {
@@ -580,9 +580,9 @@ mod tests {
         );
     }
 
-    /// ISO 281:2007 a_1 table (bearing.md §1.7). The Weibull form gives bearing.md's "formula
+    /// ISO 281:2007 a_1 table (docs/bearing.md §1.7). The Weibull form gives docs/bearing.md's "formula
     /// value" column to its 3 digits, and the table to the table's own rounding (half a unit of
-    /// its last printed digit; bearing.md's "±0.003" does not hold for its own 96/97 % rows,
+    /// its last printed digit; docs/bearing.md's "±0.003" does not hold for its own 96/97 % rows,
     /// 0.555/0.465 against 0.55/0.47).
     #[test]
     fn a1_table_and_weibull_form() {
@@ -603,7 +603,7 @@ mod tests {
         assert!(reliability_factor(99.99).is_err());
     }
 
-    /// bearing.md §1.9 examples: ν_1(2000 r/min, 111.3 mm) = 9.54, ν_1(500, 111.3) = 24.5,
+    /// docs/bearing.md §1.9 examples: ν_1(2000 r/min, 111.3 mm) = 9.54, ν_1(500, 111.3) = 24.5,
     /// ν_1(4000, 98.5) = 7.17 mm²/s.
     #[test]
     fn rated_viscosity_examples() {
@@ -647,7 +647,7 @@ mod tests {
         assert!(Contamination::Value(1.2).factor(1.0, d).is_err());
     }
 
-    /// bearing.md §5.3: C/P = 11.9 → L_10 = 11.9^(10/3) = 3 847 Mrev; L_10h = 10⁶/(60 n)·L_10.
+    /// docs/bearing.md §5.3: C/P = 11.9 → L_10 = 11.9^(10/3) = 3 847 Mrev; L_10h = 10⁶/(60 n)·L_10.
     #[test]
     fn basic_life_and_hours() {
         let l = basic_rating_life_mrev(119e3, 10e3);

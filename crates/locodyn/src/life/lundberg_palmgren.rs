@@ -1,7 +1,7 @@
 //! Lundberg–Palmgren rating life of a radial roller (line-contact) bearing from the individual
 //! roller loads: raceway capacities Q_ci, Q_co, equivalent roller loads of the rotating and the
-//! stationary ring, ring lives and the bearing L_10 (bearing.md §5; Harris & Kotzalas, Rolling
-//! Bearing Analysis, fatigue chapter; MODEL.md §6).
+//! stationary ring, ring lives and the bearing L_10 (docs/bearing.md §5; Harris & Kotzalas, Rolling
+//! Bearing Analysis, fatigue chapter; docs/model.md §6).
 //!
 //! The per-step function [`LundbergPalmgren::damage_per_rev`] takes the slice of roller loads
 //! Q_j (N, all Z rollers, zero outside the load zone) that the dynamics model produces each
@@ -11,7 +11,7 @@ use crate::bearing::BearingGeometry;
 use crate::{Error, Result};
 
 /// Default capacity factor λ = b_m·λν = 1.1 × 0.83 = 0.913, dimensionless: with it the 552
-/// formula is consistent with the ISO 281 rating (L_10 ≈ 1 Mrev at F_r = C; bearing.md §5.3,
+/// formula is consistent with the ISO 281 rating (L_10 ≈ 1 Mrev at F_r = C; docs/bearing.md §5.3,
 /// which finds λ_eff = 0.9165 for NU 214 EG15). λ = 1 is the raw Lundberg–Palmgren capacity;
 /// λν = 0.83 alone gives lives (0.913/0.83)^4 ≈ 1.46 times shorter.
 pub const LAMBDA_DEFAULT: f64 = 0.913;
@@ -33,7 +33,7 @@ pub enum RotatingRing {
     Outer,
 }
 
-/// Raceway basic dynamic capacities (Q_ci, Q_co) of one row, N (bearing.md §5.1):
+/// Raceway basic dynamic capacities (Q_ci, Q_co) of one row, N (docs/bearing.md §5.1):
 /// Q_c = 552·λ·(1 ∓ γ)^(29/27)/(1 ± γ)^(1/4)·(γ/cos α)^(2/9)·D_w^(29/27)·l^(7/9)·Z^(−1/4)
 /// (upper signs inner raceway, lower outer; D_w and l = L_we in mm).
 pub fn raceway_capacities_n(g: &BearingGeometry, lambda: f64) -> Result<(f64, f64)> {
@@ -225,7 +225,7 @@ mod tests {
             .unwrap()
     }
 
-    /// bearing.md §5.4: ring capacities of NU 214 EG15 with λ = 1: Q_ci = 21 106 N,
+    /// docs/bearing.md §5.4: ring capacities of NU 214 EG15 with λ = 1: Q_ci = 21 106 N,
     /// Q_co = 31 689 N; the ratio is [(1+γ)/(1−γ)]^(143/108) = 1.50.
     #[test]
     fn raceway_capacities_nu214eg15() {
@@ -239,7 +239,7 @@ mod tests {
         assert!(raceway_capacities_n(&nu214(0.0), 0.0).is_err());
     }
 
-    /// bearing.md §5.4 worked example (NU 214 EG15, ISO/TS stiffness, F_r = 10 kN, roller at
+    /// docs/bearing.md §5.4 worked example (NU 214 EG15, ISO/TS stiffness, F_r = 10 kN, roller at
     /// ψ = 0, inner ring rotating, λ = 0.913): clearance 0 / 0.02 / 0.05 mm →
     /// Q_e,rot 1 564 / 1 799 / 1 999 N, Q_e,stat 1 622 / 1 881 / 2 103 N,
     /// L_10 19 745 / 11 221 / 7 338 Mrev.
@@ -263,9 +263,9 @@ mod tests {
         }
     }
 
-    /// VALIDATION.md "Bearing": L-P with λ = 0.913 gives L_10 = 1 Mrev at F_r = C (zero
+    /// docs/validation.md "Bearing": L-P with λ = 0.913 gives L_10 = 1 Mrev at F_r = C (zero
     /// clearance), C the ISO 281 rating from the geometry. λ = 0.913 is b_m·λν rounded, so
-    /// the match is not exact (measured 0.997 Mrev for both NTN rows; bearing.md §5.3 finds
+    /// the match is not exact (measured 0.997 Mrev for both NTN rows; docs/bearing.md §5.3 finds
     /// λ_eff = 0.9165 against the catalogue C): ±2 %.
     #[test]
     fn life_is_one_million_revolutions_at_the_rating() {

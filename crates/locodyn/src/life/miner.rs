@@ -1,4 +1,4 @@
-//! Miner's rule over a simulated run (MODEL.md §6, bearing.md §1.12): per step i the damage is
+//! Miner's rule over a simulated run (docs/model.md §6, docs/bearing.md §1.12): per step i the damage is
 //! ε_i = l_i/L_i with l_i the inner-ring revolutions relative to the outer ring during the step
 //! and L_i the rating life (revolutions) under that step's loads; D = Σ ε_i; the life is the
 //! revolutions (distance, time) run per unit damage. Also a duty-cycle histogram (load bins ×
@@ -321,7 +321,7 @@ impl DutyCycle {
     }
 
     /// ISO 281 variable-load equivalent P = [Σ P_i^(10/3)·U_i·n_i / Σ U_i·n_i]^(3/10) over the
-    /// bins, N (bearing.md §1.4).
+    /// bins, N (docs/bearing.md §1.4).
     pub fn equivalent_load_n(&self) -> f64 {
         let (mut num, mut den) = (0.0, 0.0);
         for b in self.bins() {
@@ -387,7 +387,7 @@ mod tests {
         d
     }
 
-    /// VALIDATION.md "Fatigue life": at constant load and speed the per-step Miner sum equals
+    /// docs/validation.md "Fatigue life": at constant load and speed the per-step Miner sum equals
     /// the closed-form life of that load, for both methods (L-P from the roller loads, ISO 281
     /// with a_ISO at that load).
     #[test]
@@ -429,7 +429,7 @@ mod tests {
 
     /// Two load levels at constant speed and zero clearance: roller loads scale with F, so the
     /// L-P Miner life equals the life at F_eq = (mean F⁴)^(1/4); the ISO basic Miner life equals
-    /// the life at (mean F^(10/3))^(3/10) (bearing.md §1.12).
+    /// the life at (mean F^(10/3))^(3/10) (docs/bearing.md §1.12).
     #[test]
     fn variable_load_equals_equivalent_load() {
         let (g, m, dist) = setup(0.0);

@@ -227,7 +227,7 @@ impl Simulation {
         };
         let bearing_life = case.vehicle.locomotive.motor_bearings.life();
         let track = BallastedTrack::new(case.track.to_params())?;
-        // Zhai's method is stable for ω·Δt < 2 (dynamics.md §1.2); keep a margin for damping.
+        // Zhai's method is stable for ω·Δt < 2 (docs/dynamics.md §1.2); keep a margin for damping.
         let omega_dt =
             2.0 * std::f64::consts::PI * track.max_rail_frequency_hz() * case.numerics.time_step_s;
         let margin = case.numerics.stability_margin;

@@ -13,13 +13,13 @@ crate::param_table! {
     pub struct NumericsParams {
         /// Vehicle–track time step of Zhai's explicit method (stable for ω_max·Δt < 2)
         time_step_s: f64 = 5e-5 => "time_step_s" via "crate::params::units::si" ["s"]
-            (> 1e-7, <= 1e-3) "paper §2.4: 5e-5 s";
+            (> 1e-7, <= 1e-3) "paper §3 (docs/paper.md §3): 5e-5 s";
         /// Time integrator of the vehicle–track system: `zhai` (Zhai's explicit two-step method,
         /// one derivative per step) or `rk4` (classical Runge–Kutta, four derivatives per step,
         /// a cross-check: its stages hold the roller–cage states, docs/architecture.md)
         integrator: crate::simulation::Integrator = crate::simulation::Integrator::Zhai
             => "integrator" via "crate::params::units::si" ["-"] (-)
-            "Zhai (1996), dynamics.md §1.2";
+            "Zhai (1996), docs/dynamics.md §1.2";
         /// Roller-bearing substeps per vehicle step (the paper uses 1e-5 s inside 5e-5 s). One
         /// range with the bearing model's own guard (RollerBearing::advance accepts 1 to 10000
         /// substeps): a convergence study may go to 5e-9 s substeps
@@ -27,14 +27,14 @@ crate::param_table! {
             (>= 1, <= 10000) "2: damage within 0.1 % of 10 substeps, docs/convergence.md";
         /// Zhai's parameter ψ (dimensionless)
         zhai_psi: f64 = 0.5 => "zhai_psi" via "crate::params::units::si" ["-"]
-            (> 0.0, <= 0.5) "Zhai (1996), dynamics.md §1.2: ψ = φ = 1/2";
+            (> 0.0, <= 0.5) "Zhai (1996), docs/dynamics.md §1.2: ψ = φ = 1/2";
         /// Zhai's parameter φ (dimensionless)
         zhai_phi: f64 = 0.5 => "zhai_phi" via "crate::params::units::si" ["-"]
-            (> 0.0, <= 0.5) "Zhai (1996), dynamics.md §1.2: ψ = φ = 1/2";
+            (> 0.0, <= 0.5) "Zhai (1996), docs/dynamics.md §1.2: ψ = φ = 1/2";
         /// Largest ω_max·Δt allowed for the highest rail mode (the explicit method is stable
         /// below 2; the margin covers damping)
         stability_margin: f64 = 1.8 => "stability_margin" via "crate::params::units::si" ["-"]
-            (> 0.0, < 2.0) "dynamics.md §1.2: ω·Δt < 2; 1.8 keeps a margin (estimate)";
+            (> 0.0, < 2.0) "docs/dynamics.md §1.2: ω·Δt < 2; 1.8 keeps a margin (estimate)";
         /// Steps between the checks of the state for non-finite values
         nonfinite_check_interval_steps: u64 = 64 => "nonfinite_check_interval_steps"
             via "crate::params::units::si" ["-"]

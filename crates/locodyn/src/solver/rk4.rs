@@ -133,7 +133,7 @@ mod tests {
         worst
     }
 
-    /// VALIDATION.md "Integrators": order of convergence on a closed-form problem (16× per halving).
+    /// docs/validation.md "Integrators": order of convergence on a closed-form problem (16× per halving).
     #[test]
     fn rk4_fourth_order() {
         let r = error(0.1) / error(0.05);

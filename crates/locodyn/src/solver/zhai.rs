@@ -6,7 +6,7 @@
 //! a_{n+1} = M⁻¹·F(x_{n+1}, v_{n+1}, t_{n+1})
 //! ```
 //! With ψ = φ = 1/2 the scheme is second-order accurate and, undamped, stable for ω·Δt ≤ 2
-//! (dynamics.md §1.2). The start-up step uses ψ = φ = 0 because a_{−1} does not exist.
+//! (docs/dynamics.md §1.2). The start-up step uses ψ = φ = 0 because a_{−1} does not exist.
 
 use super::SecondOrderModel;
 use crate::Result;
@@ -56,7 +56,7 @@ impl Zhai {
         Self::with_parameters(n, 0.5, 0.5)
     }
 
-    /// Integrator for `n` DOFs with given ψ and φ (keep ψ = φ ≥ 1/2, dynamics.md §1.2).
+    /// Integrator for `n` DOFs with given ψ and φ (keep ψ = φ ≥ 1/2, docs/dynamics.md §1.2).
     pub fn with_parameters(n: usize, psi: f64, phi: f64) -> Self {
         Zhai {
             psi,
@@ -147,7 +147,7 @@ mod tests {
         worst
     }
 
-    /// VALIDATION.md "Integrators": global error falls 4× per halving of the step (second
+    /// docs/validation.md "Integrators": global error falls 4× per halving of the step (second
     /// order), undamped and damped, against the closed-form SDOF response.
     #[test]
     fn zhai_second_order() {
@@ -178,7 +178,7 @@ mod tests {
         peak
     }
 
-    /// Stability limit ω·Δt = 2 for ψ = φ = 1/2 undamped (dynamics.md §1.2): bounded just below,
+    /// Stability limit ω·Δt = 2 for ψ = φ = 1/2 undamped (docs/dynamics.md §1.2): bounded just below,
     /// growing just above.
     #[test]
     fn zhai_stability_limit() {

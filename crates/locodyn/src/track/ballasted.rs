@@ -20,7 +20,7 @@
 //! `O(N·K)`.
 //!
 //! Planar convention: one rail, half the axle load per wheel, all support values per rail seat
-//! (Zhai's convention, dynamics.md §2.1). `z` positive downward. Gravity acts on the vehicle only:
+//! (Zhai's convention, docs/dynamics.md §2.1). `z` positive downward. Gravity acts on the vehicle only:
 //! track displacements are measured from the unloaded track.
 
 use std::sync::Arc;
@@ -30,13 +30,13 @@ use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use crate::{Error, Result};
 
-const ZHAI2004: &str = "Zhai, Wang & Lin (2004) J. Sound Vib. 270:673-683, Table 1, per rail seat (dynamics.md §2.1) [C]";
-const CN60: &str = "Chinese 60 kg/m rail (dynamics.md §2.1) [C2]";
+const ZHAI2004: &str = "Zhai, Wang & Lin (2004) J. Sound Vib. 270:673-683, Table 1, per rail seat (docs/dynamics.md §2.1) [C]";
+const CN60: &str = "Chinese 60 kg/m rail (docs/dynamics.md §2.1) [C2]";
 
 crate::param_table! {
     /// Parameters of the ballasted track, SI, per rail seat (`[track]`).
     ///
-    /// Defaults: CN60 rail and Zhai, Wang & Lin (2004) Table 1 (dynamics.md §2.1).
+    /// Defaults: CN60 rail and Zhai, Wang & Lin (2004) Table 1 (docs/dynamics.md §2.1).
     pub struct TrackParams {
         /// Rail Young's modulus E
         rail_youngs_modulus_pa: f64 = 2.059e11 => "rail_youngs_modulus_pa" via "crate::params::units::si" ["Pa"]
@@ -49,7 +49,7 @@ crate::param_table! {
             (> 1.0, <= 1000.0) CN60;
         /// Modal damping ratio of the rail bending modes
         rail_modal_damping_ratio: f64 = 0.0 => "rail_modal_damping_ratio" via "crate::params::units::si" ["-"]
-            (>= 0.0, <= 0.5) "Zhai's model has none (dynamics.md §2.2)";
+            (>= 0.0, <= 0.5) "Zhai's model has none (docs/dynamics.md §2.2)";
         /// Shortest rail mode wavelength kept (sets the number of modes K = floor(L/lambda_min))
         rail_min_wavelength_m: f64 = 1.09 => "rail_min_wavelength_m" via "crate::params::units::si" ["m"]
             (> 0.0, <= 1e4) "2 sleeper bays, f_max about 1.75 kHz: converged, docs/convergence.md";

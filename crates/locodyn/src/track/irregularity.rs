@@ -10,7 +10,7 @@
 //!   returns m²/(rad/m) for every spectrum, whatever the unit of its source (see each variant).
 //!
 //! # Generation (harmonic superposition, evaluated by inverse FFT)
-//! `z(x) = Σ_k A_k·cos(Ω_k·x + φ_k)`, `A_k = √(2·S̄_k·ΔΩ_k)`, `φ_k ~ U[0, 2π)` (dynamics.md §5.4).
+//! `z(x) = Σ_k A_k·cos(Ω_k·x + φ_k)`, `A_k = √(2·S̄_k·ΔΩ_k)`, `φ_k ~ U[0, 2π)` (docs/dynamics.md §5.4).
 //! Each term has variance `A_k²/2 = S̄_k·ΔΩ_k`, so `Var z = ∫S dΩ` over the band `[Ω_min, Ω_max]`,
 //! `Ω_min = 2π/λ_max`, `Ω_max = 2π/λ_min`. Specifically:
 //! - The lines sit on the grid `Ω_k = k·ΔΩ`, `ΔΩ = 2π/L_p`, with `L_p = M·Δx` the *period*:
@@ -34,7 +34,7 @@
 //!   length is a whole number of grid steps and at least λ_max).
 //! - An optional fade-in multiplies the sample by 0 up to `zero_m`, then by a linear or cosine
 //!   ramp over `ramp_m`, so the run does not start with a jump (the MATLAB generator of
-//!   dynamics.md §5.4 uses 10 % zero then 10 % linear ramp).
+//!   docs/dynamics.md §5.4 uses 10 % zero then 10 % linear ramp).
 
 use std::f64::consts::{PI, TAU};
 use std::fmt;
@@ -46,7 +46,7 @@ use realfft::num_complex::Complex;
 
 use crate::{Error, Result};
 
-/// How far a coefficient set could be checked (the tags of dynamics.md).
+/// How far a coefficient set could be checked (the tags of docs/dynamics.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Confidence {
     /// \[C\]: confirmed in one public source.
@@ -69,10 +69,10 @@ impl Confidence {
 }
 
 /// Factor k of the FRA spectra (dimensionless), the typical value; the range quoted in the
-/// literature is 0.25–1.0 (Garg & Dukkipati 1984; dynamics.md §5.1).
+/// literature is 0.25–1.0 (Garg & Dukkipati 1984; docs/dynamics.md §5.1).
 pub const FRA_K: f64 = 0.25;
 
-/// One row of the US FRA track-class table (Garg & Dukkipati 1984, via dynamics.md §5.1).
+/// One row of the US FRA track-class table (Garg & Dukkipati 1984, via docs/dynamics.md §5.1).
 /// Only `a_v` and `omega_c` enter the vertical-profile PSD used here; `a_a` (alignment) and
 /// `omega_s` (cross-level) are listed for completeness of the table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,7 +91,7 @@ pub struct FraRow {
     pub confidence: Confidence,
 }
 
-/// The FRA table, classes 1 … 6 (dynamics.md §5.1).
+/// The FRA table, classes 1 … 6 (docs/dynamics.md §5.1).
 /// - Class 6 (A_v = 0.0339, Ω_c = 0.8245, k = 0.25): **\[C\]**, a public class-6 generator uses
 ///   exactly these over 0.5–50 m.
 /// - Class 5 A_v = 0.2095: **\[C\]**, the STEM/ROSE default (which writes Ω_c = 0.8242; the table
@@ -186,13 +186,13 @@ pub enum GermanLevel {
     HighInterference,
 }
 
-/// Ω_c of the German spectra, rad/m (\[C\], dynamics.md §5.2).
+/// Ω_c of the German spectra, rad/m (\[C\], docs/dynamics.md §5.2).
 pub const GERMAN_OMEGA_C: f64 = 0.8246;
-/// Ω_r of the German spectra, rad/m (\[C\], dynamics.md §5.2).
+/// Ω_r of the German spectra, rad/m (\[C\], docs/dynamics.md §5.2).
 pub const GERMAN_OMEGA_R: f64 = 0.0206;
 
 impl GermanLevel {
-    /// Vertical coefficient A_v, m·rad (\[C\], dynamics.md §5.2).
+    /// Vertical coefficient A_v, m·rad (\[C\], docs/dynamics.md §5.2).
     pub fn a_v(self) -> f64 {
         match self {
             GermanLevel::LowInterference => 4.032e-7,
@@ -233,7 +233,7 @@ const fn cn(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64, g: f64) -> ChineseCo
     }
 }
 
-/// A fit of the Chinese vertical-profile spectrum (dynamics.md §5.3).
+/// A fit of the Chinese vertical-profile spectrum (docs/dynamics.md §5.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ChineseFit {
     /// China Academy of Railway Sciences 1999 trunk-line fit, left rail vertical.
@@ -401,7 +401,7 @@ impl IrregularitySpectrum {
         }
     }
 
-    /// Confidence of the coefficients (dynamics.md tags).
+    /// Confidence of the coefficients (docs/dynamics.md tags).
     pub fn confidence(self) -> Confidence {
         match self {
             Self::FraVertical(c) => c.row().confidence,
@@ -618,7 +618,7 @@ pub const MAX_SAMPLE_POINTS: usize = 1 << 24;
 pub struct SampleSettings {
     /// Length of the sample from x = 0, m. Default 1000 m.
     pub length_m: f64,
-    /// Shortest wavelength λ_min, m. Default 0.5 m (dynamics.md §5.4: common choice, the Chinese
+    /// Shortest wavelength λ_min, m. Default 0.5 m (docs/dynamics.md §5.4: common choice, the Chinese
     /// class-6 generator's).
     pub min_wavelength_m: f64,
     /// Longest wavelength λ_max, m. Default 50 m (same source).
@@ -1156,7 +1156,7 @@ mod tests {
         assert!((got - exact).abs() < 1e-10 * exact, "{got} vs {exact}");
     }
 
-    /// Units of the Chinese fit: dynamics.md §5.3 evaluates the CARS 1999 left vertical fit to
+    /// Units of the Chinese fit: docs/dynamics.md §5.3 evaluates the CARS 1999 left vertical fit to
     /// ≈ 20 mm²·m at f = 0.1 /m; in m²/(rad/m) that is 20·10⁻⁶/(2π) at Ω = 0.2π. FRA class 6 at
     /// the same point is 0.25·0.0339·Ω_c²/(Ω²(Ω² + Ω_c²)) cm²/(rad/m) = 8.53 mm²·m, below it and
     /// class 5 (52.7 mm²·m) above, as the notes say.
@@ -1243,7 +1243,7 @@ mod tests {
         assert!((err2 / n as f64).sqrt() < 0.01 * rms);
     }
 
-    /// VALIDATION.md "Irregularity": the sample variance equals ∫S dΩ over the band within a few
+    /// docs/validation.md "Irregularity": the sample variance equals ∫S dΩ over the band within a few
     /// per cent (here 3 %) for long samples, for each spectrum family and several seeds, also
     /// when the length is not a whole number of grid steps.
     #[test]
@@ -1267,7 +1267,7 @@ mod tests {
         }
     }
 
-    /// VALIDATION.md "Irregularity": the Welch PSD of a long sample follows the target within its
+    /// docs/validation.md "Irregularity": the Welch PSD of a long sample follows the target within its
     /// 95 % confidence band (≥ 90 % of the bins inside; a wrong √2 in the amplitude would put
     /// almost none inside) and the band-averaged ratio is 1 within 3 %.
     #[test]

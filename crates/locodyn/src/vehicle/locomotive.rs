@@ -1,5 +1,5 @@
 //! Planar Co′Co′ (or any axle layout) locomotive with axle-hung, nose-suspended traction motors
-//! driving the wheelsets through spur gears (MODEL.md §2, §4).
+//! driving the wheelsets through spur gears (docs/model.md §2, §4).
 //!
 //! # Bodies and DOFs
 //! Car body, bogie frames and motor housings: `x, z, β` (β pitch, positive nose-down, i.e. it

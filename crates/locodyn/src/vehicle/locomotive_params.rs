@@ -1,6 +1,6 @@
 //! Parameters of the locomotive, `[vehicle.locomotive]` with its sub-tables `gear`,
 //! `motor_bearings` and `traction`. SI inside; the case keys carry their units. Defaults: an
-//! HXD1C-class Co′Co′ heavy-haul locomotive, public data where available (dynamics.md §3.1),
+//! HXD1C-class Co′Co′ heavy-haul locomotive, public data where available (docs/dynamics.md §3.1),
 //! otherwise estimates (§3.4), as documented on each key.
 
 use crate::constants::GRAVITY_M_S2;
@@ -18,7 +18,7 @@ crate::param_table! {
     pub struct TractionParams {
         /// Creep law: kalker-she, polach-dry, polach-wet
         creep_law: CreepLaw = CreepParams::default().law => "creep_law"
-            via "crate::params::units::si" ["-"] (-) "dynamics.md §6";
+            via "crate::params::units::si" ["-"] (-) "docs/dynamics.md §6";
         /// Friction coefficient of the Kalker + Shen-Hedrick-Elkins law
         friction_coefficient: f64 = CreepParams::default().friction => "friction_coefficient"
             via "crate::params::units::si" ["-"] (> 0.0, <= 1.0)
@@ -26,7 +26,7 @@ crate::param_table! {
         /// Rail head crown radius (contact ellipse)
         rail_crown_radius_m: f64 = CreepParams::default().rail_crown_radius_m
             => "rail_crown_radius_m" via "crate::params::units::si" ["m"] (> 0.01, <= 10.0)
-            "CN60 (dynamics.md §6.2) [M]";
+            "CN60 (docs/dynamics.md §6.2) [M]";
         /// Locomotive running resistance w = a + b v + c v^2 (N per kN of weight, v in km/h): a
         locomotive_resistance_a_n_kn: f64 = 1.20 => "locomotive_resistance_a_n_kn"
             via "crate::params::units::si" ["N/kN"] (>= 0.0, <= 20.0) TBT1407;
@@ -76,7 +76,7 @@ impl TractionParams {
     }
 }
 
-const EST34: &str = "estimate (dynamics.md §3.4)";
+const EST34: &str = "estimate (docs/dynamics.md §3.4)";
 
 crate::param_table! {
     /// Parameters of the locomotive, SI (`[vehicle.locomotive]`).
@@ -84,7 +84,7 @@ crate::param_table! {
         /// Car body mass
         car_body_mass_kg: f64 = 91_200.0 => "car_body_mass_kg" via "crate::params::units::si"
             ["kg"] (> 1000.0, <= 1e6)
-            "estimate: 150 t service mass (dynamics.md §3.1 [C]) minus bogies, wheelsets, motors";
+            "estimate: 150 t service mass (docs/dynamics.md §3.1 [C]) minus bogies, wheelsets, motors";
         /// Car body pitch inertia
         car_body_pitch_inertia_kg_m2: f64 = 3.0e6 => "car_body_pitch_inertia_kg_m2"
             via "crate::params::units::si" ["kg*m^2"] (> 1.0, <= 1e9) EST34;
@@ -108,7 +108,7 @@ crate::param_table! {
         wheelset_positions_m: Vec<Vec<f64>> =
             vec![vec![2.125, -0.125, -2.125], vec![2.125, 0.125, -2.125]]
             => "wheelset_positions_m" via "crate::params::units::si" ["m"] (>= -10.0, <= 10.0)
-            "HXD1C bogie axle spacing 2250 + 2000 mm (dynamics.md §3.1) [C]";
+            "HXD1C bogie axle spacing 2250 + 2000 mm (docs/dynamics.md §3.1) [C]";
         /// Wheelset mass with gear wheel and axle boxes
         wheelset_mass_kg: f64 = 3000.0 => "wheelset_mass_kg" via "crate::params::units::si" ["kg"]
             (> 10.0, <= 2e4) EST34;
@@ -117,7 +117,7 @@ crate::param_table! {
             via "crate::params::units::si" ["kg*m^2"] (> 0.1, <= 1e4) EST34;
         /// Wheel rolling radius
         wheel_radius_m: f64 = 0.625 => "wheel_radius_m" via "crate::params::units::si" ["m"]
-            (> 0.1, <= 1.0) "HXD1C 1250 mm new wheel (dynamics.md §3.1) [C]";
+            (> 0.1, <= 1.0) "HXD1C 1250 mm new wheel (docs/dynamics.md §3.1) [C]";
         /// Traction motor housing (stator + gear case) mass
         motor_mass_kg: f64 = 2300.0 => "motor_mass_kg" via "crate::params::units::si" ["kg"]
             (> 10.0, <= 2e4) EST34;
@@ -143,7 +143,7 @@ crate::param_table! {
         /// Rotor polar inertia
         rotor_polar_inertia_kg_m2: f64 = 20.0 => "rotor_polar_inertia_kg_m2"
             via "crate::params::units::si" ["kg*m^2"] (> 0.01, <= 1e3)
-            "estimate (dynamics.md §3.4: 15-30)";
+            "estimate (docs/dynamics.md §3.4: 15-30)";
         /// Secondary vertical stiffness per bogie
         secondary_vertical_stiffness_n_m: f64 = 4.0e6 => "secondary_vertical_stiffness_n_m"
             via "crate::params::units::si" ["N/m"] (> 1e3, <= 1e9) EST34;

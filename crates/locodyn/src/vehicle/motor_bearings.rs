@@ -3,7 +3,7 @@
 //!
 //! Each bearing sits at its own axial station of the rotor. The rotor translates and tilts
 //! (two tilt DOFs), so the pinion force and the rotor weight split between the two ends by
-//! their axial positions, the lever rule in the quasi-static limit (MODEL.md §5, last paragraph).
+//! their axial positions, the lever rule in the quasi-static limit (docs/model.md §5, last paragraph).
 //!
 //! Fatigue damage is not accumulated here: the Miner observer of the time loop reads each
 //! bearing's loads after every accepted step ([`MotorBearing::load`]).
@@ -24,7 +24,7 @@ use crate::life::miner::BearingLifeModels;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MotorBearingModel {
-    /// Roller-by-roller dynamics with cage and traction (MODEL.md §5).
+    /// Roller-by-roller dynamics with cage and traction (docs/model.md §5).
     Roller,
     /// A linear radial spring–damper per bearing (fast; for checks and parameter studies of
     /// the vehicle only).
@@ -64,7 +64,7 @@ pub struct BearingLifeSettings {
 impl Default for BearingLifeSettings {
     /// Grease with about 30 mm²/s base oil at operating temperature (estimate), e_C = 0.5
     /// (sealed, greased for life, normal cleanliness: ISO 281 guide 0.8…0.6 above 100 mm,
-    /// 0.6…0.5 below, estimate), 90 % reliability, λ = 0.913 (bearing.md §5.3).
+    /// 0.6…0.5 below, estimate), 90 % reliability, λ = 0.913 (docs/bearing.md §5.3).
     fn default() -> Self {
         BearingLifeSettings {
             viscosity_mm2_s: 30.0,

@@ -11,10 +11,10 @@ use crate::params::ParamTable;
 use crate::{Error, Result};
 
 /// Diametral operating clearance of a C3-class motor bearing after fits and temperature, m
-/// (estimate, bearing.md §3: 20–50 µm typical).
+/// (estimate, docs/bearing.md §3: 20–50 µm typical).
 pub const DEFAULT_OPERATING_CLEARANCE_M: f64 = 30e-6;
 
-const NU2214: &str = "NU 2214 EG15 (NTN catalogue geometry, bearing.md §3 [V])";
+const NU2214: &str = "NU 2214 EG15 (NTN catalogue geometry, docs/bearing.md §3 [V])";
 
 crate::param_table! {
     /// Internal geometry of a radial cylindrical roller bearing given in the case file instead
@@ -43,7 +43,7 @@ crate::param_table! {
         /// Diametral operating clearance of this bearing
         diametral_clearance_m: f64 = DEFAULT_OPERATING_CLEARANCE_M => "diametral_clearance_um"
             via "crate::params::units::um" ["um"] (>= 0.0, <= 500.0)
-            "estimate: C3 class after fits and temperature, 20-50 um typical (bearing.md §3)";
+            "estimate: C3 class after fits and temperature, 20-50 um typical (docs/bearing.md §3)";
     }
 }
 
@@ -76,12 +76,12 @@ impl ParamTable for BearingSpec {
 }
 
 const PRESET_SRC: &str =
-    "NTN EG15 catalogue geometry (bearing.md §3) [V]; -EST presets are estimates";
+    "NTN EG15 catalogue geometry (docs/bearing.md §3) [V]; -EST presets are estimates";
 
 crate::param_table! {
     /// The two bearings of every traction motor.
     pub struct MotorBearingsParams {
-        /// Motor bearing model: roller (roller-cage dynamics, MODEL.md §5) or linear (radial
+        /// Motor bearing model: roller (roller-cage dynamics, docs/model.md §5) or linear (radial
         /// springs)
         model: MotorBearingModel = MotorBearingModel::Roller => "model"
             via "crate::params::units::si" ["-"] (-) "-";
@@ -99,10 +99,10 @@ crate::param_table! {
         /// inline geometry carries its own diametral_clearance_um)
         operating_clearance_m: f64 = DEFAULT_OPERATING_CLEARANCE_M => "operating_clearance_um"
             via "crate::params::units::um" ["um"] (>= 0.0, <= 500.0)
-            "estimate: C3 class after fits and temperature, 20-50 um typical (bearing.md §3)";
+            "estimate: C3 class after fits and temperature, 20-50 um typical (docs/bearing.md §3)";
         /// Radial stiffness of each bearing in the linear model
         linear_stiffness_n_m: f64 = 5.0e8 => "linear_stiffness_n_m" via "crate::params::units::si"
-            ["N/m"] (> 1e5, <= 1e11) "estimate: NU 2xx near 10 kN (bearing.md §4)";
+            ["N/m"] (> 1e5, <= 1e11) "estimate: NU 2xx near 10 kN (docs/bearing.md §4)";
         /// Radial damping of each bearing (film and housing), both models
         damping_ns_m: f64 = 1.0e3 => "damping_ns_m" via "crate::params::units::si" ["N*s/m"]
             (>= 0.0, <= 1e7) "estimate";
@@ -118,17 +118,17 @@ crate::param_table! {
         /// ISO 281 contamination factor e_C
         contamination_factor: f64 = BearingLifeSettings::default().contamination_factor
             => "contamination_factor" via "crate::params::units::si" ["-"] (>= 0.0, <= 1.0)
-            "estimate: sealed, greased for life, normal cleanliness (ISO 281 guide, bearing.md §1.10)";
+            "estimate: sealed, greased for life, normal cleanliness (ISO 281 guide, docs/bearing.md §1.10)";
         /// Reliability of the lives (90 gives a_1 = 1)
         reliability_percent: f64 = BearingLifeSettings::default().reliability_percent
             => "reliability_percent" via "crate::params::units::si" ["%"] (>= 90.0, <= 99.95)
             "ISO 281";
         /// Lundberg-Palmgren reduction factor lambda. One range with the life calculator:
-        /// (0, 1.5]; published values lie between 0.6 and 1.2 (bearing.md §5.3), and the
+        /// (0, 1.5]; published values lie between 0.6 and 1.2 (docs/bearing.md §5.3), and the
         /// factor reduces the ideal-line-contact life, so it does not exceed 1.5
         lundberg_palmgren_lambda: f64 = BearingLifeSettings::default().lp_lambda
             => "lundberg_palmgren_lambda" via "crate::params::units::si" ["-"] (> 0.0, <= 1.5)
-            "b_m x lambda_nu = 1.1 x 0.83 (bearing.md §5.3)";
+            "b_m x lambda_nu = 1.1 x 0.83 (docs/bearing.md §5.3)";
         /// Drive-end (pinion side) bearing: a preset name (NU214EG15, NU2214EG15, NU2316-EST,
         /// NU318-EST) or an inline geometry table (roller_count, rows, roller_diameter_mm,
         /// roller_length_mm, effective_length_mm, pitch_diameter_mm, diametral_clearance_um)

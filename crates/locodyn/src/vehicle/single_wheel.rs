@@ -9,7 +9,7 @@ use crate::Result;
 use crate::channels::{ChannelWriter, Entity, Quantity};
 use crate::constants::GRAVITY_M_S2;
 
-const ISSUE2: &str =
+const SINGLE_WHEEL_CASE: &str =
     "single-wheel flat-impact case of the locodyn validation (25 t axle, 122.6 kN wheel load)";
 
 crate::param_table! {
@@ -19,19 +19,19 @@ crate::param_table! {
     pub struct SingleWheelParams {
         /// Unsprung mass on the rail (half wheelset + axle box share)
         unsprung_mass_kg: f64 = 1200.0 => "unsprung_mass_kg" via "crate::params::units::si" ["kg"]
-            (> 0.0, <= 1e5) ISSUE2;
+            (> 0.0, <= 1e5) SINGLE_WHEEL_CASE;
         /// Sprung mass on the primary suspension
         sprung_mass_kg: f64 = 11300.0 => "sprung_mass_kg" via "crate::params::units::si" ["kg"]
-            (> 0.0, <= 1e6) ISSUE2;
+            (> 0.0, <= 1e6) SINGLE_WHEEL_CASE;
         /// Primary suspension stiffness
         primary_stiffness_n_m: f64 = 1.0e6 => "primary_stiffness_n_m"
-            via "crate::params::units::si" ["N/m"] (> 0.0, <= 1e10) ISSUE2;
+            via "crate::params::units::si" ["N/m"] (> 0.0, <= 1e10) SINGLE_WHEEL_CASE;
         /// Primary suspension damping
         primary_damping_ns_m: f64 = 1.0e4 => "primary_damping_ns_m"
-            via "crate::params::units::si" ["N*s/m"] (>= 0.0, <= 1e8) ISSUE2;
+            via "crate::params::units::si" ["N*s/m"] (>= 0.0, <= 1e8) SINGLE_WHEEL_CASE;
         /// Wheel rolling radius
         wheel_radius_m: f64 = 0.625 => "wheel_radius_m" via "crate::params::units::si" ["m"]
-            (> 0.1, <= 1.0) "HXD1C 1250 mm new wheel (dynamics.md §3.1) [C]";
+            (> 0.1, <= 1.0) "HXD1C 1250 mm new wheel (docs/dynamics.md §3.1) [C]";
     }
     skip {
         /// Forward speed, m/s (from `run.speed_kmh`, set by the simulation builder).
