@@ -55,3 +55,33 @@ pub trait FirstOrderRhs {
     /// Writes `dy = f(t, y)`.
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
 }
+
+/// Models with closed-form solutions for the integrators' tests.
+#[cfg(test)]
+pub(crate) mod test_models {
+    use super::SecondOrderModel;
+    use crate::Result;
+
+    /// x'' + 2ξω x' + ω² x = 0.
+    pub struct Oscillator {
+        pub omega: f64,
+        pub xi: f64,
+    }
+
+    impl SecondOrderModel for Oscillator {
+        fn dof(&self) -> usize {
+            1
+        }
+        fn accelerations(&mut self, _t: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
+            a[0] = -2.0 * self.xi * self.omega * v[0] - self.omega * self.omega * x[0];
+            Ok(())
+        }
+    }
+
+    /// Closed-form free response with x(0) = 1, v(0) = 0 (underdamped; any vibration textbook,
+    /// e.g. Meirovitch, Elements of Vibration Analysis, §2.4).
+    pub fn exact(omega: f64, xi: f64, t: f64) -> f64 {
+        let wd = omega * (1.0 - xi * xi).sqrt();
+        (-xi * omega * t).exp() * ((wd * t).cos() + xi * omega / wd * (wd * t).sin())
+    }
+}

@@ -108,6 +108,7 @@ impl Rk4Second {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solver::test_models::{Oscillator, exact};
 
     /// y' = −y + sin t, y(0) = 1: y = 1.5 e^{−t} + (sin t − cos t)/2.
     struct Forced;
@@ -140,35 +141,15 @@ mod tests {
         assert!((r - 16.0).abs() < 1.5, "ratio {r}");
     }
 
-    /// x'' + 2ξω x' + ω² x = 0 as a second-order model.
-    struct Oscillator {
-        omega: f64,
-        xi: f64,
-    }
-
-    impl SecondOrderModel for Oscillator {
-        fn dof(&self) -> usize {
-            1
-        }
-        fn accelerations(&mut self, _t: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
-            a[0] = -2.0 * self.xi * self.omega * v[0] - self.omega * self.omega * x[0];
-            Ok(())
-        }
-    }
-
     fn oscillator_error(dt: f64) -> f64 {
         let (omega, xi) = (2.0 * std::f64::consts::PI, 0.05);
         let mut m = Oscillator { omega, xi };
         let mut s = State::new(&mut m, 0.0, vec![1.0], vec![0.0]).unwrap();
         let mut rk = Rk4Second::new(1);
-        let wd = omega * (1.0 - xi * xi).sqrt();
         let mut worst: f64 = 0.0;
         for _ in 0..(2.0 / dt).round() as usize {
             rk.step(&mut m, &mut s, dt).unwrap();
-            let t = s.t_s;
-            let exact =
-                (-xi * omega * t).exp() * ((wd * t).cos() + xi * omega / wd * (wd * t).sin());
-            worst = worst.max((s.x[0] - exact).abs());
+            worst = worst.max((s.x[0] - exact(omega, xi, s.t_s)).abs());
         }
         worst
     }

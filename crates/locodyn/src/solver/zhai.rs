@@ -110,28 +110,7 @@ impl Zhai {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// x'' + 2ξω x' + ω² x = 0.
-    struct Oscillator {
-        omega: f64,
-        xi: f64,
-    }
-
-    impl SecondOrderModel for Oscillator {
-        fn dof(&self) -> usize {
-            1
-        }
-        fn accelerations(&mut self, _t: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
-            a[0] = -2.0 * self.xi * self.omega * v[0] - self.omega * self.omega * x[0];
-            Ok(())
-        }
-    }
-
-    /// Closed-form free response with x(0) = 1, v(0) = 0.
-    fn exact(omega: f64, xi: f64, t: f64) -> f64 {
-        let wd = omega * (1.0 - xi * xi).sqrt();
-        (-xi * omega * t).exp() * ((wd * t).cos() + xi * omega / wd * (wd * t).sin())
-    }
+    use crate::solver::test_models::{Oscillator, exact};
 
     /// Largest error over the run (a single instant can hide the order at a peak).
     fn error_at(omega: f64, xi: f64, dt: f64, t_end: f64) -> f64 {
