@@ -434,14 +434,14 @@ fn run_rating(a: RatingArgs) -> anyhow::Result<()> {
                 "two_bsf": 2.0 * f.bsf_hz
             });
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("Bearing: {}", b.label);
+    outln!("Bearing: {}", b.label);
     print_geometry(&b.geometry);
-    println!("Ratings (from the geometry)");
-    println!("  γ = Dw·cos α/Dpw             {:.6}", r.gamma);
-    println!("  f_c (ISO 281 table)          {:.3}", r.fc);
+    outln!("Ratings (from the geometry)");
+    outln!("  γ = Dw·cos α/Dpw             {:.6}", r.gamma);
+    outln!("  f_c (ISO 281 table)          {:.3}", r.fc);
     let dev = |x: f64, c: Option<f64>| match c {
         Some(c) => format!(
             "   catalogue {:.1} kN ({:+.2} %)",
@@ -451,30 +451,30 @@ fn run_rating(a: RatingArgs) -> anyhow::Result<()> {
         None => String::new(),
     };
     let (cc, c0c, cuc) = cat.unwrap_or((None, None, None));
-    println!(
+    outln!(
         "  C_r  (ISO 281, b_m = 1.1)    {:8.2} kN{}",
         r.dynamic_n / 1e3,
         dev(r.dynamic_n, cc)
     );
-    println!(
+    outln!(
         "  C_0r (ISO 76)                {:8.2} kN{}",
         r.static_n / 1e3,
         dev(r.static_n, c0c)
     );
-    println!(
+    outln!(
         "  C_u  (ISO 281 Annex B)       {:8.2} kN{}",
         r.fatigue_limit_n / 1e3,
         dev(r.fatigue_limit_n, cuc)
     );
-    println!("Kinematic factors (× shaft frequency, outer ring fixed, pure rolling)");
-    println!("  FTF (cage)                   {:.4}", k.ftf);
-    println!("  BPFO (outer race pass)       {:.4}", k.bpfo);
-    println!("  BPFI (inner race pass)       {:.4}", k.bpfi);
-    println!("  BSF (roller spin)            {:.4}", k.bsf);
-    println!("  2·BSF (roller defect)        {:.4}", k.two_bsf);
+    outln!("Kinematic factors (× shaft frequency, outer ring fixed, pure rolling)");
+    outln!("  FTF (cage)                   {:.4}", k.ftf);
+    outln!("  BPFO (outer race pass)       {:.4}", k.bpfo);
+    outln!("  BPFI (inner race pass)       {:.4}", k.bpfi);
+    outln!("  BSF (roller spin)            {:.4}", k.bsf);
+    outln!("  2·BSF (roller defect)        {:.4}", k.two_bsf);
     if let (Some(f), Some(n)) = (freq, a.speed_rpm) {
-        println!("Frequencies at {n} r/min (shaft {:.3} Hz)", n / 60.0);
-        println!(
+        outln!("Frequencies at {n} r/min (shaft {:.3} Hz)", n / 60.0);
+        outln!(
             "  FTF {:.3} Hz  BPFO {:.3} Hz  BPFI {:.3} Hz  BSF {:.3} Hz  2·BSF {:.3} Hz",
             f.cage_hz,
             f.bpfo_hz,
@@ -484,7 +484,7 @@ fn run_rating(a: RatingArgs) -> anyhow::Result<()> {
         );
     }
     if let Some(p) = b.preset {
-        println!("Source: {}", p.source);
+        outln!("Source: {}", p.source);
     }
     Ok(())
 }
@@ -524,7 +524,7 @@ fn r4(v: f64) -> f64 {
 }
 
 fn print_geometry(g: &BearingGeometry) {
-    println!(
+    outln!(
         "  Z = {}, i = {}, Dw = {} mm, Lw = {} mm, Lwe = {} mm, Dpw = {} mm, α = {}°, clearance = {} µm",
         g.roller_count,
         g.rows,
@@ -736,31 +736,31 @@ fn run_life(a: LifeArgs) -> anyhow::Result<()> {
         if let Some(p) = s.bearing.preset {
             v["preset"] = json!(p.name);
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("Bearing: {}", s.bearing.label);
+    outln!("Bearing: {}", s.bearing.label);
     print_geometry(g);
-    println!(
+    outln!(
         "  C_r = {:.2} kN, C_0r = {:.2} kN, C_u = {:.2} kN (ISO 281/76 from the geometry)",
         s.ratings.dynamic_n / 1e3,
         s.ratings.static_n / 1e3,
         s.ratings.fatigue_limit_n / 1e3
     );
-    println!("Load: F_r = {f} N at {n} r/min");
-    println!("ISO 281");
-    println!(
+    outln!("Load: F_r = {f} N at {n} r/min");
+    outln!("ISO 281");
+    outln!(
         "  L_10   {:>14.4} Mrev   L_10h {:>14.1} h",
         l10,
         life_hours(l10, n)
     );
-    println!(
+    outln!(
         "  a_1 = {} (reliability {} %)",
         iso.a1(),
         a.reliability_percent
     );
     if has_lub {
-        println!(
+        outln!(
             "  ν_1 = {:.3} mm²/s, κ = {:.4}, e_C = {:.4}, a_ISO = {:.4}",
             nu1,
             iso.kappa().unwrap_or(f64::NAN),
@@ -768,15 +768,15 @@ fn run_life(a: LifeArgs) -> anyhow::Result<()> {
             iso.a_iso(f)
         );
     } else {
-        println!("  a_ISO = 1 (give --viscosity-mm2s for a_ISO; ν_1 = {nu1:.3} mm²/s)");
+        outln!("  a_ISO = 1 (give --viscosity-mm2s for a_ISO; ν_1 = {nu1:.3} mm²/s)");
     }
-    println!(
+    outln!(
         "  L_nm   {:>14.4} Mrev   L_nmh {:>14.1} h",
         lnm,
         life_hours(lnm, n)
     );
-    println!("Lundberg–Palmgren (λ = {})", a.lambda);
-    println!(
+    outln!("Lundberg–Palmgren (λ = {})", a.lambda);
+    outln!(
         "  Q_ci = {:.0} N, Q_co = {:.0} N; δ_r = {:.2} µm, Q_max = {:.1} N (Q_max·Z/F_r = {:.3}), {} rollers loaded",
         s.lp.inner_capacity_n(),
         s.lp.outer_capacity_n(),
@@ -785,29 +785,29 @@ fn run_life(a: LifeArgs) -> anyhow::Result<()> {
         eq.max_roller_load_n * g.roller_count as f64 / f,
         eq.loaded_rollers
     );
-    println!(
+    outln!(
         "  Q_e inner = {qei:.1} N, Q_e outer = {qeo:.1} N; L_i = {li:.4} Mrev, L_o = {lo:.4} Mrev"
     );
-    println!(
+    outln!(
         "  L_10   {:>14.4} Mrev   L_10h {:>14.1} h",
         lp_l10,
         life_hours(lp_l10, n)
     );
-    println!("ISO/TS 16281 ({} laminae)", a.laminae);
-    println!(
+    outln!("ISO/TS 16281 ({} laminae)", a.laminae);
+    outln!(
         "  δ_r = {:.2} µm, max lamina load {:.1} N, moment {:.3} N·m, P_ref = {:.1} N",
         ts.displacement_m * 1e6,
         ts.max_lamina_load_n,
         ts.moment_nm,
         ts.p_ref_n
     );
-    println!(
+    outln!(
         "  L_10r  {:>14.4} Mrev   L_10rh {:>13.1} h",
         ts.l10r_mrev,
         life_hours(ts.l10r_mrev, n)
     );
     if let Some(l) = lnmr {
-        println!(
+        outln!(
             "  L_nmr  {:>14.4} Mrev   L_nmrh {:>13.1} h",
             l,
             life_hours(l, n)
@@ -1065,12 +1065,12 @@ fn run_history(a: &LifeArgs, s: &LifeSetup, path: &Path) -> anyhow::Result<()> {
             "lundberg_palmgren": acc_json(&lp_acc),
             "iso16281": acc_json(&ts_acc),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("Bearing: {}", s.bearing.label);
+    outln!("Bearing: {}", s.bearing.label);
     print_geometry(g);
-    println!(
+    outln!(
         "Load history {}: {} intervals over {duration} s, {:.1} revolutions, ISO equivalent load {:.1} N",
         path.display(),
         rows.len() - 1,
@@ -1078,14 +1078,19 @@ fn run_history(a: &LifeArgs, s: &LifeSetup, path: &Path) -> anyhow::Result<()> {
         duty.equivalent_load_n()
     );
     if kappa_clamped > 0 {
-        println!(
+        outln!(
             "  note: {kappa_clamped} intervals ran so slowly that κ < 0.1 (outside ISO 281); \
              a_ISO = 0.1 (its floor) was used there"
         );
     }
-    println!(
+    outln!(
         "  {:<22} {:>12} {:>12} {:>16} {:>14} {:>12}",
-        "method", "damage D", "mean ε", "life rev", "life h", "life km"
+        "method",
+        "damage D",
+        "mean ε",
+        "life rev",
+        "life h",
+        "life km"
     );
     for (name, acc) in [
         ("ISO 281 L_10 (basic)", &basic_acc),
@@ -1098,7 +1103,7 @@ fn run_history(a: &LifeArgs, s: &LifeSetup, path: &Path) -> anyhow::Result<()> {
         } else {
             "-".into()
         };
-        println!(
+        outln!(
             "  {:<22} {:>12.4e} {:>12.4e} {:>16.4e} {:>14.4e} {:>12}",
             name,
             acc.damage(),
@@ -1109,7 +1114,7 @@ fn run_history(a: &LifeArgs, s: &LifeSetup, path: &Path) -> anyhow::Result<()> {
         );
     }
     if let Some(out) = &a.duty_cycle_out {
-        println!("Duty cycle written to {}", out.display());
+        outln!("Duty cycle written to {}", out.display());
     }
     Ok(())
 }
@@ -1146,11 +1151,11 @@ fn write_duty_cycle(path: &Path, duty: &DutyCycle) -> anyhow::Result<()> {
 fn run_presets(a: PresetsArgs) -> anyhow::Result<()> {
     if a.json {
         let v: Vec<Value> = presets::PRESETS.iter().map(preset_json).collect();
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
     for p in presets::PRESETS {
-        println!(
+        outln!(
             "{:<12} {:<36} d×D×B = {}×{}×{} mm, Z = {}, Dw = {} mm, Lwe = {} mm, Dpw = {} mm{}",
             p.name,
             p.designation,
@@ -1163,7 +1168,7 @@ fn run_presets(a: PresetsArgs) -> anyhow::Result<()> {
             p.pitch_diameter_mm,
             if p.estimate { "  [ESTIMATE]" } else { "" }
         );
-        println!("             source: {}", p.source);
+        outln!("             source: {}", p.source);
     }
     Ok(())
 }

@@ -562,13 +562,17 @@ fn tvms(a: TvmsArgs) -> Result<()> {
     })?;
 
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        outln!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
-        println!(
+        outln!(
             "gear pair {}/{}, m = {} mm, α0 = {}°, b = {} mm (defaults: HXD1C-class estimates)",
-            pair.pinion.teeth, pair.gear.teeth, a.module_mm, a.pressure_angle_deg, a.face_width_mm
+            pair.pinion.teeth,
+            pair.gear.teeth,
+            a.module_mm,
+            a.pressure_angle_deg,
+            a.face_width_mm
         );
-        println!(
+        outln!(
             "  bore radii                pinion {bore_p:.3} mm, gear {bore_g:.3} mm{}",
             if a.bore_pinion_mm.is_none() || a.bore_gear_mm.is_none() {
                 " (defaulted, estimates)"
@@ -576,31 +580,34 @@ fn tvms(a: TvmsArgs) -> Result<()> {
                 ""
             }
         );
-        println!("  contact ratio ε           {:.4}", pair.contact_ratio);
-        println!(
+        outln!("  contact ratio ε           {:.4}", pair.contact_ratio);
+        outln!(
             "  base pitch p_b            {:.4} mm",
             pair.base_pitch_m * 1e3
         );
-        println!(
+        outln!(
             "  mesh frequency f_m        {:.2} Hz at {} km/h, wheel radius {} mm",
-            fm, a.speed_kmh, a.wheel_radius_mm
+            fm,
+            a.speed_kmh,
+            a.wheel_radius_mm
         );
-        println!(
+        outln!(
             "  mesh stiffness            min {:.4e}  mean {:.4e}  max {:.4e} N/m",
             mesh.min_n_m(),
             mesh.mean_n_m(),
             mesh.max_n_m()
         );
-        println!(
+        outln!(
             "  ISO 6336-1 (method B)     c'·b = {:.4e} N/m (single pair), c_γ·b = {:.4e} N/m (mesh)",
-            iso.single_pair_n_m, iso.mesh_n_m
+            iso.single_pair_n_m,
+            iso.mesh_n_m
         );
-        println!(
+        outln!(
             "  mean / ISO c_γ·b          {:.3}",
             mesh.mean_n_m() / iso.mesh_n_m
         );
         if let Some(loaded) = summary.get("loaded").filter(|v| !v.is_null()) {
-            println!(
+            outln!(
                 "  loaded mean stiffness     {:.4e} N/m at {} N·m pinion torque",
                 loaded["mean_loaded_stiffness_n_m"]
                     .as_f64()
@@ -608,7 +615,7 @@ fn tvms(a: TvmsArgs) -> Result<()> {
                 a.pinion_torque_nm.unwrap_or_default()
             );
         }
-        println!(
+        outln!(
             "wrote {} (tvms.csv, tvms.svg, tvms.png, summary.json)",
             a.out.display()
         );

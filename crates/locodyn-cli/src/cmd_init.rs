@@ -14,9 +14,31 @@ pub struct InitArgs {
     /// (no wheel defect).
     #[arg(long, default_value = "reference")]
     pub preset: String,
-    /// Write the case here instead of standard output.
+    /// Write the case here instead of standard output; the case is named after the file
+    /// (`-o mycase.toml` gives `name = "mycase"`, so its results go to out/mycase).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// Replace FILE if it exists (without it, an existing file is refused with exit 2).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The case name for a file: its stem, with every character outside letters, digits, `-`,
+/// `_` and `.` replaced by `_`, at most `locodyn::case::MAX_NAME_LEN` characters.
+pub fn name_for_file(path: &std::path::Path) -> Option<String> {
+    let stem = path.file_stem()?.to_string_lossy();
+    let name: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(locodyn::case::MAX_NAME_LEN)
+        .collect();
+    (!name.is_empty()).then_some(name)
 }
 
 /// The case of a preset.
@@ -125,7 +147,25 @@ pub fn commented(case: &Case) -> String {
 
 /// Runs `locodyn init`.
 pub fn run(args: InitArgs) -> Result<()> {
-    let case = preset(&args.preset)?;
+    let mut case = preset(&args.preset)?;
+    if let Some(path) = &args.output {
+        if path.is_dir() {
+            return Err(user_error(format!(
+                "invalid value for `-o` = {}: it is a folder; allowed: a case file path such as mycase.toml",
+                path.display()
+            )));
+        }
+        if path.exists() && !args.force {
+            return Err(user_error(format!(
+                "invalid value for `-o` = {}: the file exists; locodyn never overwrites it without \
+                 --force (allowed: a new file name, or --force to replace it)",
+                path.display()
+            )));
+        }
+        if let Some(name) = name_for_file(path) {
+            case.name = name;
+        }
+    }
     let text = commented(&case);
     // The file must parse back to the same case.
     let back = Case::from_toml_str(&text, &[]).context("generated case does not parse")?;
@@ -135,7 +175,7 @@ pub fn run(args: InitArgs) -> Result<()> {
             crate::output::write_atomic(&path, text.as_bytes())?;
             eprintln!("wrote {}", path.display());
         }
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     Ok(())
 }

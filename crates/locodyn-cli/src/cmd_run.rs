@@ -11,7 +11,7 @@ use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
 use locodyn::summary::Summary;
 
 use crate::exit::user_error;
-use crate::output::{StagedDir, write_columns};
+use crate::output::{StagedDir, check_target, write_columns, write_file};
 use crate::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Arguments of `locodyn run`.
@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Also print the statistics of every channel (the terminal summary shows the bearing
+    /// lives and the headline forces without it).
+    #[arg(long, short)]
+    pub verbose: bool,
 }
 
 /// Reads a case file (or the reference case) with overrides.
@@ -102,32 +106,95 @@ pub fn run(args: RunArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
+    // The output place is checked, and staged, before anything is simulated.
+    check_target("--out", &out_dir, None)?;
+    let staged = StagedDir::new(&out_dir)?;
     let started = Instant::now();
     let mut sim = Simulation::from_case(&case, &inputs)?;
-    let bar = progress_bar(args.quiet);
-    let mut last = 0u64;
-    let output = sim.run(&mut |f| {
-        let pos = (f * 1000.0) as u64;
-        if pos > last {
-            bar.set_position(pos);
-            last = pos;
-        }
-    })?;
-    bar.finish_and_clear();
-    let staged = StagedDir::new(&out_dir)?;
+    let mut progress = Progress::new(args.quiet, case.run.duration_s);
+    let output = sim.run(&mut |f| progress.update(f))?;
+    progress.finish();
     write_results(&staged, &case, &output)?;
     let wall_total = started.elapsed().as_secs_f64();
     let dir = staged.commit()?;
     if !args.quiet {
-        print_summary(&case, &output, &dir, wall_total);
+        print_summary(&case, &output, &dir, wall_total, args.verbose);
     }
     Ok(())
 }
 
-fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
-    if quiet {
-        return indicatif::ProgressBar::hidden();
+/// Progress of a run on standard error: a bar on a terminal; elsewhere (a batch job, a log
+/// file) a line `progress: 42% (t = 4.20 of 10 s simulated), 3 s elapsed, eta 4 s` at most
+/// every [`PROGRESS_LINE_INTERVAL_S`].
+enum Progress {
+    Hidden,
+    Bar(indicatif::ProgressBar, u64),
+    Lines {
+        duration_s: f64,
+        started: Instant,
+        last: Instant,
+    },
+}
+
+/// Shortest time between two progress lines when standard error is not a terminal, s.
+pub const PROGRESS_LINE_INTERVAL_S: f64 = 5.0;
+
+impl Progress {
+    fn new(quiet: bool, duration_s: f64) -> Self {
+        use std::io::IsTerminal;
+        if quiet {
+            Progress::Hidden
+        } else if std::io::stderr().is_terminal() {
+            Progress::Bar(progress_bar(), 0)
+        } else {
+            let now = Instant::now();
+            Progress::Lines {
+                duration_s,
+                started: now,
+                last: now,
+            }
+        }
     }
+
+    fn update(&mut self, f: f64) {
+        match self {
+            Progress::Hidden => {}
+            Progress::Bar(bar, last) => {
+                let pos = (f * 1000.0) as u64;
+                if pos > *last {
+                    bar.set_position(pos);
+                    *last = pos;
+                }
+            }
+            Progress::Lines {
+                duration_s,
+                started,
+                last,
+            } => {
+                if last.elapsed().as_secs_f64() >= PROGRESS_LINE_INTERVAL_S && f > 0.0 {
+                    *last = Instant::now();
+                    let elapsed = started.elapsed().as_secs_f64();
+                    eprintln!(
+                        "progress: {:.0}% (t = {:.2} of {} s simulated), {:.0} s elapsed, eta {:.0} s",
+                        100.0 * f,
+                        f * *duration_s,
+                        duration_s,
+                        elapsed,
+                        elapsed * (1.0 - f) / f
+                    );
+                }
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Progress::Bar(bar, _) = self {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+fn progress_bar() -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -160,11 +227,11 @@ fn plotted(c: &ChannelDesc) -> bool {
 /// Writes the files of a run (summary, resolved case, time histories, spectra, plots, report).
 pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
     let summary = summary(case, out);
-    std::fs::write(
-        dir.path("summary.json"),
+    write_file(
+        &dir.path("summary.json"),
         serde_json::to_string_pretty(&summary)?,
     )?;
-    std::fs::write(dir.path("case.toml"), crate::cmd_init::commented(case))?;
+    write_file(&dir.path("case.toml"), crate::cmd_init::commented(case))?;
     // Time histories.
     let mut header = vec!["time_s".to_string()];
     header.extend(out.channels.iter().map(|c| c.name.clone()));
@@ -252,13 +319,23 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
             format!("plots/{name}_spectrum.svg"),
         ));
     }
-    crate::report::write_run_report(&dir.path("report.html"), dir, case, &summary, &figures)?;
+    crate::report::write_run_report(
+        &dir.path("report.html"),
+        dir,
+        case,
+        &summary,
+        &life_rows(out),
+        &figures,
+    )?;
     Ok(())
 }
 
-/// Duty cycle of every motor bearing (radial load bins × time fraction × mean speed) from the
-/// recorded histories, as CSV that bearing tools import (one file per bearing).
+/// Duty cycle of every motor bearing from the recorded histories, as CSV that bearing tools
+/// import (one file per bearing): bins of the radial load |F| = √(Fx² + Fz²) with the bin's
+/// mean Fx and Fz and their load angle, the time share, the mean speed (r/min) and the
+/// revolutions; a `#` header names the bearing, the case and the units.
 fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
+    const BINS: usize = 20;
     let dt = case.run.output_interval_s;
     for b in &out.bearings {
         let bearing = locodyn::summary::bearing_entity(&b.id);
@@ -273,78 +350,195 @@ fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
         ) else {
             continue;
         };
-        let loads: Vec<f64> = out.data[ix]
-            .iter()
-            .zip(&out.data[iz])
-            .map(|(x, z)| x.hypot(*z))
-            .collect();
-        let max = loads.iter().cloned().fold(0.0_f64, f64::max).max(1.0);
-        let mut duty = locodyn::life::miner::DutyCycle::uniform(max * 1.0001, 20)?;
-        for (p, w) in loads.iter().zip(&out.data[ir]) {
+        let (fx, fz) = (&out.data[ix], &out.data[iz]);
+        let loads: Vec<f64> = fx.iter().zip(fz).map(|(x, z)| x.hypot(*z)).collect();
+        let max = loads.iter().cloned().fold(0.0_f64, f64::max).max(1.0) * 1.0001;
+        let mut duty = locodyn::life::miner::DutyCycle::uniform(max, BINS)?;
+        let mut sums = vec![[0.0_f64; 3]; BINS];
+        for (k, (p, w)) in loads.iter().zip(&out.data[ir]).enumerate() {
             duty.add(*p, w.abs() * 60.0 / (2.0 * std::f64::consts::PI), dt);
+            let bin = ((p / max) * BINS as f64)
+                .floor()
+                .clamp(0.0, (BINS - 1) as f64) as usize;
+            sums[bin][0] += fx[k];
+            sums[bin][1] += fz[k];
+            sums[bin][2] += 1.0;
         }
-        let mut text =
-            String::from("load_min_n,load_max_n,load_n,time_fraction,mean_speed_rpm,revolutions\n");
-        for bin in duty.bins() {
+        let mut text = format!(
+            "# locodyn {} duty cycle of motor bearing {} ({}), case `{}`, {} km/h, recorded from t = {} s to {} s every {} s\n\
+             # units: load_min_n, load_max_n, load_n, fx_n, fz_n in N (bearing force on the rotor, x forward, z down); load_angle_deg = atan2(fz_n, fx_n) in deg; time_fraction of the recorded time, 1; speed_rpm of the rotor, r/min; revolutions in the bin, 1\n\
+             load_min_n,load_max_n,load_n,fx_n,fz_n,load_angle_deg,time_fraction,speed_rpm,revolutions\n",
+            locodyn::VERSION,
+            b.id,
+            b.designation,
+            case.name,
+            case.run.speed_kmh,
+            case.run.settle_time_s,
+            case.run.duration_s,
+            dt
+        );
+        for (bin, s) in duty.bins().iter().zip(&sums) {
+            let n = s[2].max(1.0);
+            let (mx, mz) = (s[0] / n, s[1] / n);
             text.push_str(&format!(
-                "{:.1},{:.1},{:.1},{:.6e},{:.2},{:.6e}\n",
+                "{:.7e},{:.7e},{:.7e},{:.7e},{:.7e},{:.4},{:.7e},{:.7e},{:.7e}\n",
                 bin.load_min_n,
                 bin.load_max_n,
                 bin.load_n,
+                mx,
+                mz,
+                mz.atan2(mx).to_degrees(),
                 bin.time_fraction,
                 bin.mean_speed_rpm,
                 bin.revolutions
             ));
         }
-        std::fs::write(dir.path(&format!("duty_cycle_bearing_{}.csv", b.id)), text)?;
+        write_file(&dir.path(&format!("duty_cycle_bearing_{}.csv", b.id)), text)?;
     }
     Ok(())
 }
 
-fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64) {
-    println!(
-        "locodyn {} — case `{}`: {} km/h, {} s ({:.1} m), {} steps",
+/// "2.3× faster than real time" or "1.4× slower than real time" for a real-time factor
+/// (simulated seconds per wall second).
+pub fn real_time_text(factor: f64) -> String {
+    if !(factor.is_finite() && factor > 0.0) {
+        "real-time factor not measured".into()
+    } else if factor >= 1.0 {
+        format!("{factor:.1}× faster than real time")
+    } else {
+        format!("{:.1}× slower than real time", 1.0 / factor)
+    }
+}
+
+/// One row of the life table: bearing, method (labelled as what it is), life in km and h.
+pub struct LifeRow {
+    /// Bearing identifier and designation.
+    pub bearing: String,
+    /// Which life.
+    pub method: &'static str,
+    /// Life mileage, km.
+    pub km: f64,
+    /// Life in operating hours, h.
+    pub hours: f64,
+}
+
+/// The three lives of every bearing: Lundberg–Palmgren L_10 (roller loads), ISO 281 basic
+/// L_10 and ISO 281 modified L_nm (a_1·a_ISO·L_10), from the run's Miner sums.
+pub fn life_rows(out: &RunOutput) -> Vec<LifeRow> {
+    let mut rows = Vec::new();
+    for b in &out.bearings {
+        let name = format!("{} {}", b.id, b.designation);
+        for (method, acc) in [
+            (LIFE_LP, &b.damage.lundberg_palmgren),
+            (LIFE_ISO_BASIC, &b.basic_iso281),
+            (LIFE_ISO_MODIFIED, &b.damage.iso281),
+        ] {
+            rows.push(LifeRow {
+                bearing: name.clone(),
+                method,
+                km: acc.life_km(),
+                hours: acc.life_hours(),
+            });
+        }
+    }
+    rows
+}
+
+/// Label of the Lundberg–Palmgren life.
+pub const LIFE_LP: &str = "L10 Lundberg–Palmgren (roller loads)";
+/// Label of the ISO 281 basic rating life.
+pub const LIFE_ISO_BASIC: &str = "L10 ISO 281 basic (C/P)^(10/3)";
+/// Label of the ISO 281 modified rating life (summary.json key `iso281`).
+pub const LIFE_ISO_MODIFIED: &str = "Lnm ISO 281 modified (a1·aISO·L10)";
+
+fn print_summary(case: &Case, out: &RunOutput, dir: &Path, wall_total: f64, verbose: bool) {
+    outln!(
+        "locodyn {} — case `{}`: {} km/h, {} s ({:.1} m), {} steps; statistics and lives from t = {} s",
         locodyn::VERSION,
         case.name,
         case.run.speed_kmh,
         case.run.duration_s,
         out.distance_m,
-        out.performance.steps
+        out.performance.steps,
+        case.run.settle_time_s
     );
-    println!(
-        "wheel rotation frequency fw = {:.3} Hz",
-        out.wheel_rotation_hz
+    if !out.bearings.is_empty() {
+        outln!("Bearing fatigue lives (Miner sums over the run):");
+        outln!(
+            "  {:<20} {:<36} {:>12} {:>12}",
+            "bearing",
+            "life",
+            "km",
+            "h"
+        );
+        for r in life_rows(out) {
+            outln!(
+                "  {:<20} {:<36} {:>12.4e} {:>12.4e}",
+                r.bearing,
+                r.method,
+                r.km,
+                r.hours
+            );
+        }
+    }
+    outln!(
+        "wheel rotation frequency fw = {:.3} Hz{}",
+        out.wheel_rotation_hz,
+        out.mesh_frequency_hz
+            .map(|f| format!(", mesh frequency fm = {f:.1} Hz"))
+            .unwrap_or_default()
     );
-    println!(
+    // Headline forces: every wheel's rail force and every gear's mesh force.
+    outln!(
         "{:<34} {:>12} {:>12} {:>12} {:>12}",
-        "channel", "mean", "rms", "max", "min"
+        "headline force, kN",
+        "mean",
+        "rms",
+        "max",
+        "min"
     );
-    for (c, s) in out.channels.iter().zip(&out.stats) {
-        let n = &c.name;
-        println!(
-            "{:<34} {:>12.5e} {:>12.5e} {:>12.5e} {:>12.5e}",
-            n,
-            s.mean(),
-            s.rms(),
-            s.max,
-            s.min
+    for (c, st) in out.channels.iter().zip(&out.stats) {
+        let headline = c.quantity == Quantity::RailForce || c.quantity == Quantity::MeshForce;
+        if headline {
+            outln!(
+                "{:<34} {:>12.2} {:>12.2} {:>12.2} {:>12.2}",
+                c.name,
+                st.mean() / 1e3,
+                st.rms() / 1e3,
+                st.max / 1e3,
+                st.min / 1e3
+            );
+        }
+    }
+    if verbose {
+        outln!(
+            "{:<34} {:>12} {:>12} {:>12} {:>12}",
+            "channel",
+            "mean",
+            "rms",
+            "max",
+            "min"
+        );
+        for (c, st) in out.channels.iter().zip(&out.stats) {
+            outln!(
+                "{:<34} {:>12.5e} {:>12.5e} {:>12.5e} {:>12.5e}",
+                c.name,
+                st.mean(),
+                st.rms(),
+                st.max,
+                st.min
+            );
+        }
+    } else {
+        outln!(
+            "({} channels in summary.json; --verbose prints them all)",
+            out.channels.len()
         );
     }
-    for b in &out.bearings {
-        println!(
-            "bearing {:<6} {:<12} life L-P {:>10.4e} km, ISO 281 {:>10.4e} km (mean damage ratio {:.3e} / {:.3e})",
-            b.id,
-            b.designation,
-            b.damage.lundberg_palmgren.life_km(),
-            b.damage.iso281.life_km(),
-            b.damage.lundberg_palmgren.mean_damage_ratio(),
-            b.damage.iso281.mean_damage_ratio()
-        );
-    }
-    println!(
-        "time loop {:.2} s wall, {:.1}× faster than real time; total {:.2} s; results in {}",
+    outln!(
+        "time loop {:.2} s wall, {}; total {:.2} s; results in {}",
         out.performance.wall_s,
-        out.performance.real_time_factor,
+        real_time_text(out.performance.real_time_factor),
         wall_total,
         dir.display()
     );

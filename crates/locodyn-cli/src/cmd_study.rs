@@ -68,7 +68,7 @@ fn km(v: Option<f64>) -> String {
 }
 
 fn print_table(rows: &[Row]) {
-    println!(
+    outln!(
         "{:<22} {:>7} {:>9} {:>10} {:>10} {:>12} {:>12} {:>12}",
         "case",
         "status",
@@ -81,7 +81,7 @@ fn print_table(rows: &[Row]) {
     );
     for r in rows {
         let m = &r.metrics;
-        println!(
+        outln!(
             "{:<22} {:>7} {:>9} {:>10} {:>10} {:>12} {:>12} {:>12}",
             r.info.name,
             match r.status {
@@ -136,6 +136,9 @@ pub fn run(args: StudyArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&plan.manifest.study));
+    // Nothing is written before the output place and every case are checked.
+    crate::output::check_target("--out", &out, Some("manifest.json"))?;
+    study::check_cases(&plan)?;
     let outcome = study::run_study(
         &plan,
         &RunOptions {
@@ -147,7 +150,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
         },
     )?;
     if !args.quiet {
-        println!(
+        outln!(
             "locodyn {} study `{}`: {} cases{}; ran {}, kept {}, failed {} in {:.1} s with {jobs} jobs",
             locodyn::VERSION,
             plan.manifest.study,
@@ -161,7 +164,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
             outcome.wall_s
         );
         print_table(&outcome.rows);
-        println!("results in {} (study.csv, report.html)", out.display());
+        outln!("results in {} (study.csv, report.html)", out.display());
     }
     if let Some((_, first)) = outcome.failed.into_iter().next() {
         let failed: Vec<&str> = outcome
@@ -182,11 +185,12 @@ pub fn run(args: StudyArgs) -> Result<()> {
 /// Runs `locodyn merge`.
 pub fn run_merge(args: MergeArgs) -> Result<()> {
     let out = args.out.clone().unwrap_or_else(|| args.dirs[0].clone());
+    crate::output::check_target("--out", &out, Some("manifest.json"))?;
     let rows = study::merge(&args.dirs, &out)?;
     let missing = rows.iter().filter(|r| r.status != Status::Ok).count();
     if !args.quiet {
         print_table(&rows);
-        println!(
+        outln!(
             "merged {} directories: {} of {} cases finished; results in {}",
             args.dirs.len(),
             rows.len() - missing,

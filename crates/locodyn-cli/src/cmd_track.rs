@@ -385,16 +385,16 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
     if args.json {
         let mut out = summary;
         out["out_dir"] = json!(args.out.display().to_string());
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         let mm = 1e3;
-        println!(
+        outln!(
             "spectrum   {} — {} [{}]",
             spectrum.key(),
             spectrum.description(),
             spectrum.confidence().tag()
         );
-        println!(
+        outln!(
             "band       {} … {} m ({:.4} … {:.4} rad/m), {} lines, seed {}",
             args.min_wavelength_m,
             args.max_wavelength_m,
@@ -403,38 +403,38 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
             info.lines,
             args.seed
         );
-        println!(
+        outln!(
             "sample     {} m at {} m ({} points), elevation positive down",
             args.length_m,
             dx,
             z.len()
         );
         if first > 0 {
-            println!(
+            outln!(
                 "fade-in    zero {} m, ramp {} m; statistics from x = {} m",
                 fade_in.zero_m,
                 fade_in.ramp_m,
                 tidy(first as f64 * dx)
             );
         }
-        println!(
+        outln!(
             "RMS        sample {:.4} mm, target √∫S dΩ {:.4} mm (ratio {:.4})",
             stats.rms() * mm,
             info.target_rms_m() * mm,
             stats.rms() / info.target_rms_m()
         );
-        println!(
+        outln!(
             "range      {:.3} … {:.3} mm",
             stats.min() * mm,
             stats.max() * mm
         );
-        println!(
+        outln!(
             "Welch      {} m segments × {}, {:.0} degrees of freedom",
             tidy(nperseg as f64 * dx),
             psd.segments,
             psd.degrees_of_freedom
         );
-        println!(
+        outln!(
             "written    {}/{{sample.csv, psd.csv, sample.svg|png, psd.svg|png, summary.json}}",
             args.out.display()
         );

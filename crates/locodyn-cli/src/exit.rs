@@ -1,6 +1,15 @@
-//! Exit status of the command line: 0 success, 2 bad input, 3 numerical failure, 1 anything else.
+//! Exit status of the command line, the same for every command:
+//!
+//! | status | meaning |
+//! |---|---|
+//! | 0 | success (also when standard output is a pipe closed early, as by `head`) |
+//! | 2 | bad input or arguments: a case key out of range, an unknown key, an unusable output path, found before anything is computed or written |
+//! | 3 | a run stopped by a numerical failure (where, when, what to change) |
+//! | 4 | an I/O failure while writing or reading during the run (the path and the OS error) |
 
 use std::fmt;
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Bad arguments or a bad case that the library did not catch itself (exit status 2).
 #[derive(Debug)]
@@ -19,18 +28,71 @@ pub fn user_error(message: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(UserError(message.into()))
 }
 
-/// Exit status for an error: 2 for bad input, 3 for a numerical failure, 1 otherwise.
+/// Bad input or arguments.
+pub const BAD_INPUT: i32 = 2;
+/// Numerical failure.
+pub const NUMERICAL: i32 = 3;
+/// I/O failure during the run.
+pub const IO: i32 = 4;
+
+/// Exit status for an error: 2 for bad input, 3 for a numerical failure, 4 for everything
+/// else, which in this binary is an I/O failure (files, CSV, JSON, plots: their errors carry
+/// the path through `anyhow` contexts).
 pub fn code_for(err: &anyhow::Error) -> i32 {
     for cause in err.chain() {
         if cause.downcast_ref::<UserError>().is_some() {
-            return 2;
+            return BAD_INPUT;
         }
         if let Some(lib) = cause.downcast_ref::<locodyn::Error>() {
             return match lib {
-                locodyn::Error::Numerical { .. } => 3,
-                locodyn::Error::InvalidInput { .. } | locodyn::Error::Parse(_) => 2,
+                locodyn::Error::Numerical { .. } => NUMERICAL,
+                locodyn::Error::InvalidInput { .. } | locodyn::Error::Parse(_) => BAD_INPUT,
             };
         }
     }
-    1
+    IO
+}
+
+/// Set once standard output is closed (a broken pipe): later output is dropped.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Writes to standard output; a closed pipe (`locodyn init | head -1`) ends the output
+/// quietly and the command goes on to finish its work with status 0. Any other write error
+/// is reported once on standard error.
+pub fn write_stdout(args: fmt::Arguments<'_>, newline: bool) {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut out = std::io::stdout().lock();
+    let result = out.write_fmt(args).and_then(|()| {
+        if newline {
+            out.write_all(b"\n")
+        } else {
+            Ok(())
+        }
+    });
+    if let Err(e) = result {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("warning: standard output: {e}");
+        }
+    }
+}
+
+/// Flushes standard output at the end, quietly on a closed pipe.
+pub fn flush_stdout() {
+    if !STDOUT_CLOSED.load(Ordering::Relaxed) {
+        let _ = std::io::stdout().lock().flush();
+    }
+}
+
+/// `print!` that never panics on a closed pipe.
+macro_rules! out {
+    ($($t:tt)*) => { $crate::exit::write_stdout(format_args!($($t)*), false) };
+}
+
+/// `println!` that never panics on a closed pipe.
+macro_rules! outln {
+    () => { $crate::exit::write_stdout(format_args!(""), true) };
+    ($($t:tt)*) => { $crate::exit::write_stdout(format_args!($($t)*), true) };
 }

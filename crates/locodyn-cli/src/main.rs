@@ -1,12 +1,13 @@
 //! The `locodyn` command line: arguments, files, plots and reports over the `locodyn` library.
 
+#[macro_use]
+mod exit;
 mod cmd_bearing;
 mod cmd_gear;
 mod cmd_init;
 mod cmd_run;
 mod cmd_study;
 mod cmd_track;
-mod exit;
 mod output;
 mod params;
 mod plot;
@@ -15,9 +16,22 @@ mod study;
 
 use clap::{Parser, Subcommand};
 
+/// The exit contract, shown by `--help` (README "Two commands" says the same).
+const EXIT_STATUS: &str = "Exit status (every command): 0 success (also when standard output is \
+a pipe closed early, as by `| head`); 2 bad input or arguments, including unusable output paths \
+(a file, or a non-empty folder locodyn did not write), found before anything is computed or \
+written; 3 a run stopped by a numerical failure (where, when, what to change); 4 an I/O failure \
+during the run (the path and the OS error).";
+
 /// Locomotive–track dynamics with traction drive and motor-bearing fatigue life.
 #[derive(Debug, Parser)]
-#[command(name = "locodyn", version, about, long_about = None)]
+#[command(
+    name = "locodyn",
+    version,
+    about,
+    long_about = None,
+    after_help = EXIT_STATUS
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -53,6 +67,7 @@ fn main() {
         Command::Study(args) => cmd_study::run(args),
         Command::Merge(args) => cmd_study::run_merge(args),
     };
+    exit::flush_stdout();
     if let Err(err) = result {
         eprintln!("error: {err:#}");
         std::process::exit(exit::code_for(&err));

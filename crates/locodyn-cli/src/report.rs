@@ -14,12 +14,14 @@ fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// Writes the report of one run: headline numbers, every figure, and the resolved case.
+/// Writes the report of one run: the bearing lives first, the paper's findings where the case
+/// has a flat, the figures, the channel statistics, and the resolved case last.
 pub fn write_run_report(
     path: &Path,
     dir: &StagedDir,
     case: &Case,
     summary: &Summary,
+    lives: &[crate::cmd_run::LifeRow],
     figures: &[(String, String, String)],
 ) -> Result<()> {
     let mut html = String::new();
@@ -41,9 +43,35 @@ pub fn write_run_report(
         case.run.settle_time_s,
         summary.wheel_rotation_hz
     ));
-    html.push_str("<h2>Channels</h2><table><tr><th>channel</th><th>mean</th><th>rms</th><th>max</th><th>min</th></tr>");
+    if !lives.is_empty() {
+        html.push_str("<h2>Bearing fatigue lives</h2><p>Miner sums over the run from the settle time on; the ISO 281 modified life is summary.json's <code>iso281</code>.</p><table><tr><th>bearing</th><th>life</th><th>km</th><th>h</th></tr>");
+        for r in lives {
+            html.push_str(&format!(
+                "<tr><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{:.4e}</td><td>{:.4e}</td></tr>",
+                escape(&r.bearing),
+                escape(r.method),
+                r.km,
+                r.hours
+            ));
+        }
+        html.push_str("</table>");
+    }
+    if case.defects.iter().any(|d| !d.is_no_flat()) {
+        html.push_str("<h2>The paper's findings</h2><p>The paper's values (Guo et al., Energies 14 (2021) 5810; docs/paper.md) compare a flat with the healthy wheel and across flat lengths and speeds; <code>locodyn study paper</code> computes ours beside them.</p><table><tr><th>finding</th><th>the paper</th><th>where</th></tr>");
+        for v in locodyn::study::paper::PAPER_VALUES {
+            html.push_str(&format!(
+                "<tr><td style=\"text-align:left\">{:?}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td></tr>",
+                v.finding,
+                escape(v.value),
+                escape(v.source)
+            ));
+        }
+        html.push_str("</table>");
+    }
+    let mut channels = String::new();
+    channels.push_str("<h2>Channels</h2><table><tr><th>channel</th><th>mean</th><th>rms</th><th>max</th><th>min</th></tr>");
     for c in &summary.channels {
-        html.push_str(&format!(
+        channels.push_str(&format!(
             "<tr><td style=\"text-align:left\">{}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td></tr>",
             escape(&c.name),
             c.mean,
@@ -52,11 +80,13 @@ pub fn write_run_report(
             c.min
         ));
     }
-    html.push_str("</table>");
+    channels.push_str("</table>");
     let perf = &summary.performance;
-    html.push_str(&format!(
-        "<p>Performance: {} steps, {:.2} s wall, {:.1}× faster than real time.</p>",
-        perf.vehicle_steps, perf.wall_s, perf.real_time_factor
+    channels.push_str(&format!(
+        "<p>Performance: {} steps, {:.2} s wall, {}.</p>",
+        perf.vehicle_steps,
+        perf.wall_s,
+        crate::cmd_run::real_time_text(perf.real_time_factor)
     ));
     html.push_str("<h2>Figures</h2>");
     for (name, time_svg, spec_svg) in figures {
@@ -68,9 +98,10 @@ pub fn write_run_report(
             html.push_str("</div>");
         }
     }
+    html.push_str(&channels);
     html.push_str("<h2>Resolved case</h2><pre>");
     html.push_str(&escape(&case.to_toml_string()));
     html.push_str("</pre></body></html>");
-    std::fs::write(path, html)?;
+    crate::output::write_file(path, html)?;
     Ok(())
 }

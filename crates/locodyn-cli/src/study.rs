@@ -123,6 +123,24 @@ fn clean_stale(cases_dir: &Path, name: &str) {
     }
 }
 
+/// Checks every case of a study before anything is written (exit 2 on the first bad one,
+/// naming the case): the library's checks without a static solve, and the measured
+/// irregularity files.
+pub fn check_cases(plan: &Plan) -> Result<()> {
+    for info in &plan.manifest.cases {
+        let case = &plan.cases[info.index];
+        let mut inputs = ExternalInputs::default();
+        if case.irregularity.kind == IrregularityKind::Measured {
+            inputs.measured_profile = Some(
+                crate::cmd_run::read_profile(&plan.base_dir.join(&case.irregularity.file))
+                    .with_context(|| format!("study case {}", info.name))?,
+            );
+        }
+        Simulation::check(case, &inputs).with_context(|| format!("study case {}", info.name))?;
+    }
+    Ok(())
+}
+
 fn simulate(case: &Case, base_dir: &Path) -> Result<RunOutput> {
     let mut inputs = ExternalInputs::default();
     if case.irregularity.kind == IrregularityKind::Measured {
@@ -200,11 +218,14 @@ fn run_case(
                 if plan.full_output {
                     crate::cmd_run::write_results(&staged, case, output)?;
                 } else {
-                    std::fs::write(staged.path("case.toml"), crate::cmd_init::commented(case))?;
+                    crate::output::write_file(
+                        &staged.path("case.toml"),
+                        crate::cmd_init::commented(case),
+                    )?;
                 }
                 let _ = writeln!(log, "case total {:.3} s", started.elapsed().as_secs_f64());
                 let _ = writeln!(log, "status: ok");
-                std::fs::write(staged.path("log.txt"), log.as_bytes())?;
+                crate::output::write_file(&staged.path("log.txt"), log.as_bytes())?;
                 // summary.json last: a folder with it is a finished case.
                 let summary = crate::cmd_run::summary(case, output);
                 std::fs::write(
@@ -214,9 +235,12 @@ fn run_case(
             }
             Err(e) => {
                 let _ = writeln!(log, "status: failed: {e:#}");
-                std::fs::write(staged.path("case.toml"), crate::cmd_init::commented(case))?;
-                std::fs::write(staged.path("error.txt"), format!("{e:#}\n"))?;
-                std::fs::write(staged.path("log.txt"), log.as_bytes())?;
+                crate::output::write_file(
+                    &staged.path("case.toml"),
+                    crate::cmd_init::commented(case),
+                )?;
+                crate::output::write_file(&staged.path("error.txt"), format!("{e:#}\n"))?;
+                crate::output::write_file(&staged.path("log.txt"), log.as_bytes())?;
             }
         }
         staged.commit()?;
@@ -253,6 +277,7 @@ pub fn run_study(plan: &Plan, opts: &RunOptions) -> Result<RunOutcome> {
     let cases_dir = out.join("cases");
     std::fs::create_dir_all(&cases_dir)
         .with_context(|| format!("creating {}", cases_dir.display()))?;
+    crate::output::write_marker(out)?;
     let manifest_path = out.join("manifest.json");
     if opts.resume
         && let Ok(text) = std::fs::read_to_string(&manifest_path)
@@ -956,7 +981,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>> {
             )));
         }
     }
-    std::fs::create_dir_all(out.join("cases"))?;
+    std::fs::create_dir_all(out.join("cases"))
+        .with_context(|| format!("creating {}", out.join("cases").display()))?;
+    crate::output::write_marker(out)?;
     let out_canon = std::fs::canonicalize(out)?;
     for info in &manifest.cases {
         let target = case_dir(out, info);

@@ -128,10 +128,15 @@ pub struct BearingSummary {
     pub id: String,
     /// Designation, e.g. `NU 2214 EG15`.
     pub designation: String,
-    /// Lundberg–Palmgren.
+    /// Lundberg–Palmgren L_10 from the roller loads.
     pub lundberg_palmgren: LifeSummary,
-    /// ISO 281.
+    /// ISO 281 modified rating life L_nm (a_1·a_ISO·L_10) from the radial resultant; the key
+    /// keeps its released name.
     pub iso281: LifeSummary,
+    /// ISO 281 basic rating life L_10 = (C_r/P)^(10/3) from the radial resultant (no a_1, no
+    /// a_ISO); absent in summaries written before it was added.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iso281_basic: Option<LifeSummary>,
 }
 
 impl BearingSummary {
@@ -290,6 +295,7 @@ impl Summary {
                     designation: b.designation.clone(),
                     lundberg_palmgren: (&b.damage.lundberg_palmgren).into(),
                     iso281: (&b.damage.iso281).into(),
+                    iso281_basic: Some((&b.basic_iso281).into()),
                 })
                 .collect(),
             channels: out

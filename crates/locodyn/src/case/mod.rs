@@ -258,6 +258,16 @@ impl Case {
                 "allowed: a non-empty name of letters, digits, '-', '_' and '.'",
             ));
         }
+        if self.name.len() > MAX_NAME_LEN {
+            return Err(Error::invalid(
+                "name",
+                format!("\"{}…\" ({} characters)", &self.name[..20], self.name.len()),
+                format!(
+                    "allowed: at most {MAX_NAME_LEN} characters (the name is the results folder's \
+                     file name, and file systems allow 255 bytes with the staging suffixes)"
+                ),
+            ));
+        }
         let steps = self.run.output_interval_s / self.numerics.time_step_s;
         if (steps - steps.round()).abs() > 1e-6 || steps.round() < 1.0 {
             return Err(Error::invalid(
@@ -276,6 +286,24 @@ impl Case {
                 format!(
                     "allowed: less than run.duration_s = {} s",
                     self.run.duration_s
+                ),
+            ));
+        }
+        let recorded = self.run.duration_s - self.run.settle_time_s;
+        if recorded < MIN_RECORDED_SAMPLES as f64 * self.run.output_interval_s {
+            return Err(Error::invalid(
+                "run.duration_s",
+                self.run.duration_s,
+                format!(
+                    "the time after run.settle_time_s = {} s holds {:.1} output intervals of \
+                     run.output_interval_s = {} s; allowed: run.duration_s ≥ {} s (at least \
+                     {MIN_RECORDED_SAMPLES} intervals for statistics and spectra), or a shorter \
+                     run.output_interval_s or run.settle_time_s",
+                    self.run.settle_time_s,
+                    recorded / self.run.output_interval_s,
+                    self.run.output_interval_s,
+                    self.run.settle_time_s
+                        + MIN_RECORDED_SAMPLES as f64 * self.run.output_interval_s
                 ),
             ));
         }
@@ -338,6 +366,13 @@ impl Case {
         }
     }
 }
+
+/// Longest case name, characters: the name is a folder name (`out/<name>`, staged as
+/// `.<name>.partial-<pid>`), and file systems allow 255 bytes.
+pub const MAX_NAME_LEN: usize = 200;
+
+/// Fewest output intervals after the settle time: a spectrum needs at least two samples.
+pub const MIN_RECORDED_SAMPLES: usize = 2;
 
 /// Applies one `key.path=value` override to a TOML table. Array items are addressed as
 /// `defects.0.length_mm` (index from 0).

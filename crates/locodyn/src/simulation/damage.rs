@@ -5,7 +5,7 @@
 //! settings from a stored run.
 
 use crate::Result;
-use crate::life::miner::{BearingDamage, BearingLifeModels};
+use crate::life::miner::{BearingDamage, BearingLifeModels, DamageAccumulator};
 use crate::vehicle::motor_bearings::{BearingLifeSettings, life_models};
 use crate::vehicle::{BearingReport, BearingSite, Vehicle};
 
@@ -15,6 +15,8 @@ pub struct MinerObserver {
     sites: Vec<BearingSite>,
     models: Vec<BearingLifeModels>,
     damage: Vec<BearingDamage>,
+    /// ISO 281 basic rating life L_10 (no a_1, no a_ISO) of every bearing.
+    basic: Vec<DamageAccumulator>,
     /// Damage of the last step per bearing: [Lundberg–Palmgren, ISO 281].
     last_ratio: Vec<[f64; 2]>,
     start_s: f64,
@@ -39,6 +41,7 @@ impl MinerObserver {
             sites,
             models,
             damage: vec![BearingDamage::default(); n],
+            basic: vec![DamageAccumulator::default(); n],
             last_ratio: vec![[0.0; 2]; n],
             start_s,
             speed_m_s: vehicle.speed_m_s(),
@@ -70,6 +73,15 @@ impl MinerObserver {
                 distance_m,
                 dt_s,
             );
+            // ISO 281:2007 roller bearings: L_10 = (C_r/P)^(10/3) Mrev, no a_1 and no a_ISO.
+            let p = load.resultant_n;
+            let basic_per_rev = if p > 0.0 {
+                1e-6 / self.models[i].iso281.basic_life_mrev(p)
+            } else {
+                0.0
+            };
+            self.basic[i].add_rate(revs, basic_per_rev);
+            self.basic[i].add_travel(distance_m, dt_s);
             self.last_ratio[i] = [
                 d.lundberg_palmgren.damage() - before[0],
                 d.iso281.damage() - before[1],
@@ -87,10 +99,12 @@ impl MinerObserver {
         self.sites
             .iter()
             .zip(&self.damage)
-            .map(|(s, d)| BearingReport {
+            .zip(&self.basic)
+            .map(|((s, d), b)| BearingReport {
                 id: s.id(),
                 designation: s.designation.clone(),
                 damage: *d,
+                basic_iso281: *b,
             })
             .collect()
     }

@@ -210,8 +210,7 @@ fn wheel_defects(case: &Case, wheel: usize, radius_m: f64) -> Vec<WheelDefect> {
 }
 
 impl Simulation {
-    /// Builds the model of `case`, solves its static equilibrium and sets up the run.
-    pub fn from_case(case: &Case, inputs: &ExternalInputs) -> Result<Self> {
+    fn build_parts(case: &Case, inputs: &ExternalInputs) -> Result<Parts> {
         case.validate()?;
         let speed_m_s = case.run.speed_kmh / 3.6;
         let vehicle: Box<dyn Vehicle> = match case.vehicle.model {
@@ -225,7 +224,6 @@ impl Simulation {
                 "vehicle.locomotive",
             )?),
         };
-        let bearing_life = case.vehicle.locomotive.motor_bearings.life();
         let track = BallastedTrack::new(case.track.to_params())?;
         // Zhai's method is stable for ω·Δt < 2 (docs/dynamics.md §1.2); keep a margin for damping.
         let omega_dt =
@@ -280,6 +278,56 @@ impl Simulation {
             ));
         }
         let irregularity = build_irregularity(case, inputs, speed_m_s, span_m)?;
+        // The static Hertz compression must lie inside the contact guard, or the run fails at
+        // t = 0 whatever the time step.
+        for (j, h) in hertz.iter().enumerate() {
+            let load = vehicle.static_wheel_load_n(j);
+            let delta = h.compression(load);
+            if delta > case.numerics.max_contact_compression_m {
+                return Err(Error::invalid(
+                    "contact.hertz_constant_m_n23",
+                    h.g_m_n23,
+                    format!(
+                        "wheel {}: the static load {:.1} kN compresses the contact by {:.3} mm \
+                         (δ = G·P^(2/3)), beyond numerics.max_contact_compression_m = {:.1} mm; \
+                         allowed: G < {:.3e} m/N^(2/3) at this load (0 takes the tread's own \
+                         constant), or a larger numerics.max_contact_compression_m",
+                        j + 1,
+                        load / 1e3,
+                        delta * 1e3,
+                        case.numerics.max_contact_compression_m * 1e3,
+                        case.numerics.max_contact_compression_m / load.max(1.0).powf(2.0 / 3.0)
+                    ),
+                ));
+            }
+        }
+        Ok(Parts {
+            vehicle,
+            track,
+            wheels,
+            hertz,
+            irregularity,
+        })
+    }
+
+    /// Every check of `case` that needs no static solve: the case's own ranges, the vehicle
+    /// layout, the track, the time step against the rail modes, the wheel span, the
+    /// irregularity (spectrum name, measured profile) and the static contact compression. A
+    /// study calls it on every case before it writes anything.
+    pub fn check(case: &Case, inputs: &ExternalInputs) -> Result<()> {
+        Self::build_parts(case, inputs).map(|_| ())
+    }
+
+    /// Builds the model of `case`, solves its static equilibrium and sets up the run.
+    pub fn from_case(case: &Case, inputs: &ExternalInputs) -> Result<Self> {
+        let Parts {
+            vehicle,
+            track,
+            wheels,
+            hertz,
+            irregularity,
+        } = Self::build_parts(case, inputs)?;
+        let bearing_life = case.vehicle.locomotive.motor_bearings.life();
         let mut system = System::new(vehicle, track, wheels, hertz, irregularity);
         system.max_compression_m = case.numerics.max_contact_compression_m;
 
@@ -302,6 +350,7 @@ impl Simulation {
         system.vehicle.set_static_stage(running, &mut x[vr.clone()]);
         let mut a = vec![0.0; x.len()];
         system.accelerations(0.0, &x, &v, &mut a)?;
+        check_time_step(&mut system, &x, &v, case)?;
         let static_wheel_forces_n: Vec<f64> = system.contacts().iter().map(|c| c.force_n).collect();
         system.excitations = true;
         let state = State::new(&mut system, 0.0, x, v)?;
@@ -359,6 +408,94 @@ impl Simulation {
             performance,
         })
     }
+}
+
+/// What `Simulation::build_parts` assembles before the static solve.
+struct Parts {
+    vehicle: Box<dyn Vehicle>,
+    track: BallastedTrack,
+    wheels: Vec<WheelProfile>,
+    hertz: Vec<HertzContact>,
+    irregularity: Option<IrregularityProfile>,
+}
+
+/// Power iterations of the highest-frequency estimate.
+const OMEGA_ITERATIONS: usize = 60;
+
+/// Highest natural angular frequency ω_max (rad/s) of the model linearised at the state
+/// `(x, v)`, and the position of the largest component of its mode: the spectral radius of
+/// the stiffness part J = −∂a/∂x (central differences of the pure derivative) by power
+/// iteration (Golub & Van Loan's power method; every stiffness of the model is in J: Hertz
+/// contacts, rail pads and modes, the mesh, the bearing contacts, the suspensions).
+pub fn highest_frequency_rad_s<V: Vehicle>(
+    system: &mut System<V>,
+    x: &[f64],
+    v: &[f64],
+) -> Result<(f64, usize)> {
+    let n = x.len();
+    let mut u: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (1.3 * i as f64).sin()).collect();
+    let norm = |u: &[f64]| u.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let scale = norm(&u);
+    u.iter_mut().for_each(|c| *c /= scale);
+    let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+    let (mut ap, mut am) = (vec![0.0; n], vec![0.0; n]);
+    let h = 1e-9;
+    let mut lambda = 0.0;
+    for _ in 0..OMEGA_ITERATIONS {
+        for i in 0..n {
+            xp[i] = x[i] + h * u[i];
+            xm[i] = x[i] - h * u[i];
+        }
+        system.accelerations(0.0, &xp, v, &mut ap)?;
+        system.accelerations(0.0, &xm, v, &mut am)?;
+        for i in 0..n {
+            u[i] = -(ap[i] - am[i]) / (2.0 * h);
+        }
+        lambda = norm(&u);
+        if !(lambda.is_finite() && lambda > 0.0) {
+            return Ok((0.0, 0));
+        }
+        u.iter_mut().for_each(|c| *c /= lambda);
+    }
+    // Leave the contacts and sub-models as at the state itself.
+    system.accelerations(0.0, x, v, &mut ap)?;
+    let top = (0..n)
+        .max_by(|&i, &j| u[i].abs().total_cmp(&u[j].abs()))
+        .unwrap_or(0);
+    Ok((lambda.sqrt(), top))
+}
+
+/// Zhai's explicit method is stable for ω·Δt < 2 (docs/dynamics.md §1.2): checks the time step
+/// against the stiffest element of the whole model at static equilibrium, not only the rail.
+fn check_time_step<V: Vehicle>(
+    system: &mut System<V>,
+    x: &[f64],
+    v: &[f64],
+    case: &Case,
+) -> Result<()> {
+    let (omega, top) = highest_frequency_rad_s(system, x, v)?;
+    let dt = case.numerics.time_step_s;
+    let margin = case.numerics.stability_margin;
+    if omega * dt > margin {
+        let layout = system.layout();
+        let part = if layout.track.contains(&top) {
+            "the rail modes under the Hertz contacts (contact.hertz_constant_m_n23, track.rail_min_wavelength_m)"
+        } else {
+            "the vehicle (Hertz contacts on the wheelsets, gear mesh on the rotors, motor-bearing contacts, suspensions)"
+        };
+        return Err(Error::invalid(
+            "numerics.time_step_s",
+            dt,
+            format!(
+                "the stiffest mode of the model at static equilibrium has ω_max = {omega:.4e} rad/s \
+                 ({:.0} Hz, dominated by {part}); Zhai's method needs ω_max·Δt < {margin} \
+                 (numerics.stability_margin): allowed ≤ {:.3e} s",
+                omega / (2.0 * std::f64::consts::PI),
+                margin / omega
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn build_irregularity(

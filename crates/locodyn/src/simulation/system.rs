@@ -195,10 +195,13 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
                         compression * 1e3,
                         self.max_compression_m * 1e3
                     ),
-                    advice: "The time step is too large for the contact stiffness or the case is \
-                             unphysical: reduce numerics.time_step_s (e.g. halve it) and check the \
-                             masses and stiffnesses"
-                        .into(),
+                    advice: format!(
+                        "The static compression and the time step were checked before the run, so \
+                         the impact of wheel {}'s defect or the irregularity exceeds the contact \
+                         guard: a shorter or shallower defect (defects[].length_mm, depth_mm), a \
+                         lower run.speed_kmh, or a larger numerics.max_contact_compression_m",
+                        j + 1
+                    ),
                 });
             }
             let force = self.hertz[j].force(compression);

@@ -129,11 +129,22 @@ pub fn run<V: Vehicle>(
         if channels.iter().any(|c| !c.is_finite())
             || (step % check_every == 0 && state.x.iter().chain(&state.v).any(|c| !c.is_finite()))
         {
+            // Name the component: the first channel that is not finite.
+            let descs = system.channel_descs();
+            let first = channels
+                .iter()
+                .position(|c| !c.is_finite())
+                .and_then(|i| descs.get(i))
+                .map(|d| format!(" (first in `{}`, {})", d.name, d.label()))
+                .unwrap_or_default();
             return Err(Error::Numerical {
                 time_s: state.t_s,
-                what: "the state became non-finite (NaN or infinity)".into(),
-                advice: "The integration is unstable: reduce numerics.time_step_s, or reduce \
-                         track.rail_min_wavelength_m's mode count (a longer shortest wavelength)"
+                what: format!("the state became non-finite (NaN or infinity){first}"),
+                advice: "The time step passed the stability check of every stiffness at static \
+                         equilibrium, so a stiffness grew during the run (a bearing's rollers \
+                         closing their clearance, a deep flat's impact): if the channel is a \
+                         bearing's, give it damping (vehicle.locomotive.motor_bearings) or a \
+                         smaller clearance; otherwise halve numerics.time_step_s"
                     .into(),
             });
         }

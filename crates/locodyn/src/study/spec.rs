@@ -488,10 +488,17 @@ fn expand_range(
             ),
         ));
     }
-    let n = (span + 1e-9).floor() as usize + 1;
-    if n > MAX_CASES {
-        return Err(bad(at, format!("{n} values; allowed: at most {MAX_CASES}")));
+    // Count in floating point first: a huge span (stop = 1e308, step = 1e-308) must not wrap.
+    let count = (span + 1e-9).floor() + 1.0;
+    if !(count.is_finite() && count <= MAX_CASES as f64) {
+        return Err(bad(
+            at,
+            format!(
+                "{count:e} values (start = {start}, stop = {stop}, step = {step}); allowed: at most study::MAX_CASES = {MAX_CASES}"
+            ),
+        ));
     }
+    let n = count as usize;
     let integers = ["start", "stop", "step"]
         .iter()
         .all(|k| matches!(r.get(*k), Some(toml::Value::Integer(_))));

@@ -126,6 +126,53 @@ impl Locomotive {
                 ),
             ));
         }
+        // Every bogie carries wheelsets, and no two wheels overlap on the rail.
+        let mut wheels_at: Vec<(f64, usize)> = Vec::with_capacity(nw);
+        for (bi, (&xb, list)) in p
+            .bogie_positions_m
+            .iter()
+            .zip(&p.wheelset_positions_m)
+            .enumerate()
+        {
+            if list.is_empty() {
+                return Err(Error::invalid(
+                    format!("{key}.wheelset_positions_m[{bi}]"),
+                    "[]",
+                    format!(
+                        "bogie {} (at {xb} m) has no wheelset; allowed: at least one wheelset \
+                         position per bogie, m from the bogie centre",
+                        bi + 1
+                    ),
+                ));
+            }
+            wheels_at.extend(list.iter().map(|x| (xb + x, bi)));
+        }
+        wheels_at.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let diameter = 2.0 * p.wheel_radius_m;
+        for w in wheels_at.windows(2) {
+            let ((xa, ba), (xc, bc)) = (w[0], w[1]);
+            if xc - xa < diameter {
+                let key_name = if ba == bc {
+                    format!("{key}.wheelset_positions_m[{ba}]")
+                } else {
+                    format!("{key}.bogie_positions_m")
+                };
+                let value = if ba == bc {
+                    format!("{:?}", p.wheelset_positions_m[ba])
+                } else {
+                    format!("{:?}", p.bogie_positions_m)
+                };
+                return Err(Error::invalid(
+                    key_name,
+                    value,
+                    format!(
+                        "wheelsets at x = {xa} m and {xc} m are {:.3} m apart; allowed: at least \
+                         one wheel diameter 2·wheel_radius_m = {diameter} m between wheelsets",
+                        xc - xa
+                    ),
+                ));
+            }
+        }
         if p.motor_sides.len() != nw || p.motor_sides.iter().any(|s| *s != 1.0 && *s != -1.0) {
             return Err(Error::invalid(
                 format!("{key}.motor_sides"),

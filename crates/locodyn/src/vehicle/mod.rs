@@ -20,8 +20,11 @@ pub struct BearingReport {
     pub id: String,
     /// Designation.
     pub designation: String,
-    /// Miner sums of both methods.
+    /// Miner sums of both methods (Lundberg–Palmgren and the ISO 281 modified life L_nm).
     pub damage: BearingDamage,
+    /// Miner sum of the ISO 281 basic rating life L_10 = (C_r/P)^(10/3) (no a_1, no a_ISO),
+    /// from the same radial resultant as the modified life.
+    pub basic_iso281: crate::life::miner::DamageAccumulator,
 }
 
 pub use locomotive::{Locomotive, LocomotiveParams};
