@@ -1142,9 +1142,11 @@ fn write_duty_cycle(path: &Path, duty: &DutyCycle) -> anyhow::Result<()> {
             b.time_fraction.to_string(),
             b.mean_speed_rpm.to_string(),
             b.revolutions.to_string(),
-        ])?;
+        ])
+        .with_context(|| format!("writing --duty-cycle-out = {}", path.display()))?;
     }
-    w.flush()?;
+    w.flush()
+        .with_context(|| format!("writing --duty-cycle-out = {}", path.display()))?;
     Ok(())
 }
 

@@ -217,3 +217,339 @@ fn init_writes_a_commented_runnable_case() {
     );
     assert_eq!(code, 0, "{stderr}");
 }
+
+const SHORT: [&str; 4] = [
+    "--set",
+    "run.duration_s=0.3",
+    "--set",
+    "run.settle_time_s=0.1",
+];
+
+fn short_run(out: &Path, cwd: &Path) -> (i32, String, String) {
+    let mut args = vec!["run", "-q", "--out", out.to_str().unwrap()];
+    args.extend(SHORT);
+    locodyn(&args, cwd)
+}
+
+fn hidden_leftovers(dir: &Path, name: &str) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(&format!(".{name}.")))
+        .collect()
+}
+
+/// `--out` onto a folder of the user's own or onto a regular file is refused before the
+/// simulation (exit 2, the path named), and both are left exactly as they were.
+#[test]
+fn out_never_replaces_what_locodyn_did_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let user = dir.path().join("mine");
+    std::fs::create_dir(&user).unwrap();
+    std::fs::write(user.join("thesis.tex"), "precious").unwrap();
+    let (code, stdout, stderr) = short_run(&user, dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("mine") && stderr.contains(".locodyn-result"),
+        "{stderr}"
+    );
+    assert!(stdout.is_empty(), "nothing simulated or printed: {stdout}");
+    assert_eq!(
+        std::fs::read_to_string(user.join("thesis.tex")).unwrap(),
+        "precious"
+    );
+    assert_eq!(std::fs::read_dir(&user).unwrap().count(), 1);
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "data").unwrap();
+    let (code, _, stderr) = short_run(&file, dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("afile") && stderr.contains("existing file"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "data");
+    // A folder below a file is unusable too.
+    let (code, _, stderr) = short_run(&file.join("sub"), dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(hidden_leftovers(dir.path(), "mine").is_empty());
+    assert!(hidden_leftovers(dir.path(), "afile").is_empty());
+}
+
+/// An earlier locodyn result is replaced (it holds the marker); a staging folder of a dead
+/// process and the old result of a commit killed between its two renames are cleaned by the
+/// next run in that place: no debris, the result in place. The dead process is a PID that
+/// does not exist (no real signals, so the test is deterministic).
+#[test]
+fn a_rerun_replaces_its_result_and_cleans_what_killed_runs_left() {
+    let dir = tempfile::tempdir().unwrap();
+    let res = dir.path().join("res");
+    let (code, _, stderr) = short_run(&res, dir.path());
+    assert_eq!(code, 0, "{stderr}");
+    assert!(res.join(".locodyn-result").is_file());
+    // A run killed while writing left its staging folder.
+    let partial = dir.path().join(".res.partial-999999999");
+    std::fs::create_dir(&partial).unwrap();
+    std::fs::write(partial.join("timeseries.csv"), "half").unwrap();
+    // A run killed between the commit's two renames left the result aside.
+    std::fs::rename(&res, dir.path().join(".res.old-999999998")).unwrap();
+    // And an earlier version's fixed `.old` name.
+    std::fs::create_dir(dir.path().join(".res.old")).unwrap();
+    assert!(!res.exists());
+    let (code, _, stderr) = short_run(&res, dir.path());
+    assert_eq!(code, 0, "{stderr}");
+    assert!(res.join("summary.json").is_file() && res.join(".locodyn-result").is_file());
+    assert!(
+        hidden_leftovers(dir.path(), "res").is_empty(),
+        "debris: {:?}",
+        hidden_leftovers(dir.path(), "res")
+    );
+    // Twice more: the commit that replaces works every time (no stuck `.old`).
+    for _ in 0..2 {
+        let (code, _, stderr) = short_run(&res, dir.path());
+        assert_eq!(code, 0, "{stderr}");
+        assert!(hidden_leftovers(dir.path(), "res").is_empty());
+    }
+}
+
+/// `init -o` names the case after the file and never overwrites without `--force`.
+#[test]
+fn init_names_the_case_after_the_file_and_refuses_to_overwrite() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("my case.toml");
+    let (code, _, stderr) = locodyn(&["init", "-o", file.to_str().unwrap()], dir.path());
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("name = \"my_case\""), "{text}");
+    std::fs::write(&file, "# edited by hand\n").unwrap();
+    let (code, _, stderr) = locodyn(&["init", "-o", file.to_str().unwrap()], dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("my case.toml") && stderr.contains("--force"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "# edited by hand\n"
+    );
+    let (code, _, stderr) = locodyn(
+        &["init", "-o", file.to_str().unwrap(), "--force"],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .contains("name = \"my_case\"")
+    );
+}
+
+/// Every printing command ends quietly with status 0 when its standard output is closed
+/// before it writes (the read end of the pipe is dropped at once): no panic, no status 101.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("piped");
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["init"],
+        vec!["bearing", "presets"],
+        vec!["bearing", "rating", "--preset", "NU2214EG15"],
+        vec!["gear", "tvms", "--json"],
+        vec!["gear", "tvms"],
+        vec!["--help"],
+        vec![
+            "run",
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "run.duration_s=0.3",
+            "--set",
+            "run.settle_time_s=0.1",
+        ],
+    ];
+    for args in commands {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_locodyn"))
+            .args(&args)
+            .current_dir(dir.path())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let status = child.wait().unwrap();
+        let mut stderr = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
+        assert_eq!(status.code(), Some(0), "{args:?}: {status:?} {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+    assert!(
+        out.join("summary.json").is_file(),
+        "the run still wrote its results"
+    );
+}
+
+/// The bad inputs found by the checks before the first step: each exits 2, names its key
+/// (and for ranges the allowed value and unit), and writes nothing.
+#[test]
+fn checks_before_the_first_step() {
+    let long = "n".repeat(300);
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        (
+            "name_too_long",
+            format!("name = \"{long}\"\n"),
+            &["`name`", "at most 200 characters"],
+        ),
+        (
+            "one_sample",
+            "[run]\nduration_s = 0.3\nsettle_time_s = 0.295\noutput_interval_s = 0.01\n".into(),
+            &["run.duration_s", "run.output_interval_s", "run.settle_time_s", " s"],
+        ),
+        (
+            "bogie_without_wheelsets",
+            "[vehicle.locomotive]\nwheelset_positions_m = [[-2.0, 0.0, 2.0], []]\nmotor_sides = [1.0, 1.0, -1.0]\n".into(),
+            &["vehicle.locomotive.wheelset_positions_m[1]", "no wheelset"],
+        ),
+        (
+            "coincident_bogies",
+            "[vehicle.locomotive]\nbogie_positions_m = [4.0, 4.0]\n".into(),
+            &["vehicle.locomotive.bogie_positions_m", "wheel diameter", " m"],
+        ),
+        (
+            "hertz_constant_at_its_maximum",
+            "[contact]\nhertz_constant_m_n23 = 1e-6\n".into(),
+            &["contact.hertz_constant_m_n23", "numerics.max_contact_compression_m", "mm"],
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text, needles) in &cases {
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = dir.path().join(format!("out-{name}"));
+        let (code, stdout, stderr) = locodyn(
+            &[
+                "run",
+                file.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        assert_eq!(code, 2, "{name}: {stderr}");
+        for n in *needles {
+            assert!(stderr.contains(n), "{name}: must name {n}: {stderr}");
+        }
+        assert!(!stderr.contains("numerical failure"), "{name}: {stderr}");
+        assert!(
+            stdout.is_empty() && !out.exists(),
+            "{name}: something written"
+        );
+        assert!(hidden_leftovers(dir.path(), &format!("out-{name}")).is_empty());
+    }
+}
+
+/// Study validation happens before the study folder is written: an overflowing range names
+/// the limit, and a base case with a missing measured profile writes nothing.
+#[test]
+fn study_validation_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let studies = [
+        (
+            "overflow",
+            "name = \"overflow\"\n[grid]\n\"run.speed_kmh\" = { start = 1.0, stop = 1e308, step = 1e-308 }\n",
+            "study::MAX_CASES",
+        ),
+        (
+            "bad_base",
+            "name = \"bad_base\"\nset = [\"irregularity.kind=measured\", \"irregularity.file=nope.csv\"]\n[grid]\n\"run.speed_kmh\" = [60.0, 80.0]\n",
+            "irregularity.file",
+        ),
+    ];
+    for (name, text, needle) in studies {
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = dir.path().join(format!("study-{name}"));
+        let (code, _, stderr) = locodyn(
+            &[
+                "study",
+                file.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "-q",
+            ],
+            dir.path(),
+        );
+        assert_eq!(code, 2, "{name}: {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{name}: must name {needle}: {stderr}"
+        );
+        assert!(!out.exists(), "{name}: the study folder was written");
+    }
+    // A study into a folder of the user's own is refused too.
+    let user = dir.path().join("mine");
+    std::fs::create_dir(&user).unwrap();
+    std::fs::write(user.join("notes.txt"), "x").unwrap();
+    let (code, _, stderr) = locodyn(
+        &["study", "speed", "--out", user.to_str().unwrap(), "-q"],
+        dir.path(),
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("mine"), "{stderr}");
+    let (code, _, stderr) = locodyn(&["merge", user.to_str().unwrap(), "-q"], dir.path());
+    assert_eq!(code, 2, "{stderr}");
+}
+
+/// Exit statuses 3 and 4: a numerical failure names the component and the change; an I/O
+/// failure during the command (writing into /dev/full: "No space left on device") names the
+/// path and the OS error.
+#[test]
+fn exit_statuses_three_and_four() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("blown");
+    let (code, _, stderr) = locodyn(
+        &[
+            "run",
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "numerics.time_step_s=1.4e-4",
+            "--set",
+            "run.output_interval_s=1.4e-4",
+            "--set",
+            "run.duration_s=0.1",
+            "--set",
+            "run.settle_time_s=0.05",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 3, "{stderr}");
+    assert!(stderr.contains("numerical failure at t ="), "{stderr}");
+    assert!(stderr.contains("wheel "), "names the component: {stderr}");
+    assert!(!out.exists() && hidden_leftovers(dir.path(), "blown").is_empty());
+    if Path::new("/dev/full").exists() {
+        let history = dir.path().join("history.csv");
+        std::fs::write(
+            &history,
+            "time_s,fx_n,fz_n,speed_rpm\n0,1000,5000,1500\n0.1,1000,5000,1500\n0.2,1000,5000,1500\n",
+        )
+        .unwrap();
+        let (code, _, stderr) = locodyn(
+            &[
+                "bearing",
+                "life",
+                "--preset",
+                "NU2214EG15",
+                "--load-history",
+                history.to_str().unwrap(),
+                "--duty-cycle-out",
+                "/dev/full",
+            ],
+            dir.path(),
+        );
+        assert_eq!(code, 4, "{stderr}");
+        assert!(
+            stderr.contains("/dev/full") && stderr.contains("os error"),
+            "{stderr}"
+        );
+    }
+}

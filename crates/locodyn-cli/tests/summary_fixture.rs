@@ -36,6 +36,16 @@ fn compare(mut now: serde_json::Value, mut then: serde_json::Value) {
     );
     assert_eq!(p_now["vehicle_steps"], p_then["vehicle_steps"]);
     assert!(p_now["wall_s"].is_number() && p_now["real_time_factor"].is_number());
+    // Keys added since the fixtures were written (docs/architecture.md: keys are added freely,
+    // never renamed): the ISO 281 basic life of every bearing. Everything else is compared.
+    if let Some(bearings) = now["bearings"].as_array_mut() {
+        for b in bearings {
+            assert!(
+                b["iso281_basic"]["life_km"].is_number() || b["iso281_basic"]["life_km"].is_null()
+            );
+            b.as_object_mut().unwrap().remove("iso281_basic");
+        }
+    }
     // Key numbers first, for a readable failure.
     for key in ["distance_m", "wheel_rotation_hz", "mesh_frequency_hz"] {
         assert_eq!(now[key], then[key], "{key}");
