@@ -166,10 +166,10 @@ pub fn recover_stale(target: &Path) -> Result<()> {
             }
         } else if file == old {
             olds.push(e.path());
-        } else if let Some(rest) = file.strip_prefix(&format!("{old}-")) {
-            if dead(rest) {
-                olds.push(e.path());
-            }
+        } else if let Some(rest) = file.strip_prefix(&format!("{old}-"))
+            && dead(rest)
+        {
+            olds.push(e.path());
         }
     }
     for p in olds {
