@@ -20,22 +20,33 @@
 //! files, plots and the HTML report.
 
 pub mod case_keys;
+pub mod duty;
+pub mod flat_limit;
 pub mod paper;
 pub mod plan;
 pub mod spec;
+pub mod spread;
 pub mod table;
 
 use rayon::prelude::*;
 
 pub use case_keys::{KeyDoc, case_key_doc, key_unit};
+pub use duty::{DutyProfile, DutyResult, duty_life, miner_life_km, parse_duty};
+pub use flat_limit::{
+    FlatLimitResult, FlatLimitSpec, PAPER_FLAT_LIMIT_MM, bracket_bisect, find_flat_limits,
+    parse_flat_limit,
+};
 pub use paper::{Finding, PAPER_VALUES, PaperValue, paper_comparison, sig};
 pub use plan::{
     CaseInfo, Manifest, Plan, Shard, SweepInfo, build_case, case_hash, derive_seed, expand,
 };
 pub use spec::{PRESETS, SeedMode, StudySpec, Sweep, parse_study, preset};
+pub use spread::{
+    BearingSpread, LifeMethod, LifeStats, PointBearings, bearing_spread, life_stats, point_bearings,
+};
 pub use table::{
-    Life, Metrics, POINT_METRICS, Pick, Row, Spread, Status, fmt_num, json_cell, key_columns,
-    metrics, opt, points_table, spread, table, table_cells, table_header, table_json,
+    BearingLife, Life, Metrics, POINT_METRICS, Pick, Row, Spread, Status, fmt_num, json_cell,
+    key_columns, metrics, opt, points_table, spread, table, table_cells, table_header, table_json,
 };
 
 use crate::Result;

@@ -83,6 +83,10 @@ pub struct StudySpec {
     pub wheel: Option<usize>,
     /// Write every case folder with the full `locodyn run` output.
     pub full_output: bool,
+    /// Duty profile (`[duty]`): combines the grid points into service lives.
+    pub duty: Option<super::duty::DutyProfile>,
+    /// Flat-limit search (`[flat_limit]`): replaces the grid by a bisection over flat length.
+    pub flat_limit: Option<super::flat_limit::FlatLimitSpec>,
 }
 /// A study file as written (the serde layer; [`parse_study`] checks it into a [`StudySpec`]).
 #[derive(Debug, Clone, Deserialize)]
@@ -110,6 +114,10 @@ pub struct StudyFile {
     pub wheel: Option<i64>,
     /// Full `locodyn run` output in every case folder.
     pub full_output: Option<bool>,
+    /// Duty profile (see `study::duty`).
+    pub duty: Option<toml::Value>,
+    /// Flat-limit search (see `study::flat_limit`).
+    pub flat_limit: Option<toml::Value>,
 }
 
 /// One `[[sweep]]` table as written.
@@ -331,6 +339,18 @@ pub fn parse_study(
         seed_mode,
         wheel,
         full_output: file.full_output.unwrap_or(false),
+        duty: file
+            .duty
+            .as_ref()
+            .map(super::duty::parse_duty)
+            .transpose()
+            .map_err(|e| Error::Parse(format!("study file {origin}: {e}")))?,
+        flat_limit: file
+            .flat_limit
+            .as_ref()
+            .map(super::flat_limit::parse_flat_limit)
+            .transpose()
+            .map_err(|e| Error::Parse(format!("study file {origin}: {e}")))?,
     })
 }
 

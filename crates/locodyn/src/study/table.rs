@@ -60,6 +60,19 @@ pub struct Metrics {
     pub wall_s: Option<f64>,
     /// Simulated seconds per wall second (not in the deterministic tables).
     pub real_time_factor: Option<f64>,
+    /// Lives of every motor bearing of the vehicle, in summary order.
+    pub bearings: Vec<BearingLife>,
+}
+
+/// Lives of one motor bearing in one case.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BearingLife {
+    /// Bearing id, `<motor>-de` or `<motor>-nde`.
+    pub id: String,
+    /// Lundberg–Palmgren life, km (`None`: no damage, infinite).
+    pub lp_life_km: Option<f64>,
+    /// ISO 281 life, km (`None`: no damage, infinite).
+    pub iso_life_km: Option<f64>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -98,6 +111,15 @@ pub fn metrics(summary: &Summary, wheel: usize) -> Metrics {
         vehicle_steps: Some(perf.vehicle_steps),
         wall_s: finite(perf.wall_s),
         real_time_factor: finite(perf.real_time_factor),
+        bearings: summary
+            .bearings
+            .iter()
+            .map(|b| BearingLife {
+                id: b.id.clone(),
+                lp_life_km: finite(b.lundberg_palmgren.life_km),
+                iso_life_km: finite(b.iso281.life_km),
+            })
+            .collect(),
     }
 }
 
