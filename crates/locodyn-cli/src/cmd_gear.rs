@@ -339,6 +339,7 @@ fn tvms(a: TvmsArgs) -> Result<()> {
         profile_shift_pinion: a.shift_pinion,
         profile_shift_gear: a.shift_gear,
         centre_distance_m: a.centre_distance_mm.map(|c| c * 1e-3),
+        tooth_modulus: locodyn::gear::tvms::ToothModulus::PlaneStress,
     };
     let pair = GearPair::new(params).map_err(to_user_error)?;
     let options = TvmsOptions {

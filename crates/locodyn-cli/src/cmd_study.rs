@@ -1,12 +1,17 @@
 //! `locodyn study` and `locodyn merge`: parameter studies over case keys, in parallel,
 //! resumable, in shards; see `docs/studies.md`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
 use crate::exit::user_error;
-use locodyn::study::{Row, Shard, Status, fmt_num};
+use locodyn::study::{
+    DutyResult, FlatLimitSpec, PAPER_FLAT_LIMIT_MM, Row, Shard, Status, duty_life,
+    find_flat_limits, fmt_num, opt, point_bearings,
+};
+
+use crate::output::write_atomic;
 
 use crate::study::{self, RunOptions};
 
@@ -99,6 +104,256 @@ fn print_table(rows: &[Row]) {
     }
 }
 
+fn life(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.4e}")).unwrap_or_else(|| "-".into())
+}
+
+/// Per grid point: the critical bearing and the bearing of largest relative loss.
+fn print_critical(rows: &[Row]) {
+    let points = point_bearings(rows);
+    if points.iter().all(|p| p.bearings.is_empty()) {
+        return;
+    }
+    println!("critical bearing (shortest L-P life) and largest relative loss, per grid point:");
+    for p in points {
+        let name = rows
+            .iter()
+            .find(|r| r.info.point == p.point)
+            .map(|r| r.info.name.as_str())
+            .unwrap_or("");
+        let get = |id: &Option<String>| p.bearings.iter().find(|b| Some(&b.bearing) == id.as_ref());
+        let crit = get(&p.critical[0]);
+        let loss = get(&p.largest_loss[0]);
+        println!(
+            "  {name:<22} critical {:<6} L-P {} km (×{} healthy){}",
+            p.critical[0].as_deref().unwrap_or("-"),
+            life(crit.and_then(|b| b.life_km[0])),
+            crit.and_then(|b| b.ratio[0])
+                .map(|r| format!("{r:.3}"))
+                .unwrap_or("-".into()),
+            match (loss, &p.largest_loss[0]) {
+                (Some(b), Some(id)) if Some(id) != p.critical[0].as_ref() => format!(
+                    "; largest loss {id} ×{:.3} (L-P {} km)",
+                    b.ratio[0].unwrap_or(f64::NAN),
+                    life(b.life_km[0])
+                ),
+                _ => String::new(),
+            }
+        );
+    }
+}
+
+fn duty_csv(res: &DutyResult) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "bearing",
+        "lp_life_km",
+        "lp_life_years",
+        "iso_life_km",
+        "iso_life_years",
+        "critical",
+    ])?;
+    for b in &res.bearings {
+        let crit = (0..2)
+            .filter(|i| res.critical[*i].as_deref() == Some(b.bearing.as_str()))
+            .map(|i| ["lp", "iso"][i])
+            .collect::<Vec<_>>()
+            .join(" ");
+        w.write_record([
+            b.bearing.clone(),
+            opt(b.life_km[0]),
+            opt(b.life_years[0]),
+            opt(b.life_km[1]),
+            opt(b.life_years[1]),
+            crit,
+        ])?;
+    }
+    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// Combines the study's grid points by its duty profile; prints and writes duty.csv.
+fn write_duty(
+    profile: &locodyn::study::DutyProfile,
+    plan_keys: &[String],
+    rows: &[Row],
+    out: &Path,
+    quiet: bool,
+) -> Result<()> {
+    let res = duty_life(profile, plan_keys, rows).map_err(|e| user_error(format!("{e}")))?;
+    write_atomic(&out.join("duty.csv"), &duty_csv(&res)?)?;
+    if !quiet {
+        println!(
+            "duty profile: {} bins (distance shares {})",
+            res.bins.len(),
+            res.bins
+                .iter()
+                .map(|b| format!("{} {:.3}", b.case, b.distance_share))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        for (i, m) in ["L-P", "ISO 281"].iter().enumerate() {
+            if let Some(id) = &res.critical[i]
+                && let Some(b) = res.bearings.iter().find(|b| &b.bearing == id)
+            {
+                println!(
+                    "  service life ({m}), critical bearing {id}: {} km{}",
+                    life(b.life_km[i]),
+                    b.life_years[i]
+                        .map(|y| format!(", {y:.3} years"))
+                        .unwrap_or_default()
+                );
+            }
+        }
+        println!("  every bearing: {}", out.join("duty.csv").display());
+    }
+    Ok(())
+}
+
+/// Runs the flat-limit search of a study with `[flat_limit]`.
+fn run_flat_limit(
+    spec: &locodyn::study::StudySpec,
+    fl: &FlatLimitSpec,
+    args: &StudyArgs,
+    jobs: usize,
+) -> Result<()> {
+    let mut set = spec.set.clone();
+    set.extend(args.set.iter().cloned());
+    for o in &set {
+        let key = o.split_once('=').map(|(k, _)| k.trim()).unwrap_or(o);
+        if key == "run.speed_kmh" || key == format!("defects.{}.length_mm", fl.defect) {
+            return Err(user_error(format!(
+                "--set {o}: `{key}` is set by the flat-limit search; allowed: other keys"
+            )));
+        }
+    }
+    // Validate the base case before anything runs.
+    locodyn::study::build_case(&spec.base_text, &set)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&spec.name));
+    std::fs::create_dir_all(&out)?;
+    let started = std::time::Instant::now();
+    let quiet = args.quiet;
+    let base_dir = spec.base_dir.clone();
+    let inputs =
+        move |case: &locodyn::case::Case| -> locodyn::Result<locodyn::simulation::ExternalInputs> {
+            let mut inputs = locodyn::simulation::ExternalInputs::default();
+            if case.irregularity.kind == locodyn::case::IrregularityKind::Measured {
+                inputs.measured_profile = Some(
+                    crate::cmd_run::read_profile(&base_dir.join(&case.irregularity.file))
+                        .map_err(|e| locodyn::Error::Parse(format!("{e:#}")))?,
+                );
+            }
+            Ok(inputs)
+        };
+    let progress = |r: &locodyn::study::flat_limit::FlatRun| {
+        if !quiet {
+            eprintln!(
+                "  {} km/h, flat {} mm: {} life {:.4e} km, ×{:.3} healthy",
+                fmt_num(r.speed_kmh),
+                fmt_num(r.length_mm),
+                r.bearing,
+                r.life_km,
+                r.ratio
+            );
+        }
+    };
+    let res = find_flat_limits(fl, &spec.base_text, &set, jobs, &inputs, &progress)?;
+    let wall = started.elapsed().as_secs_f64();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "speed_kmh",
+        "fraction",
+        "method",
+        "bearing",
+        "healthy_life_km",
+        "limit_mm",
+        "bracket_lo_mm",
+        "bracket_hi_mm",
+        "ratio_lo",
+        "ratio_hi",
+        "evaluations",
+        "paper_limit_mm",
+    ])?;
+    for l in &res.limits {
+        w.write_record([
+            fmt_num(l.speed_kmh),
+            fmt_num(l.fraction),
+            fl.method.as_str().to_string(),
+            l.bearing.clone().unwrap_or_default(),
+            fmt_num(l.healthy_life_km),
+            opt(l.limit_mm),
+            fmt_num(l.bracket.lo_mm),
+            opt(l.bracket.hi_mm),
+            fmt_num(l.bracket.lo_ratio),
+            opt(l.bracket.hi_ratio),
+            l.bracket.evaluations.to_string(),
+            fmt_num(PAPER_FLAT_LIMIT_MM),
+        ])?;
+    }
+    write_atomic(
+        &out.join("flat_limit.csv"),
+        &w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
+    )?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["speed_kmh", "length_mm", "bearing", "life_km", "ratio"])?;
+    for r in &res.runs {
+        w.write_record([
+            fmt_num(r.speed_kmh),
+            fmt_num(r.length_mm),
+            r.bearing.clone(),
+            fmt_num(r.life_km),
+            fmt_num(r.ratio),
+        ])?;
+    }
+    write_atomic(
+        &out.join("flat_limit_runs.csv"),
+        &w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
+    )?;
+    if !quiet {
+        println!(
+            "locodyn {} flat limit `{}`: {} runs in {wall:.1} s with {jobs} jobs ({} life of {})",
+            locodyn::VERSION,
+            spec.name,
+            res.runs.len(),
+            if fl.method == locodyn::study::LifeMethod::Iso281 {
+                "ISO 281"
+            } else {
+                "L-P"
+            },
+            fl.bearing.as_deref().unwrap_or("the critical bearing")
+        );
+        println!(
+            "{:>10} {:>9} {:>10} {:>20} {:>6} {:>8} {:>12}",
+            "speed km/h", "fraction", "limit mm", "bracket mm", "runs", "bearing", "paper mm"
+        );
+        for l in &res.limits {
+            println!(
+                "{:>10} {:>9} {:>10} {:>20} {:>6} {:>8} {:>12}",
+                fmt_num(l.speed_kmh),
+                fmt_num(l.fraction),
+                l.limit_mm
+                    .map(|x| format!("{x:.1}"))
+                    .unwrap_or(format!("> {}", fmt_num(l.bracket.lo_mm))),
+                format!(
+                    "[{}, {}]",
+                    fmt_num(l.bracket.lo_mm),
+                    l.bracket.hi_mm.map(fmt_num).unwrap_or("-".into())
+                ),
+                l.bracket.evaluations,
+                l.bearing.as_deref().unwrap_or("-"),
+                fmt_num(PAPER_FLAT_LIMIT_MM)
+            );
+        }
+        println!(
+            "results in {} (flat_limit.csv, flat_limit_runs.csv)",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
 /// Runs `locodyn study`.
 pub fn run(args: StudyArgs) -> Result<()> {
     let spec = study::load_study(&args.study)?;
@@ -107,11 +362,28 @@ pub fn run(args: StudyArgs) -> Result<()> {
             "--seeds 0: allowed: 1 or more samples per grid point",
         ));
     }
+    if let Some(fl) = &spec.flat_limit {
+        let jobs = match args.jobs {
+            Some(0) => return Err(user_error("--jobs 0: allowed: 1 or more parallel cases")),
+            Some(n) => n,
+            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
+        return run_flat_limit(&spec, fl, &args, jobs);
+    }
     let mut plan = locodyn::study::expand(&spec, &args.set, args.seeds)?;
     // Deprecated keys of the base case (every case shares them).
     if let Some(case) = plan.cases.first() {
         for note in case.deprecations() {
             eprintln!("warning: study `{}`: {note}", spec.name);
+        }
+        if case.vehicle.model == locodyn::case::VehicleModel::Locomotive
+            && let Ok(pair) =
+                locodyn::gear::geometry::GearPair::new(case.vehicle.locomotive.gear.pair())
+            && !args.quiet
+        {
+            for w in locodyn::gear::tvms::sainsot_range_warnings(&pair) {
+                eprintln!("note: {w}");
+            }
         }
     }
     plan.full_output |= args.full;
@@ -161,7 +433,20 @@ pub fn run(args: StudyArgs) -> Result<()> {
             outcome.wall_s
         );
         print_table(&outcome.rows);
-        println!("results in {} (study.csv, report.html)", out.display());
+        print_critical(&outcome.rows);
+        println!(
+            "results in {} (study.csv, point_bearings.csv, life_spread.csv, report.html)",
+            out.display()
+        );
+    }
+    if let Some(profile) = &spec.duty {
+        write_duty(
+            profile,
+            &plan.manifest.keys,
+            &outcome.rows,
+            &out,
+            args.quiet,
+        )?;
     }
     if let Some((_, first)) = outcome.failed.into_iter().next() {
         let failed: Vec<&str> = outcome

@@ -26,6 +26,7 @@ use locodyn::study::{
     SweepInfo, case_hash, json_cell, key_unit, metrics, opt, paper_comparison, points_table, sig,
     spread, table, table_cells, table_header, table_json,
 };
+use locodyn::study::{LifeMethod, bearing_spread, fmt_num, point_bearings};
 use locodyn::summary::Summary;
 use rayon::prelude::*;
 use serde_json::Value as Json;
@@ -848,6 +849,7 @@ fn report_html(
         );
     }
     h.push_str("</table><p>Exact numbers: <code>study.csv</code>, <code>study.json</code>; spread over seeds per grid point: <code>points.csv</code>; wall times: <code>timing.csv</code>; each case's files: <code>cases/&lt;case&gt;/</code>.</p>");
+    h.push_str(&bearings_html(rows));
     h.push_str("<h2>Case parameters</h2><table><tr><th>sweep</th><th>key</th><th>values</th></tr>");
     for s in &manifest.sweeps {
         for (k, v) in s.keys.iter().zip(&s.values) {
@@ -899,8 +901,179 @@ pub fn write_outputs(out: &Path, manifest: &Manifest, rows: &[Row], note: &str) 
     )?;
     write_atomic(&out.join("points.csv"), &points_csv(manifest, rows)?)?;
     write_atomic(&out.join("timing.csv"), &timing_csv(rows)?)?;
+    write_atomic(&out.join("bearings.csv"), &bearings_csv(rows)?)?;
+    write_atomic(&out.join("life_spread.csv"), &life_spread_csv(rows)?)?;
+    write_atomic(&out.join("point_bearings.csv"), &point_bearings_csv(rows)?)?;
     write_atomic(&out.join("report.html"), html.as_bytes())?;
     Ok(())
+}
+
+/// Every bearing of every finished case: its lives by both methods (CSV).
+pub fn bearings_csv(rows: &[Row]) -> Result<Vec<u8>> {
+    let header: Vec<String> = [
+        "index",
+        "case",
+        "point",
+        "bearing",
+        "lp_life_km",
+        "iso_life_km",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let mut cells = Vec::new();
+    for r in rows.iter().filter(|r| r.status == Status::Ok) {
+        for b in &r.metrics.bearings {
+            cells.push(vec![
+                r.info.index.to_string(),
+                r.info.name.clone(),
+                r.info.point.to_string(),
+                b.id.clone(),
+                opt(b.lp_life_km),
+                opt(b.iso_life_km),
+            ]);
+        }
+    }
+    csv_bytes(&header, &cells)
+}
+
+/// Per grid point and bearing: the spread of the life over the seeds (CSV).
+pub fn life_spread_csv(rows: &[Row]) -> Result<Vec<u8>> {
+    let mut header: Vec<String> = vec!["point".into(), "bearing".into()];
+    for m in LifeMethod::ALL {
+        for stat in [
+            "seeds",
+            "mean_km",
+            "sem_km",
+            "p10_km",
+            "p50_km",
+            "p90_km",
+            "cv",
+            "pooled_km",
+        ] {
+            header.push(format!("{}_{stat}", m.as_str()));
+        }
+    }
+    let mut cells = Vec::new();
+    for s in bearing_spread(rows) {
+        let mut c = vec![s.point.to_string(), s.bearing.clone()];
+        for m in LifeMethod::ALL {
+            match s.of(m) {
+                Some(t) => c.extend([
+                    t.n.to_string(),
+                    fmt_num(t.mean_km),
+                    opt(t.sem_km),
+                    fmt_num(t.p10_km),
+                    fmt_num(t.p50_km),
+                    fmt_num(t.p90_km),
+                    opt(t.cv),
+                    fmt_num(t.pooled_km),
+                ]),
+                None => c.extend(std::iter::repeat_n(String::new(), 8)),
+            }
+        }
+        cells.push(c);
+    }
+    csv_bytes(&header, &cells)
+}
+
+/// Per grid point and bearing: the life (pooled over seeds) beside the healthy point's, with the
+/// critical bearing and the bearing of largest relative loss marked (CSV).
+pub fn point_bearings_csv(rows: &[Row]) -> Result<Vec<u8>> {
+    let mut header: Vec<String> = vec!["point".into(), "healthy_point".into(), "bearing".into()];
+    for m in LifeMethod::ALL {
+        for col in [
+            "life_km",
+            "healthy_life_km",
+            "ratio",
+            "critical",
+            "largest_loss",
+        ] {
+            header.push(format!("{}_{col}", m.as_str()));
+        }
+    }
+    let mut cells = Vec::new();
+    for p in point_bearings(rows) {
+        for b in &p.bearings {
+            let mut c = vec![
+                p.point.to_string(),
+                p.healthy_point.map(|h| h.to_string()).unwrap_or_default(),
+                b.bearing.clone(),
+            ];
+            for i in 0..2 {
+                let mark = |x: &Option<String>| {
+                    if x.as_deref() == Some(b.bearing.as_str()) {
+                        "yes".to_string()
+                    } else {
+                        String::new()
+                    }
+                };
+                c.extend([
+                    opt(b.life_km[i]),
+                    opt(b.healthy_life_km[i]),
+                    opt(b.ratio[i]),
+                    mark(&p.critical[i]),
+                    mark(&p.largest_loss[i]),
+                ]);
+            }
+            cells.push(c);
+        }
+    }
+    csv_bytes(&header, &cells)
+}
+
+/// The report's section on every bearing: per grid point the critical bearing and the bearing of
+/// largest relative loss, and every bearing's lives.
+fn bearings_html(rows: &[Row]) -> String {
+    let mut h = String::from(
+        "<h2>Every motor bearing, critical first</h2><p>Per grid point: the critical bearing \
+         (shortest life) and the bearing of largest relative loss (smallest life / life at the \
+         healthy point of the same other values), by Lundberg–Palmgren and ISO 281; lives from \
+         the pooled damage of the point's seeds. All numbers: <code>point_bearings.csv</code>, \
+         spread over seeds: <code>life_spread.csv</code>, per case: <code>bearings.csv</code>.</p>\
+         <table><tr><th>point</th><th>case</th><th>bearing</th><th>L–P life km</th><th>× healthy</th>\
+         <th>ISO life km</th><th>× healthy</th><th></th></tr>",
+    );
+    let name_of = |p: usize| {
+        rows.iter()
+            .find(|r| r.info.point == p)
+            .map(|r| r.info.name.clone())
+            .unwrap_or_default()
+    };
+    for p in point_bearings(rows) {
+        let mut order: Vec<&locodyn::study::spread::BearingAtPoint> = p.bearings.iter().collect();
+        order.sort_by(|a, b| {
+            a.life_km[0]
+                .unwrap_or(f64::INFINITY)
+                .total_cmp(&b.life_km[0].unwrap_or(f64::INFINITY))
+        });
+        for b in order {
+            let mut notes = Vec::new();
+            for (i, m) in ["L–P", "ISO"].iter().enumerate() {
+                if p.critical[i].as_deref() == Some(b.bearing.as_str()) {
+                    notes.push(format!("critical ({m})"));
+                }
+                if p.largest_loss[i].as_deref() == Some(b.bearing.as_str()) {
+                    notes.push(format!("largest loss ({m})"));
+                }
+            }
+            let f = |v: Option<f64>| v.map(sig).unwrap_or_else(|| "-".into());
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>",
+                p.point,
+                esc(&name_of(p.point)),
+                esc(&b.bearing),
+                f(b.life_km[0]),
+                f(b.ratio[0]),
+                f(b.life_km[1]),
+                f(b.ratio[1]),
+                esc(&notes.join(", "))
+            );
+        }
+    }
+    h.push_str("</table>");
+    h
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -82,6 +82,9 @@ pub struct GearPairParams {
     /// Operating centre distance a_w, m. `None`: the zero-backlash centre distance of the
     /// shifted pair. A larger value opens a backlash and lowers the contact ratio.
     pub centre_distance_m: Option<f64>,
+    /// Modulus of the tooth compliances: E (plane stress, the default) or E/(1 − ν²) (plane
+    /// strain); see [`super::tvms::ToothModulus`].
+    pub tooth_modulus: super::tvms::ToothModulus,
 }
 
 impl GearPairParams {

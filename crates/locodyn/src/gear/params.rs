@@ -69,6 +69,13 @@ crate::param_table! {
         /// the line of action
         eccentricity_error_m: f64 = 0.0 => "eccentricity_error_um" via "crate::params::units::um" ["um"]
             (>= 0.0, <= 200.0) "-";
+        /// Modulus of the tooth bending, axial and fillet-foundation compliances:
+        /// "plane-stress" (E, as in Yang & Lin 1987 and Sainsot 2004) or "plane-strain"
+        /// (E/(1 − ν²), for wide faces; about 9 % stiffer teeth at ν = 0.3). The shear and
+        /// Hertzian terms keep their forms. Default plane-stress: the results of release 0.1.0
+        tooth_modulus: crate::gear::tvms::ToothModulus = crate::gear::tvms::ToothModulus::PlaneStress
+            => "tooth_modulus" via "crate::params::units::si" ["-"] (-)
+            "Timoshenko & Goodier, Theory of Elasticity §17 (plane strain E/(1 − ν²))";
     }
 }
 
@@ -90,6 +97,7 @@ impl GearParams {
             profile_shift_pinion: self.profile_shift_pinion,
             profile_shift_gear: self.profile_shift_gear,
             centre_distance_m: None,
+            tooth_modulus: self.tooth_modulus,
         }
     }
 }

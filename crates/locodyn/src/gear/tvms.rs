@@ -43,6 +43,56 @@ const SAINSOT: [[f64; 6]; 4] = [
     ],
 ];
 
+/// Modulus of the tooth compliances (`vehicle.locomotive.gear.tooth_modulus`).
+///
+/// The potential-energy method treats the tooth as a beam of face width L. A narrow tooth is in
+/// plane stress (modulus E); a wide one (L much larger than the tooth thickness) is closer to
+/// plane strain, modulus E/(1 − ν²) (Timoshenko & Goodier, Theory of Elasticity, §17), which
+/// makes the bending, axial and fillet-foundation compliances (1 − ν²) times smaller: about 9 %
+/// stiffer teeth at ν = 0.3. The shear compliance is 1/G with G = E/(2(1 + ν)) in both states,
+/// and the Hertzian term πEL/(4(1 − ν²)) is a plane-strain result already.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToothModulus {
+    /// E (Yang & Lin 1987, Sainsot et al. 2004; release 0.1.0).
+    #[default]
+    PlaneStress,
+    /// E/(1 − ν²).
+    PlaneStrain,
+}
+
+impl ToothModulus {
+    /// The modulus of the bending, axial and fillet compliances, Pa.
+    pub fn modulus_pa(self, youngs_modulus_pa: f64, poisson_ratio: f64) -> f64 {
+        match self {
+            ToothModulus::PlaneStress => youngs_modulus_pa,
+            ToothModulus::PlaneStrain => youngs_modulus_pa / (1.0 - poisson_ratio * poisson_ratio),
+        }
+    }
+}
+
+/// Range of the fillet-foundation fit of Sainsot, Velex & Duverger (2004): h_f = r_f/r_int from
+/// 1.4 to 7 and θ_f from 0.01 to 0.12 rad (docs/dynamics.md §4.3).
+pub const SAINSOT_FIT_RANGE: ([f64; 2], [f64; 2]) = ([1.4, 7.0], [0.01, 0.12]);
+
+/// Warnings for the wheels of `pair` whose h_f or θ_f lie outside the range the Sainsot fit
+/// coefficients were fitted on (the fit is then an extrapolation). The 23-tooth pinion of the
+/// default gear has θ_f ≈ 0.131 rad.
+pub fn sainsot_range_warnings(pair: &GearPair) -> Vec<String> {
+    let ([h_lo, h_hi], [t_lo, t_hi]) = SAINSOT_FIT_RANGE;
+    let mut out = Vec::new();
+    for (name, w) in [("pinion", &pair.pinion), ("gear", &pair.gear)] {
+        let hf = w.root_radius_m / w.bore_radius_m;
+        let th = w.root_half_angle_rad;
+        if !(h_lo..=h_hi).contains(&hf) || !(t_lo..=t_hi).contains(&th) {
+            out.push(format!(
+                "gear: the {name}'s fillet-foundation compliance extrapolates the Sainsot (2004) fit: h_f = r_f/r_int = {hf:.3} (fitted on {h_lo}–{h_hi}), θ_f = {th:.4} rad (fitted on {t_lo}–{t_hi} rad); docs/dynamics.md §4.3"
+            ));
+        }
+    }
+    out
+}
+
 /// Compliances of one tooth under a unit load along the line of action, m/N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ToothCompliance {
@@ -91,8 +141,11 @@ pub fn tooth_compliance(
     roll_rad: f64,
     rule: &GaussLegendre,
 ) -> ToothCompliance {
-    let e = params.youngs_modulus_pa;
     let nu = params.poisson_ratio;
+    // Bending, axial and fillet terms take the modulus of the chosen state; shear keeps
+    // G = E/(2(1 + ν)) (written (1 + ν)/E below).
+    let e_shear = params.youngs_modulus_pa;
+    let e = params.tooth_modulus.modulus_pa(e_shear, nu);
     let l = params.face_width_m;
     let rb = wheel.base_radius_m;
     let rf = wheel.root_radius_m;
@@ -114,7 +167,7 @@ pub fn tooth_compliance(
             let arm = 1.0 + c1 * ((a2 - a) * sa - ca); // bending moment / (F r_b)
             [
                 3.0 * arm * arm * w / (2.0 * e * l * h * h * h),
-                1.2 * (1.0 + nu) * w * c1 * c1 / (e * l * h),
+                1.2 * (1.0 + nu) * w * c1 * c1 / (e_shear * l * h),
                 w * s1 * s1 / (2.0 * e * l * h),
             ]
         })
@@ -132,7 +185,7 @@ pub fn tooth_compliance(
         let sr = rb * a2.cos() - (rf * rf - hb * hb).sqrt();
         if sr > 0.0 {
             let ib = 2.0 / 3.0 * hb.powi(3) * l;
-            let g = e / (2.0 * (1.0 + nu));
+            let g = e_shear / (2.0 * (1.0 + nu));
             // ∫₀^{s_r} (A + B y)² dy with A = d cos α₁ − h_c sin α₁, B = cos α₁.
             let aa = c1 * d - hc * s1;
             let bb = c1;
@@ -1261,5 +1314,54 @@ mod tests {
         };
         let e = MeshStiffness::new(&p, &opts).unwrap_err().to_string();
         assert!(e.contains("samples_per_pitch"), "{e}");
+    }
+
+    /// Plane strain E/(1 − ν²) (Timoshenko & Goodier §17) scales the bending, axial and
+    /// fillet compliances by (1 − ν²) exactly and leaves the shear term; the default gear's
+    /// mesh stiffness rises by less than the 1/(1 − ν²) − 1 = 9.9 % of the teeth alone (the
+    /// Hertzian term does not change) and by more than 5 %.
+    #[test]
+    fn plane_strain_modulus_scales_the_tooth_compliances() {
+        let stress = GearPair::new(GearPairParams::hxd1c_estimate()).unwrap();
+        let strain = GearPair::new(GearPairParams {
+            tooth_modulus: ToothModulus::PlaneStrain,
+            ..GearPairParams::hxd1c_estimate()
+        })
+        .unwrap();
+        let rule = GaussLegendre::new(32);
+        let s_m = 0.3 * stress.path_length_m();
+        let a = pair_stiffness(&stress, s_m, &rule);
+        let b = pair_stiffness(&strain, s_m, &rule);
+        let k = 1.0 - 0.3f64.powi(2);
+        for (x, y) in [
+            (a.pinion.bending_m_n, b.pinion.bending_m_n),
+            (a.pinion.axial_m_n, b.pinion.axial_m_n),
+            (a.pinion.fillet_m_n, b.pinion.fillet_m_n),
+            (a.gear.bending_m_n, b.gear.bending_m_n),
+        ] {
+            assert!((y / x - k).abs() < 1e-12, "{y} / {x}");
+        }
+        assert_eq!(a.pinion.shear_m_n, b.pinion.shear_m_n);
+        assert_eq!(a.hertz_n_m, b.hertz_n_m);
+        let opts = TvmsOptions::default();
+        let m0 = MeshStiffness::new(&stress, &opts).unwrap().mean_n_m();
+        let m1 = MeshStiffness::new(&strain, &opts).unwrap().mean_n_m();
+        let rise = m1 / m0 - 1.0;
+        println!(
+            "mean mesh stiffness {m0:.4e} → {m1:.4e} N/m (+{:.2} %)",
+            100.0 * rise
+        );
+        assert!(rise > 0.05 && rise < 1.0 / k - 1.0, "{rise}");
+    }
+
+    /// The default 23-tooth pinion's θ_f ≈ 0.131 rad lies outside the 0.01–0.12 rad range of the
+    /// Sainsot fit (docs/dynamics.md §4.3): warned; the gear wheel's lies inside.
+    #[test]
+    fn sainsot_fit_range_is_warned() {
+        let pair = GearPair::new(GearPairParams::hxd1c_estimate()).unwrap();
+        assert!((pair.pinion.root_half_angle_rad - 0.131).abs() < 2e-3);
+        let w = sainsot_range_warnings(&pair);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains("pinion") && w[0].contains("θ_f"), "{w:?}");
     }
 }

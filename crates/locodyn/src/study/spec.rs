@@ -22,6 +22,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../../cases/study-flat-length.toml"),
     ),
     ("speed", include_str!("../../../../cases/study-speed.toml")),
+    (
+        "flat-limit",
+        include_str!("../../../../cases/study-flat-limit.toml"),
+    ),
 ];
 
 /// How the irregularity seeds of a study with `seeds = N` are chosen.

@@ -1,0 +1,201 @@
+//! Bearing life for maintenance decisions, on cheap cases (the locomotive with linear motor
+//! bearings and 0.2–0.3 s runs): the spread over track seeds, duty profiles by Miner's rule and
+//! the flat-limit search.
+
+use std::path::Path;
+
+use locodyn::study::{self, DutyProfile, FlatLimitSpec, Row, Status, duty_life, life_stats};
+
+/// Linear motor bearings, short runs.
+const CHEAP: [&str; 4] = [
+    "vehicle.locomotive.motor_bearings.model=linear",
+    "run.duration_s=0.25",
+    "run.settle_time_s=0.05",
+    "run.speed_kmh=80",
+];
+
+fn spec(text: &str) -> study::StudySpec {
+    study::parse_study(text, "(test)", Path::new("."), &|p| {
+        std::fs::read_to_string(p)
+    })
+    .unwrap()
+}
+
+fn set_line() -> String {
+    CHEAP
+        .iter()
+        .map(|s| format!("\"{s}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn run(text: &str) -> (study::Plan, Vec<Row>) {
+    let plan = study::expand(&spec(text), &[], None).unwrap();
+    let rows = study::run(&plan, 2, &|_| Ok(Default::default()));
+    assert!(rows.iter().all(|r| r.status == Status::Ok));
+    (plan, rows)
+}
+
+fn life(r: &Row, id: &str) -> f64 {
+    r.metrics
+        .bearings
+        .iter()
+        .find(|b| b.id == id)
+        .and_then(|b| b.lp_life_km)
+        .unwrap()
+}
+
+/// The standard error of the mean over N seeds falls as 1/√N, and it is the true scatter of
+/// means: 32 seeds split into 8 groups of 4 give 8 group means whose standard deviation is the
+/// standard error of a 4-seed mean, s/√4. With 7 degrees of freedom the ratio of the two lies
+/// in [0.42, 1.66] with 99 % probability for normal scatter (χ²₇ quantiles 0.989 and 20.28,
+/// any statistics table); seeds that were not independent track samples would fail it.
+#[test]
+fn standard_error_falls_as_one_over_root_n() {
+    let text = format!(
+        "name = \"seeds\"\nseeds = 32\nseed = 11\nset = [{}, \"irregularity.kind=spectrum\"]\n[grid]\n\"defects.0.length_mm\" = [30]\n",
+        set_line()
+    );
+    let (_, rows) = run(&text);
+    let lives: Vec<f64> = rows.iter().map(|r| life(r, "1-de")).collect();
+    let stats = |v: &[f64]| life_stats(&v.iter().map(|x| Some(*x)).collect::<Vec<_>>()).unwrap();
+    let all = stats(&lives);
+    assert!(all.cv.unwrap() > 1e-4, "the seeds change the life: {all:?}");
+    // Standard error of 4-seed means predicted from all 32 seeds.
+    let s = all.sem_km.unwrap() * 32f64.sqrt();
+    let predicted = s / 2.0;
+    let means: Vec<f64> = lives.chunks(4).map(|c| stats(c).mean_km).collect();
+    let observed = stats(&means).sem_km.unwrap() * 8f64.sqrt();
+    let ratio = observed / predicted;
+    println!("s = {s} km, SE(4) predicted {predicted} km, observed {observed} km, ratio {ratio}");
+    assert!((0.42..=1.66).contains(&ratio), "ratio {ratio}");
+    // And the estimated SE itself: 8 and 32 seeds (nested, paired seeds are the same tracks).
+    let se8 = stats(&lives[..8]).sem_km.unwrap();
+    let se32 = all.sem_km.unwrap();
+    let r = se8 / se32;
+    println!("SE(8) {se8} km, SE(32) {se32} km, ratio {r} (1/√N: 2)");
+    // s₈/σ within [0.38, 1.59] at 99 % (χ²₇), s₃₂/σ within [0.70, 1.29] (χ²₃₁ 15.66, 52.19).
+    assert!((2.0 * 0.38 / 1.29..=2.0 * 1.59 / 0.70).contains(&r), "{r}");
+}
+
+/// A one-bin duty profile is the single run; a two-bin time-share profile is the Miner
+/// combination by hand: distance shares sᵢ = tᵢvᵢ/Σtⱼvⱼ and L = 1/Σ sᵢ/Lᵢ.
+#[test]
+fn duty_profiles_combine_by_miner() {
+    let text = format!(
+        "name = \"duty\"\nset = [{}, \"irregularity.kind=none\"]\n[grid]\n\"run.speed_kmh\" = [40, 80]\n",
+        set_line()
+    );
+    let (plan, rows) = run(&text);
+    let keys = &plan.manifest.keys;
+    let profile = |t: &str| -> DutyProfile {
+        study::parse_duty(&toml::from_str::<toml::Value>(t).unwrap()).unwrap()
+    };
+    let one = duty_life(
+        &profile("annual_km = 200000\nbin = [{ share = 1, where = { \"run.speed_kmh\" = 80 } }]"),
+        keys,
+        &rows,
+    )
+    .unwrap();
+    let l80 = life(&rows[1], "1-de");
+    let l40 = life(&rows[0], "1-de");
+    let b = one.bearings.iter().find(|b| b.bearing == "1-de").unwrap();
+    assert!((b.life_km[0].unwrap() / l80 - 1.0).abs() < 1e-12);
+    assert!((b.life_years[0].unwrap() - l80 / 2e5).abs() < 1e-9 * l80);
+    let two = duty_life(
+        &profile(
+            "basis = \"time\"\nbin = [{ share = 0.25, where = { \"run.speed_kmh\" = 40 } }, { share = 0.75, where = { \"run.speed_kmh\" = 80 } }]",
+        ),
+        keys,
+        &rows,
+    )
+    .unwrap();
+    let (s40, s80) = (10.0 / 70.0, 60.0 / 70.0);
+    let hand = 1.0 / (s40 / l40 + s80 / l80);
+    let b = two.bearings.iter().find(|b| b.bearing == "1-de").unwrap();
+    println!(
+        "L40 {l40} km, L80 {l80} km, mix {} km, hand {hand} km",
+        b.life_km[0].unwrap()
+    );
+    assert!((b.life_km[0].unwrap() / hand - 1.0).abs() < 1e-12);
+    assert!((two.bins[0].distance_share - s40).abs() < 1e-15);
+    // The critical bearing of the mix has the shortest service life.
+    let crit = two.critical[0].clone().unwrap();
+    let min = two
+        .bearings
+        .iter()
+        .filter_map(|b| b.life_km[0])
+        .fold(f64::INFINITY, f64::min);
+    let c = two.bearings.iter().find(|b| b.bearing == crit).unwrap();
+    assert_eq!(c.life_km[0], Some(min));
+    // A bin that selects no grid point is named.
+    let e = duty_life(
+        &profile("bin = [{ share = 1, where = { \"run.speed_kmh\" = 70 } }]"),
+        keys,
+        &rows,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("duty.bin[0].where"), "{e}");
+}
+
+/// The flat-limit bracket contains the crossing of the life ratio found on a fine grid of flat
+/// lengths, and the limit rises as the allowed life fraction falls.
+#[test]
+fn flat_limit_bracket_holds_the_grid_crossing() {
+    let base = "[[defects]]\nkind = \"rounded-flat\"\nwheel = 1\nlength_mm = 30\n";
+    let mut set: Vec<String> = CHEAP.iter().map(|s| s.to_string()).collect();
+    set.push("irregularity.kind=none".into());
+    let spec = FlatLimitSpec {
+        speeds_kmh: vec![80.0],
+        fractions: vec![0.9, 0.5],
+        tolerance_mm: 1.0,
+        max_mm: 120.0,
+        ..FlatLimitSpec::default()
+    };
+    let res = study::find_flat_limits(&spec, base, &set, 1, &|_| Ok(Default::default()), &|_| {})
+        .unwrap();
+    // The fine grid: every 5 mm up to 120 mm, critical-bearing life over the healthy one.
+    let grid: Vec<f64> = (0..=24).map(|i| 5.0 * i as f64).collect();
+    let cases: Vec<locodyn::case::Case> = grid
+        .iter()
+        .map(|l| {
+            let mut o = set.clone();
+            o.push(format!("defects.0.length_mm={l}"));
+            study::build_case(base, &o).unwrap()
+        })
+        .collect();
+    let min_life = |c: &locodyn::case::Case| {
+        let s = study::run_case(c, &|_| Ok(Default::default())).unwrap();
+        s.bearings
+            .iter()
+            .map(|b| b.lundberg_palmgren.life_km)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let lives: Vec<f64> = cases.iter().map(min_life).collect();
+    let r: Vec<f64> = lives.iter().map(|l| l / lives[0]).collect();
+    println!("grid ratios: {r:?}");
+    let mut limits = Vec::new();
+    for l in &res.limits {
+        let b = l.bracket;
+        let hi = b.hi_mm.expect("the fraction is reached");
+        println!(
+            "fraction {}: bracket [{}, {hi}] mm, limit {:?} mm, {} evaluations, bearing {:?}",
+            l.fraction, b.lo_mm, l.limit_mm, b.evaluations, l.bearing
+        );
+        assert!(hi - b.lo_mm <= spec.tolerance_mm);
+        // A grid crossing (r > f at g_k, r ≤ f at g_k+1) whose interval meets the bracket.
+        let hit = (0..grid.len() - 1).any(|k| {
+            r[k] > l.fraction && r[k + 1] <= l.fraction && grid[k] <= hi && b.lo_mm <= grid[k + 1]
+        });
+        assert!(
+            hit,
+            "no grid crossing of {} meets [{}, {hi}]",
+            l.fraction, b.lo_mm
+        );
+        limits.push(l.limit_mm.unwrap());
+    }
+    assert!(limits[1] > limits[0], "{limits:?}");
+    // The healthy run is the grid's 0 mm case.
+    assert!((res.limits[0].healthy_life_km / lives[0] - 1.0).abs() < 1e-12);
+}
