@@ -44,6 +44,10 @@ pub struct StudyArgs {
     /// case folder, not only summary.json, case.toml and log.txt.
     #[arg(long)]
     pub full: bool,
+    /// Flat-limit search only: the bearing whose life is compared (`critical`, or an id such as
+    /// `1-nde`); replaces the study's `flat_limit.bearing`.
+    #[arg(long, value_name = "ID")]
+    pub bearing: Option<String>,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -368,7 +372,24 @@ pub fn run(args: StudyArgs) -> Result<()> {
             Some(n) => n,
             None => std::thread::available_parallelism().map_or(1, |n| n.get()),
         };
-        return run_flat_limit(&spec, fl, &args, jobs);
+        let mut fl = fl.clone();
+        if let Some(b) = &args.bearing {
+            fl.bearing = match b.as_str() {
+                "critical" => None,
+                id if locodyn::summary::bearing_position(id).is_some() => Some(id.to_string()),
+                _ => {
+                    return Err(user_error(format!(
+                        "--bearing {b}: allowed: critical or a bearing id <motor>-de / <motor>-nde, e.g. 1-nde"
+                    )));
+                }
+            };
+        }
+        return run_flat_limit(&spec, &fl, &args, jobs);
+    }
+    if args.bearing.is_some() {
+        return Err(user_error(
+            "--bearing: allowed only for a flat-limit study (a study file with [flat_limit])",
+        ));
     }
     let mut plan = locodyn::study::expand(&spec, &args.set, args.seeds)?;
     // Deprecated keys of the base case (every case shares them).
