@@ -465,7 +465,7 @@ mod tests {
     #[test]
     fn bisection_finds_a_closed_form_crossing() {
         // r(L) = exp(−L/30): r = f at L = 30 ln(1/f) (20.79 mm for 0.5, 3.16 mm for 0.9).
-        for f in [0.9, 0.5, 0.1] {
+        for f in [0.9f64, 0.5, 0.1] {
             let exact = 30.0 * (1.0 / f).ln();
             let mut r = |l: f64| -> Result<f64> { Ok((-l / 30.0).exp()) };
             let b = bracket_bisect(&mut r, f, 10.0, 160.0, 0.5).unwrap();
