@@ -18,7 +18,7 @@ use crate::study::{self, RunOptions};
 /// Arguments of `locodyn study`.
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
-    /// A built-in study (`paper`, `flat-length`, `speed`) or a study file (TOML).
+    /// A built-in study (`paper`, `flat-length`, `speed`, `flat-limit`) or a study file (TOML).
     pub study: String,
     /// Output folder [default: out/<study name>].
     #[arg(long)]

@@ -71,8 +71,9 @@ crate::param_table! {
             (>= 0.0, <= 200.0) "-";
         /// Modulus of the tooth bending, axial and fillet-foundation compliances:
         /// "plane-stress" (E, as in Yang & Lin 1987 and Sainsot 2004) or "plane-strain"
-        /// (E/(1 − ν²), for wide faces; about 9 % stiffer teeth at ν = 0.3). The shear and
-        /// Hertzian terms keep their forms. Default plane-stress: the results of release 0.1.0
+        /// (E/(1 − ν²), for wide faces: those compliances 1 − ν² = 0.91 times smaller at ν = 0.3,
+        /// the default gear's mean mesh stiffness +6.9 %). The shear and Hertzian terms keep
+        /// their forms. Default plane-stress: the results of release 0.1.0
         tooth_modulus: crate::gear::tvms::ToothModulus = crate::gear::tvms::ToothModulus::PlaneStress
             => "tooth_modulus" via "crate::params::units::si" ["-"] (-)
             "Timoshenko & Goodier, Theory of Elasticity §17 (plane strain E/(1 − ν²))";

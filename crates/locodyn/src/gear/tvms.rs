@@ -48,8 +48,9 @@ const SAINSOT: [[f64; 6]; 4] = [
 /// The potential-energy method treats the tooth as a beam of face width L. A narrow tooth is in
 /// plane stress (modulus E); a wide one (L much larger than the tooth thickness) is closer to
 /// plane strain, modulus E/(1 − ν²) (Timoshenko & Goodier, Theory of Elasticity, §17), which
-/// makes the bending, axial and fillet-foundation compliances (1 − ν²) times smaller: about 9 %
-/// stiffer teeth at ν = 0.3. The shear compliance is 1/G with G = E/(2(1 + ν)) in both states,
+/// makes the bending, axial and fillet-foundation compliances (1 − ν²) times smaller (9.9 %
+/// stiffer in those terms at ν = 0.3; the default gear's mean mesh stiffness rises by 6.9 %,
+/// test `plane_strain_modulus_scales_the_tooth_compliances`). The shear compliance is 1/G with G = E/(2(1 + ν)) in both states,
 /// and the Hertzian term πEL/(4(1 − ν²)) is a plane-strain result already.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
