@@ -1,8 +1,9 @@
 //! Criterion benchmark of the roller-bearing hot loop: one vehicle step (Δt_v = 5·10⁻⁵ s,
 //! 5 substeps of 10⁻⁵ s) of an NU 214 EG15 (17 rollers) under a 10 kN radial load at 300 rad/s.
 //! Real-time target for 6 motors × 2 bearings at Δt_v = 5·10⁻⁵ s: 1/(20 000 · 12) s ≈ 4.2 µs
-//! per bearing step on one core.
-use criterion::{Criterion, criterion_group, criterion_main};
+//! per bearing step on one core. Each benchmark also reports its throughput in roller-substeps
+//! (17 rollers × substeps per iteration), so criterion prints the cost per roller-substep.
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use locodyn::bearing::BearingGeometry;
 use locodyn::bearing::dynamics::{BearingDynamicsParams, RingMotion, RollerBearing};
 use std::hint::black_box;
@@ -24,6 +25,7 @@ fn bearing_step(c: &mut Criterion) {
     let geometry = nu214();
     let params = BearingDynamicsParams::for_geometry(&geometry);
     let dt = 5e-5;
+    let mut group = c.benchmark_group("bearing");
     for &(name, substeps) in &[
         ("bearing_vehicle_step_5_substeps", 5usize),
         ("bearing_vehicle_step_2_substeps", 2),
@@ -52,7 +54,10 @@ fn bearing_step(c: &mut Criterion) {
             .expect("warm-up");
         }
         let mut k = 2000u64;
-        c.bench_function(name, |bench| {
+        group.throughput(Throughput::Elements(
+            (geometry.roller_count * substeps) as u64,
+        ));
+        group.bench_function(name, |bench| {
             bench.iter(|| {
                 let t = k as f64 * dt;
                 k += 1;
@@ -63,6 +68,7 @@ fn bearing_step(c: &mut Criterion) {
             })
         });
     }
+    group.finish();
 }
 
 criterion_group!(benches, bearing_step);

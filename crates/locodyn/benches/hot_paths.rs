@@ -40,6 +40,19 @@ fn track_forces(c: &mut Criterion) {
     });
 }
 
+fn mode_shapes(c: &mut Criterion) {
+    let track = BallastedTrack::new(TrackParams::default()).unwrap();
+    let mut shape = vec![0.0; track.mode_count()];
+    let mut x = 0.0;
+    c.bench_function("track_mode_shapes_at_129_modes", |b| {
+        b.iter(|| {
+            x += 0.0011;
+            track.mode_shapes_at(black_box(x), &mut shape);
+            black_box(shape[1])
+        })
+    });
+}
+
 fn single_wheel_run_10s(c: &mut Criterion) {
     let mut group = c.benchmark_group("runs");
     group.sample_size(10);
@@ -57,6 +70,7 @@ criterion_group!(
     benches,
     vehicle_track_step,
     track_forces,
+    mode_shapes,
     single_wheel_run_10s
 );
 criterion_main!(benches);
