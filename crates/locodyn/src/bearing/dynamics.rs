@@ -519,6 +519,10 @@ struct Model {
     /// through zero slip — the failure of the tangent linearisation there (its slope is ~0).
     /// The order of a W-method does not depend on this choice.
     secant_jacobian: bool,
+    /// Skip assembling ∂f/∂t in the next `prepare` (set by `advance` for the evaluation at the
+    /// end of a vehicle step: the next step needs its own rates and refreshes it anyway, and a
+    /// step that cannot reuse the cache prepares afresh).
+    defer_time_derivative: bool,
 }
 
 #[inline]
@@ -573,6 +577,7 @@ impl Model {
             ref_sin: 0.0,
             ref_cos: 1.0,
             secant_jacobian: true,
+            defer_time_derivative: false,
         }
     }
 
@@ -793,7 +798,9 @@ impl Model {
         }
         self.g = g;
         self.schur = schur;
-        self.refresh_time_derivative();
+        if !self.defer_time_derivative {
+            self.refresh_time_derivative();
+        }
     }
 }
 
@@ -1256,8 +1263,10 @@ impl RollerBearing {
                 (i + 1) as f64 * inv_n
             };
             ros2::step_prepared(&mut self.model, &mut self.state, &mut self.ws, t1, h);
+            self.model.defer_time_derivative = i + 1 == substeps;
             self.model
                 .eval(t1, &self.state, &mut self.ws.f, ros2::Stage::Prepare(g));
+            self.model.defer_time_derivative = false;
             mean.add_scaled(
                 &self.model.forces,
                 if i + 1 == substeps { 0.5 } else { 1.0 },

@@ -24,7 +24,7 @@ crate::param_table! {
         /// range with the bearing model's own guard (RollerBearing::advance accepts 1 to 10000
         /// substeps): a convergence study may go to 5e-9 s substeps
         bearing_substeps: usize = 2 => "bearing_substeps" via "crate::params::units::si" ["-"]
-            (>= 1, <= 10000) "2: damage within 0.1 % of 10 substeps, docs/convergence.md";
+            (>= 1, <= 10000) "2: damage within 0.1 % of 10 substeps, and 1 doubles the roller traction RMS, docs/convergence.md";
         /// Zhai's parameter ψ (dimensionless)
         zhai_psi: f64 = 0.5 => "zhai_psi" via "crate::params::units::si" ["-"]
             (> 0.0, <= 0.5) "Zhai (1996), docs/dynamics.md §1.2: ψ = φ = 1/2";

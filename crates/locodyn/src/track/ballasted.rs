@@ -282,18 +282,23 @@ impl BallastedTrack {
     /// (any real position; the track is periodic) into `shape` (length [`Self::mode_count`]).
     pub fn mode_shapes_at(&self, x_m: f64, shape: &mut [f64]) {
         let theta = 2.0 * std::f64::consts::PI * x_m.rem_euclid(self.length_m) / self.length_m;
-        let step = Complex::new(theta.cos(), theta.sin());
-        let mut rot = Complex::new(1.0, 0.0);
-        shape[0] = self.c0;
-        for k in 1..=self.harmonics {
-            rot *= step;
-            // Re-normalise occasionally against drift of the recurrence.
+        // e^{ikθ} by the recurrence e^{ikθ} = e^{i(k−1)θ}·e^{iθ} (one sin and one cos per call),
+        // re-anchored on the direct value every 64 modes against drift of the recurrence. The
+        // products are written out in the order of `Complex`'s `*`: same bits as before.
+        let (step_re, step_im) = (theta.cos(), theta.sin());
+        let (mut re, mut im) = (1.0_f64, 0.0_f64);
+        let c = self.c;
+        let (head, pairs) = shape[..1 + 2 * self.harmonics].split_at_mut(1);
+        head[0] = self.c0;
+        for (k0, pair) in pairs.chunks_exact_mut(2).enumerate() {
+            let k = k0 + 1;
+            (re, im) = (re * step_re - im * step_im, re * step_im + im * step_re);
             if k % 64 == 0 {
                 let a = theta * k as f64;
-                rot = Complex::new(a.cos(), a.sin());
+                (re, im) = (a.cos(), a.sin());
             }
-            shape[2 * k - 1] = self.c * rot.re;
-            shape[2 * k] = self.c * rot.im;
+            pair[0] = c * re;
+            pair[1] = c * im;
         }
     }
 
@@ -399,6 +404,38 @@ impl BallastedTrack {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The trigonometric recurrence of `mode_shapes_at` against the direct evaluation
+    /// √(2/(mL))·cos(2πkx/L), √(2/(mL))·sin(2πkx/L) (the closed-form Fourier shapes of the module
+    /// docs), every mode of the default track and of a finer one (257 harmonics, past several
+    /// re-anchorings), at positions on and off the sleepers and beyond one lap: relative to the
+    /// amplitude, 1e-12.
+    #[test]
+    fn mode_shape_recurrence_matches_direct_evaluation() {
+        for min_wavelength in [TrackParams::default().rail_min_wavelength_m, 0.271] {
+            let t = BallastedTrack::new(TrackParams {
+                rail_min_wavelength_m: min_wavelength,
+                ..TrackParams::default()
+            })
+            .unwrap();
+            let mut shape = vec![0.0; t.mode_count()];
+            let l = t.length_m();
+            let mut worst = 0.0_f64;
+            for &x in &[0.0, 0.3, 12.345_678, 0.5 * l, l - 1e-9, 3.7 * l, -5.2] {
+                t.mode_shapes_at(x, &mut shape);
+                assert_eq!(shape[0], t.c0);
+                let theta = 2.0 * std::f64::consts::PI * x.rem_euclid(l) / l;
+                for k in 1..=t.harmonics {
+                    let a = theta * k as f64;
+                    worst = worst
+                        .max((shape[2 * k - 1] - t.c * a.cos()).abs() / t.c)
+                        .max((shape[2 * k] - t.c * a.sin()).abs() / t.c);
+                }
+            }
+            assert!(t.harmonics >= 64, "the re-anchoring must be exercised");
+            assert!(worst < 1e-12, "largest deviation {worst:e}");
+        }
+    }
 
     /// The FFT path must equal the direct modal sums, including aliased modes above N/2.
     #[test]
