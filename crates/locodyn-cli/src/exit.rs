@@ -29,6 +29,7 @@ pub fn code_for(err: &anyhow::Error) -> i32 {
             return match lib {
                 locodyn::Error::Numerical { .. } => 3,
                 locodyn::Error::InvalidInput { .. } | locodyn::Error::Parse(_) => 2,
+                locodyn::Error::Output(_) => 4,
             };
         }
     }

@@ -277,6 +277,60 @@ pub fn find(channels: &[ChannelDesc], entity: Entity, quantity: Quantity) -> Opt
     channels.iter().position(|c| c.is(entity, quantity))
 }
 
+/// Whether a channel is one of the key channels of the paper's Figures 5–9 (docs/paper.md §3.1):
+/// the wheel–rail force and the accelerations of wheel 1, wheelset 1, motor 1, the car body
+/// (or the single-wheel sprung mass), the mesh force of gear 1, the forces and damage ratios of
+/// bearing 1-de and the load of its first roller. Selected by description, not by name.
+pub fn is_key(c: &ChannelDesc) -> bool {
+    let de1 = Entity::Bearing {
+        motor: 1,
+        end: BearingEnd::De,
+    };
+    let roller1 = Entity::Roller {
+        motor: 1,
+        end: BearingEnd::De,
+        roller: 1,
+    };
+    c.is(Entity::Wheel(1), Quantity::RailForce)
+        || c.is(Entity::Wheel(1), Quantity::Acceleration)
+        || c.is(Entity::Wheelset(1), Quantity::Acceleration)
+        || c.is(Entity::Motor(1), Quantity::Acceleration)
+        || c.is(Entity::CarBody, Quantity::Acceleration)
+        || c.is(Entity::SprungMass, Quantity::Acceleration)
+        || c.is(Entity::Gear(1), Quantity::MeshForce)
+        || c.is(de1, Quantity::BearingForceX)
+        || c.is(de1, Quantity::BearingForceZ)
+        || c.is(de1, Quantity::DamageRatioLp)
+        || c.is(de1, Quantity::DamageRatioIso)
+        || c.is(roller1, Quantity::RollerLoad)
+}
+
+/// Whether `name` matches the glob `pattern`: `*` matches any text (also none), `?` one
+/// character, everything else itself (case-sensitive), over the whole name.
+pub fn glob_match(pattern: &str, name: &str) -> bool {
+    let p: Vec<char> = pattern.chars().collect();
+    let n: Vec<char> = name.chars().collect();
+    // Iterative matcher with backtracking to the last `*` (linear in practice).
+    let (mut i, mut j) = (0, 0);
+    let mut star: Option<(usize, usize)> = None;
+    while j < n.len() {
+        if i < p.len() && (p[i] == '?' || p[i] == n[j]) {
+            i += 1;
+            j += 1;
+        } else if i < p.len() && p[i] == '*' {
+            star = Some((i, j));
+            i += 1;
+        } else if let Some((si, sj)) = star {
+            i = si + 1;
+            j = sj + 1;
+            star = Some((si, sj + 1));
+        } else {
+            return false;
+        }
+    }
+    p[i..].iter().all(|c| *c == '*')
+}
+
 enum Mode<'a> {
     Describe(&'a mut Vec<ChannelDesc>),
     Record { out: &'a mut [f64], next: usize },
@@ -357,6 +411,20 @@ mod tests {
             || "bearing_2_nde_cage_speed_rad_s".into(),
             2.0 * x,
         );
+    }
+
+    #[test]
+    fn glob_matches_like_a_shell() {
+        assert!(glob_match("wheel_1_*", "wheel_1_rail_force_n"));
+        assert!(!glob_match("wheel_1_*", "wheel_12_rail_force_n"));
+        assert!(glob_match("*", ""));
+        assert!(glob_match("bearing_?_de_*_n", "bearing_3_de_fx_n"));
+        assert!(!glob_match("bearing_?_de_*_n", "bearing_3_de_fx_m"));
+        assert!(glob_match("*_damage_ratio_*", "bearing_1_de_damage_ratio_lp"));
+        assert!(glob_match("a*b*c", "aXbYbZc"));
+        assert!(!glob_match("a*b*c", "aXbYbZ"));
+        assert!(glob_match("exact", "exact"));
+        assert!(!glob_match("exact", "exactly"));
     }
 
     #[test]

@@ -31,6 +31,10 @@ pub enum Error {
         /// What to change.
         advice: String,
     },
+    /// A sample sink (a writer of time histories supplied by the caller) failed; the message
+    /// names what was written and why (e.g. the path and the OS error).
+    #[error("{0}")]
+    Output(String),
 }
 
 impl Error {

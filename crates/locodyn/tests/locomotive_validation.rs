@@ -119,7 +119,7 @@ fn wheel_and_mesh_frequencies_in_spectra() {
         (fw - 5.659).abs() < 1e-3 && (fm - 679.1).abs() < 0.1,
         "fw {fw} fm {fm}"
     );
-    let s = spectrum(&out, "wheel_1_rail_force_n", case.run.output_interval_s);
+    let s = spectrum(&out, "wheel_1_rail_force_n", case.output.interval_s);
     let df = s.resolution();
     for h in 1..=3 {
         let p = s.peak_near(h as f64 * fw, 1.5 * df).unwrap();
@@ -130,7 +130,7 @@ fn wheel_and_mesh_frequencies_in_spectra() {
         );
         assert!((p.interpolated_frequency - h as f64 * fw).abs() <= df);
     }
-    let m = spectrum(&out, "gear_1_mesh_force_n", case.run.output_interval_s);
+    let m = spectrum(&out, "gear_1_mesh_force_n", case.output.interval_s);
     let p = m.peak_near(fm, 1.5 * df).unwrap();
     assert!(
         p.local_maximum && (p.interpolated_frequency - fm).abs() <= df,
@@ -198,11 +198,11 @@ fn mesh_force_rms_converges() {
     let r0 = value(&base);
     let mut fine_dt = base.clone();
     fine_dt.numerics.time_step_s = 2.5e-5;
-    fine_dt.run.output_interval_s = 2.5e-4;
+    fine_dt.output.interval_s = 2.5e-4;
     let r_dt = value(&fine_dt);
     let mut finest_dt = base.clone();
     finest_dt.numerics.time_step_s = 1.25e-5;
-    finest_dt.run.output_interval_s = 2.5e-4;
+    finest_dt.output.interval_s = 2.5e-4;
     let r_fdt = value(&finest_dt);
     // Modes down to one sleeper bay (7 kHz) need the finer step (Zhai: ω·Δt < 2).
     let mut modes = fine_dt.clone();

@@ -54,6 +54,8 @@ crate::param_table! {
         irregularity: IrregularityCase = IrregularityCase::default();
         /// Wheel defects (flats, polygonisation), any number, on any wheel.
         defects: Vec<DefectCase> = vec![DefectCase::default()];
+        /// What a run writes: channels, time-history format, decimation, spectra, plots.
+        output: OutputCase = OutputCase::default();
     }
     skip {
         /// Deprecated keys met while reading the case ([`Case::deprecations`]).
@@ -70,12 +72,86 @@ crate::param_table! {
         /// Forward speed
         speed_kmh: f64 = 80.0 => "speed_kmh" via "crate::params::units::si" ["km/h"]
             (> 0.0, <= 400.0) "paper §3: 80 km/h";
-        /// Interval of the recorded time histories (a multiple of the time step)
-        output_interval_s: f64 = 2e-4 => "output_interval_s" via "crate::params::units::si" ["s"]
-            (> 0.0, <= 1.0) "estimate: 5 kHz sampling, above 3 f_m";
         /// Start-up time excluded from statistics and spectra
         settle_time_s: f64 = 0.5 => "settle_time_s" via "crate::params::units::si" ["s"]
             (>= 0.0, <= 3600.0) "estimate";
+    }
+}
+
+crate::param_table! {
+    /// What a run records and writes (`[output]`). Statistics, lives and `summary.json` cover
+    /// every channel whatever is selected here; the selection decides which channels are
+    /// recorded as time histories, get spectra and (with `plots`) figures.
+    pub struct OutputCase {
+        /// Recorded channels: glob patterns on channel names (`*` any text, `?` one character),
+        /// e.g. ["wheel_1_*", "bearing_1_de_*"]; "key" = the key channels of the paper's
+        /// Figures 5-9 (wheel 1 rail force, wheelset 1, motor 1 and car body accelerations,
+        /// gear 1 mesh force, bearing 1 forces, first-roller load and damage ratios); "*" = all
+        channels: Vec<String> = vec!["key".into()] => "channels" via "crate::params::units::si"
+            ["-"] (-) "estimate: the paper's Figures 5-9 (docs/paper.md §3.1)";
+        /// Time-history file: csv (timeseries.csv), parquet (timeseries.parquet) or none
+        time_history: TimeHistoryFormat = TimeHistoryFormat::Csv => "time_history"
+            via "crate::params::units::si" ["-"] (-) "-";
+        /// Interval of the recorded time histories and spectra (a multiple of the time step)
+        interval_s: f64 = 2e-4 => "interval_s" via "crate::params::units::si" ["s"]
+            (> 0.0, <= 1.0) "estimate: 5 kHz sampling, above 3 f_m";
+        /// Write spectra.csv (Welch-averaged amplitude spectra of the recorded channels)
+        spectra: bool = true => "spectra" via "crate::params::units::si" ["-"] (-) "-";
+        /// Segment length of the Welch-averaged spectra (Hann window, 50 % overlap, mean
+        /// removed per segment); the resolution is 1/segment; shortened to the statistics
+        /// window when that is shorter
+        spectrum_segment_s: f64 = 2.0 => "spectrum_segment_s" via "crate::params::units::si"
+            ["s"] (> 0.0, <= 3600.0) "estimate: 0.5 Hz resolution, f_w/10 at 80 km/h";
+        /// Figures: none, key (the key channels of the paper's Figures 5-9 among the recorded
+        /// ones) or all (every recorded channel)
+        plots: PlotSelection = PlotSelection::Key => "plots" via "crate::params::units::si"
+            ["-"] (-) "-";
+    }
+}
+
+/// Time-history file formats (`output.time_history`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeHistoryFormat {
+    /// `timeseries.csv`: a header line of channel names, one row per sample.
+    Csv,
+    /// `timeseries.parquet`: one column per channel, its unit in the column metadata.
+    Parquet,
+    /// No time-history file.
+    None,
+}
+
+/// Which channels get figures (`output.plots`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlotSelection {
+    /// No figures.
+    None,
+    /// The key channels of the paper's Figures 5–9, among the recorded ones.
+    Key,
+    /// Every recorded channel.
+    All,
+}
+
+impl OutputCase {
+    /// Positions in `channels` of the recorded channels, in channel order: every channel whose
+    /// name matches one of the patterns of `output.channels` (`key` selects
+    /// [`crate::channels::is_key`] by description, `*` all).
+    pub fn select(&self, channels: &[crate::channels::ChannelDesc]) -> Vec<usize> {
+        channels
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| {
+                self.channels.iter().any(|p| {
+                    if p == "key" {
+                        crate::channels::is_key(c)
+                    } else {
+                        crate::channels::glob_match(p, &c.name)
+                    }
+                })
+            })
+            .map(|(i, _)| i)
+            .collect()
     }
 }
 
@@ -258,11 +334,21 @@ impl Case {
                 "allowed: a non-empty name of letters, digits, '-', '_' and '.'",
             ));
         }
-        let steps = self.run.output_interval_s / self.numerics.time_step_s;
+        for (i, p) in self.output.channels.iter().enumerate() {
+            if p.trim().is_empty() || p.chars().any(|c| c.is_whitespace() || c == ',') {
+                return Err(Error::invalid(
+                    format!("output.channels[{i}]"),
+                    format!("\"{p}\""),
+                    "allowed: a non-empty glob on channel names without spaces or commas \
+                     (`*` any text, `?` one character), \"key\" or \"*\"",
+                ));
+            }
+        }
+        let steps = self.output.interval_s / self.numerics.time_step_s;
         if (steps - steps.round()).abs() > 1e-6 || steps.round() < 1.0 {
             return Err(Error::invalid(
-                "run.output_interval_s",
-                self.run.output_interval_s,
+                "output.interval_s",
+                self.output.interval_s,
                 format!(
                     "allowed: a whole multiple (≥ 1) of numerics.time_step_s = {} s",
                     self.numerics.time_step_s

@@ -24,6 +24,7 @@ pub fn is_case_key(key: &str) -> bool {
 /// run uses the new ones.
 pub const DEPRECATED_KEYS: &[(&str, &str)] = &[
     ("run.time_step_s", "numerics.time_step_s"),
+    ("run.output_interval_s", "output.interval_s"),
     (
         "vehicle.locomotive.motor_bearings.substeps",
         "numerics.bearing_substeps",
@@ -100,6 +101,7 @@ pub(super) fn move_deprecated_keys(table: &mut toml::Table) -> Result<Vec<String
         let doc = match *new {
             "numerics.time_step_s" => Some(NumericsParams::doc("time_step_s")),
             "numerics.bearing_substeps" => Some(NumericsParams::doc("bearing_substeps")),
+            "output.interval_s" => Some(super::OutputCase::doc("interval_s")),
             _ => None,
         };
         if let Some(doc) = doc {

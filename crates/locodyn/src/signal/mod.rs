@@ -16,6 +16,7 @@
 pub mod decimate;
 pub mod spectrum;
 pub mod stats;
+pub mod streaming;
 pub mod welch;
 
 pub use decimate::{MinMaxDecimator, decimate_min_max};
@@ -23,6 +24,7 @@ pub use spectrum::{
     AmplitudeSpectrum, Peak, Spectrum, SpectrumOptions, Window, amplitude_spectrum, find_peak_near,
 };
 pub use stats::{RunningStats, chi_square_quantile, mean, normal_quantile, rms};
+pub use streaming::StreamingWelch;
 pub use welch::{Psd, Welch, WelchOptions, welch};
 
 use crate::{Error, Result};

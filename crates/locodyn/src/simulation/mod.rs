@@ -9,7 +9,12 @@ pub mod system;
 pub mod time_loop;
 
 pub use damage::MinerObserver;
-pub use observer::{ChannelStats, Observer, Recorder, StatsObserver};
-pub use scenario::{ExternalInputs, RunOutput, Simulation, locomotive_params};
+pub use observer::{
+    CHUNK_SAMPLES, ChannelStats, MemorySink, NullSink, Observer, PlotObserver, Recorder,
+    SampleSink, SpectrumObserver, StatsObserver,
+};
+pub use scenario::{
+    ExternalInputs, PlotData, RunOutput, Simulation, Spectra, locomotive_params,
+};
 pub use system::{System, SystemLayout};
 pub use time_loop::{Integrator, RunSettings, RunStats, run};

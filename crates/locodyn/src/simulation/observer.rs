@@ -1,9 +1,79 @@
-//! Observers of the time loop: running statistics and decimated recording of output channels.
+//! Observers of the time loop: running statistics, decimated recording of output channels into
+//! a [`SampleSink`] (in memory, or streamed to a file by the caller), streaming Welch spectra,
+//! plot envelopes and the window around the largest impact. Every observer's memory is bounded
+//! independently of the run's duration except [`MemorySink`], which keeps what it is given.
+
+use crate::channels::ChannelDesc;
+use crate::signal::{MinMaxDecimator, StreamingWelch, WelchOptions};
+use crate::{Error, Result};
 
 /// Something that watches the time loop; called after every step with all output channels.
 pub trait Observer {
     /// Called after step `step` at time `t_s` (s) with the channel values.
     fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]);
+
+    /// A failure met while observing (e.g. a sink that could not write), taken once; the time
+    /// loop asks about a hundred times per run and stops with it.
+    fn take_error(&mut self) -> Option<Error> {
+        None
+    }
+}
+
+/// Where recorded samples go: the library hands decimated samples over in chunks, the caller
+/// keeps them ([`MemorySink`]), writes them to a file (the command line's CSV and Parquet
+/// writers) or drops them ([`NullSink`]). The library itself never touches files.
+pub trait SampleSink {
+    /// Called once before the first chunk with the descriptions of the recorded channels, in
+    /// the order of the columns of every chunk.
+    fn begin(&mut self, channels: &[ChannelDesc]) -> Result<()>;
+    /// A chunk of samples: `time_s[i]` (s) and `columns[c][i]`, one column per recorded
+    /// channel (SI units of the channel descriptions). Chunks arrive in time order.
+    fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> Result<()>;
+    /// Called once after the last chunk.
+    fn finish(&mut self) -> Result<()>;
+}
+
+/// Keeps every sample in memory (the default of [`crate::simulation::Simulation::run`]): memory
+/// grows with the duration, so it is for short runs and tests.
+#[derive(Debug, Clone, Default)]
+pub struct MemorySink {
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// One vector per recorded channel.
+    pub data: Vec<Vec<f64>>,
+}
+
+impl SampleSink for MemorySink {
+    fn begin(&mut self, channels: &[ChannelDesc]) -> Result<()> {
+        self.data = vec![Vec::new(); channels.len()];
+        Ok(())
+    }
+    fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> Result<()> {
+        self.time_s.extend_from_slice(time_s);
+        for (d, c) in self.data.iter_mut().zip(columns) {
+            d.extend_from_slice(c);
+        }
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Drops every sample (runs that need statistics, lives and spectra only).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NullSink;
+
+impl SampleSink for NullSink {
+    fn begin(&mut self, _channels: &[ChannelDesc]) -> Result<()> {
+        Ok(())
+    }
+    fn write_chunk(&mut self, _time_s: &[f64], _columns: &[Vec<f64>]) -> Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// Mean, RMS, minimum and maximum of one channel.
@@ -96,39 +166,270 @@ impl Observer for StatsObserver {
     }
 }
 
-/// Records every `every`-th step of every channel (output decimation), preallocated.
-#[derive(Debug, Clone)]
-pub struct Recorder {
+/// Samples per chunk handed to a [`SampleSink`]: 4096 samples of 152 channels are 5 MB.
+pub const CHUNK_SAMPLES: usize = 4096;
+
+/// Records every `every`-th step of the selected channels, from t = 0, and hands them to a
+/// [`SampleSink`] in chunks of [`CHUNK_SAMPLES`]: its own memory is one chunk.
+pub struct Recorder<'a> {
     every: u64,
-    start_s: f64,
-    /// Sample times, s.
-    pub time_s: Vec<f64>,
-    /// One vector per channel.
-    pub data: Vec<Vec<f64>>,
+    selection: Vec<usize>,
+    time_s: Vec<f64>,
+    columns: Vec<Vec<f64>>,
+    sink: &'a mut dyn SampleSink,
+    error: Option<Error>,
+    failed: bool,
+    /// Samples recorded so far.
+    pub samples: u64,
 }
 
-impl Recorder {
-    /// Records every `every`-th step of `channels` channels from `start_s` (s) on, with room for
-    /// `capacity` samples.
-    pub fn new(channels: usize, every: u64, capacity: usize, start_s: f64) -> Self {
-        Recorder {
+impl<'a> Recorder<'a> {
+    /// Records every `every`-th step of the channels at `selection` (positions in
+    /// `channels`) into `sink`; calls [`SampleSink::begin`].
+    pub fn new(
+        channels: &[ChannelDesc],
+        selection: Vec<usize>,
+        every: u64,
+        sink: &'a mut dyn SampleSink,
+    ) -> Result<Self> {
+        let descs: Vec<ChannelDesc> = selection.iter().map(|&i| channels[i].clone()).collect();
+        sink.begin(&descs)?;
+        let n = selection.len();
+        Ok(Recorder {
+            every: every.max(1),
+            selection,
+            time_s: Vec::with_capacity(CHUNK_SAMPLES),
+            columns: (0..n).map(|_| Vec::with_capacity(CHUNK_SAMPLES)).collect(),
+            sink,
+            error: None,
+            failed: false,
+            samples: 0,
+        })
+    }
+
+    /// Bytes the recorder itself holds (its chunk buffers), whatever the duration.
+    pub fn buffer_bytes(&self) -> usize {
+        (self.time_s.capacity() + self.columns.iter().map(Vec::capacity).sum::<usize>())
+            * std::mem::size_of::<f64>()
+    }
+
+    fn flush(&mut self) {
+        if self.failed || self.time_s.is_empty() {
+            return;
+        }
+        if let Err(e) = self.sink.write_chunk(&self.time_s, &self.columns) {
+            self.error = Some(e);
+            self.failed = true;
+        }
+        self.time_s.clear();
+        for c in &mut self.columns {
+            c.clear();
+        }
+    }
+
+    /// Hands the last partial chunk over and finishes the sink.
+    pub fn finish(mut self) -> Result<()> {
+        self.flush();
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        if self.failed {
+            return Err(Error::Output("the time-history sink failed".into()));
+        }
+        self.sink.finish()
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]) {
+        if !step.is_multiple_of(self.every) || self.failed {
+            return;
+        }
+        self.time_s.push(t_s);
+        for (col, &i) in self.columns.iter_mut().zip(&self.selection) {
+            col.push(channels[i]);
+        }
+        self.samples += 1;
+        if self.time_s.len() >= CHUNK_SAMPLES {
+            self.flush();
+        }
+    }
+
+    fn take_error(&mut self) -> Option<Error> {
+        self.error.take()
+    }
+}
+
+/// Welch-averaged spectra of selected channels, decimated like the recording (every `every`-th
+/// step) from `start_s` on, each in a bounded buffer of one segment (see
+/// [`crate::signal::StreamingWelch`]).
+pub struct SpectrumObserver {
+    every: u64,
+    start_s: f64,
+    /// Positions of the analysed channels.
+    pub selection: Vec<usize>,
+    /// One estimator per analysed channel.
+    pub estimators: Vec<StreamingWelch>,
+}
+
+impl SpectrumObserver {
+    /// Spectra of `selection` sampled every `every` steps (sample rate `sample_rate_hz`) with
+    /// `options` (segment length, window, overlap), from `start_s` (s) on.
+    pub fn new(
+        selection: Vec<usize>,
+        every: u64,
+        sample_rate_hz: f64,
+        options: WelchOptions,
+        start_s: f64,
+    ) -> Result<Self> {
+        let mut estimators = Vec::with_capacity(selection.len());
+        if let Some(first) = selection.first().map(|_| StreamingWelch::new(sample_rate_hz, options))
+        {
+            let first = first?;
+            for _ in 1..selection.len() {
+                estimators.push(first.sibling());
+            }
+            estimators.insert(0, first);
+        }
+        Ok(SpectrumObserver {
             every: every.max(1),
             start_s,
-            time_s: Vec::with_capacity(capacity),
-            data: (0..channels)
-                .map(|_| Vec::with_capacity(capacity))
-                .collect(),
+            selection,
+            estimators,
+        })
+    }
+}
+
+impl Observer for SpectrumObserver {
+    fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]) {
+        if step.is_multiple_of(self.every) && t_s + 1e-12 >= self.start_s {
+            for (e, &i) in self.estimators.iter_mut().zip(&self.selection) {
+                e.push(channels[i]);
+            }
         }
     }
 }
 
-impl Observer for Recorder {
-    fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]) {
-        if step.is_multiple_of(self.every) && t_s + 1e-12 >= self.start_s {
-            self.time_s.push(t_s);
-            for (d, &x) in self.data.iter_mut().zip(channels) {
-                d.push(x);
-            }
+/// The data of the figures, bounded whatever the duration: a min/max envelope of the whole
+/// history of each plotted channel (about `2·points` points), and the samples of one window
+/// (one wheel revolution) around the largest value of a trigger channel after `start_s`.
+pub struct PlotObserver {
+    every: u64,
+    start_s: f64,
+    /// Positions of the plotted channels.
+    pub selection: Vec<usize>,
+    envelopes: Vec<MinMaxDecimator>,
+    trigger: Option<usize>,
+    window: usize,
+    ring_time: Vec<f64>,
+    ring: Vec<Vec<f64>>,
+    head: usize,
+    filled: usize,
+    sample: u64,
+    pending: Option<(u64, f64)>,
+    best: f64,
+    /// Times of the captured window, s.
+    pub zoom_time_s: Vec<f64>,
+    /// Values of the captured window, one vector per plotted channel.
+    pub zoom: Vec<Vec<f64>>,
+}
+
+impl PlotObserver {
+    /// Envelopes of `selection` over `expected_samples` recorded samples (every `every` steps),
+    /// reduced to about `2·points` points each; a window of `window` samples centred on the
+    /// largest value of channel `trigger` after `start_s`.
+    pub fn new(
+        selection: Vec<usize>,
+        every: u64,
+        expected_samples: usize,
+        points: usize,
+        trigger: Option<usize>,
+        window: usize,
+        start_s: f64,
+    ) -> Result<Self> {
+        let factor = expected_samples.div_ceil(points.max(1)).max(1);
+        let envelopes = selection
+            .iter()
+            .map(|_| MinMaxDecimator::with_capacity(factor, expected_samples))
+            .collect::<Result<Vec<_>>>()?;
+        let window = window.max(2);
+        let n = selection.len();
+        Ok(PlotObserver {
+            every: every.max(1),
+            start_s,
+            envelopes,
+            trigger,
+            window,
+            ring_time: vec![0.0; window],
+            ring: vec![vec![0.0; window]; n],
+            head: 0,
+            filled: 0,
+            sample: 0,
+            pending: None,
+            best: f64::NEG_INFINITY,
+            zoom_time_s: Vec::new(),
+            zoom: vec![Vec::new(); n],
+            selection,
+        })
+    }
+
+    fn capture(&mut self) {
+        let len = self.filled;
+        let start = (self.head + self.window - len) % self.window;
+        self.zoom_time_s = (0..len)
+            .map(|k| self.ring_time[(start + k) % self.window])
+            .collect();
+        for (z, r) in self.zoom.iter_mut().zip(&self.ring) {
+            *z = (0..len).map(|k| r[(start + k) % self.window]).collect();
         }
+    }
+
+    /// Finishes: returns the envelopes `(time s, value)` per plotted channel; a pending peak
+    /// window near the end of the run is captured as it stands.
+    pub fn finish(mut self) -> (Vec<(Vec<f64>, Vec<f64>)>, Self) {
+        if self.pending.is_some() || (self.zoom_time_s.is_empty() && self.filled > 0) {
+            self.capture();
+            self.pending = None;
+        }
+        let envelopes = std::mem::take(&mut self.envelopes)
+            .into_iter()
+            .map(MinMaxDecimator::finish)
+            .collect();
+        (envelopes, self)
+    }
+}
+
+impl Observer for PlotObserver {
+    fn observe(&mut self, step: u64, t_s: f64, channels: &[f64]) {
+        if !step.is_multiple_of(self.every) {
+            return;
+        }
+        for (e, &i) in self.envelopes.iter_mut().zip(&self.selection) {
+            e.push(t_s, channels[i]);
+        }
+        let Some(trigger) = self.trigger else {
+            return;
+        };
+        if t_s + 1e-12 < self.start_s {
+            return;
+        }
+        self.ring_time[self.head] = t_s;
+        for (r, &i) in self.ring.iter_mut().zip(&self.selection) {
+            r[self.head] = channels[i];
+        }
+        self.head = (self.head + 1) % self.window;
+        self.filled = (self.filled + 1).min(self.window);
+        let value = channels[trigger];
+        if value > self.best && self.pending.is_none_or(|(_, v)| value > v) {
+            self.pending = Some((self.sample, value));
+        }
+        if let Some((at, v)) = self.pending
+            && self.sample >= at + (self.window / 2) as u64
+        {
+            self.capture();
+            self.best = v;
+            self.pending = None;
+        }
+        self.sample += 1;
     }
 }

@@ -1,7 +1,10 @@
 //! From a case to a running simulation and its results.
 
 use super::damage::MinerObserver;
-use super::observer::{ChannelStats, Observer, Recorder, StatsObserver};
+use super::observer::{
+    ChannelStats, MemorySink, Observer, PlotObserver, Recorder, SampleSink, SpectrumObserver,
+    StatsObserver,
+};
 use super::static_solve::static_equilibrium;
 use super::system::System;
 use super::time_loop::{RunSettings, RunStats, run};
@@ -54,10 +57,18 @@ pub struct RunOutput {
     /// Description of every channel (name, unit, quantity, entity), in the order of `data`
     /// and `stats`.
     pub channels: Vec<ChannelDesc>,
-    /// Recorded sample times, s (from the settle time on).
+    /// Recorded sample times, s, from t = 0 (empty when the samples went to another
+    /// [`SampleSink`] than memory).
     pub time_s: Vec<f64>,
-    /// Recorded channels, one vector each.
+    /// Recorded channels, one vector each, in the order of `recorded` (with
+    /// [`Simulation::run`]: every channel, so `data[i]` is `channels[i]`).
     pub data: Vec<Vec<f64>>,
+    /// Positions in `channels` of the recorded channels (the columns given to the sink).
+    pub recorded: Vec<usize>,
+    /// Welch-averaged spectra of the channels selected by `[output]` (from the settle time on).
+    pub spectra: Option<Spectra>,
+    /// Data of the figures of the channels selected by `[output]`.
+    pub plots: Option<PlotData>,
     /// Statistics of every channel over every step after the settle time.
     pub stats: Vec<ChannelStats>,
     /// Static wheel–rail forces, N.
@@ -75,6 +86,43 @@ pub struct RunOutput {
     /// Fatigue results of every motor bearing (from the settle time on).
     pub bearings: Vec<crate::vehicle::BearingReport>,
 }
+
+/// Welch-averaged spectra of a run (Hann window, 50 % overlap, mean removed per segment), from
+/// the settle time on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectra {
+    /// Bin frequencies, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Samples per segment.
+    pub segment_samples: usize,
+    /// Segment length, s.
+    pub segment_s: f64,
+    /// Segments averaged.
+    pub segments: usize,
+    /// Positions in `RunOutput::channels` of the analysed channels.
+    pub channels: Vec<usize>,
+    /// Amplitude spectrum of each analysed channel (its unit).
+    pub amplitude: Vec<Vec<f64>>,
+    /// One-sided power spectral density of each analysed channel (its unit² per Hz).
+    pub density: Vec<Vec<f64>>,
+}
+
+/// What the figures of a run need, bounded whatever the duration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotData {
+    /// Positions in `RunOutput::channels` of the plotted channels.
+    pub channels: Vec<usize>,
+    /// Min/max envelope `(time s, value)` of the whole history (from t = 0) of each.
+    pub envelope: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Times of one wheel revolution centred on the largest wheel-1 rail force after the
+    /// settle time, s.
+    pub zoom_time_s: Vec<f64>,
+    /// The plotted channels over that revolution, at the recording interval.
+    pub zoom: Vec<Vec<f64>>,
+}
+
+/// Points of the envelope of a whole history (twice this many at most).
+pub const ENVELOPE_BUCKETS: usize = 2000;
 
 impl RunOutput {
     /// Position of the channel that is `quantity` of `entity`, if the model has it.
@@ -319,21 +367,113 @@ impl Simulation {
         })
     }
 
-    /// Runs the simulation; `progress(fraction)` is called about a hundred times.
+    /// Runs the simulation keeping every channel in memory ([`MemorySink`]; `data[i]` is
+    /// `channels[i]`): for short runs, tests and examples. `progress(fraction)` is called about
+    /// a hundred times.
     pub fn run(&mut self, progress: &mut dyn FnMut(f64)) -> Result<RunOutput> {
-        let channels = self.system.channel_count();
-        let every =
-            (self.case.run.output_interval_s / self.case.numerics.time_step_s).round() as u64;
+        let mut sink = MemorySink::default();
+        let all: Vec<usize> = (0..self.system.channel_count()).collect();
+        let mut out = self.run_with(&mut sink, all, progress)?;
+        out.time_s = sink.time_s;
+        out.data = sink.data;
+        Ok(out)
+    }
+
+    /// Positions of the channels `[output]` selects (`output.channels`).
+    pub fn selected_channels(&self) -> Vec<usize> {
+        self.case.output.select(&self.system.channel_descs())
+    }
+
+    /// Positions of the channels that get figures by `output.plots`, among `recorded`.
+    pub fn plotted_channels(&self, recorded: &[usize]) -> Vec<usize> {
+        let descs = self.system.channel_descs();
+        match self.case.output.plots {
+            crate::case::PlotSelection::None => Vec::new(),
+            crate::case::PlotSelection::All => recorded.to_vec(),
+            crate::case::PlotSelection::Key => recorded
+                .iter()
+                .copied()
+                .filter(|&i| crate::channels::is_key(&descs[i]))
+                .collect(),
+        }
+    }
+
+    /// Runs the simulation, handing the channels at `recorded` (every
+    /// `output.interval_s`, from t = 0) to `sink` in chunks; statistics, lives, spectra
+    /// (`output.spectra`, of the channels `[output]` selects) and figure data (`output.plots`)
+    /// are computed in bounded buffers, so memory does not grow with the duration unless the
+    /// sink keeps the samples. `RunOutput::time_s` and `data` are left empty.
+    pub fn run_with(
+        &mut self,
+        sink: &mut dyn SampleSink,
+        recorded: Vec<usize>,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<RunOutput> {
+        let descs = self.system.channel_descs();
+        let channels = descs.len();
+        let output = &self.case.output;
+        let interval_s = output.interval_s;
+        let every = (interval_s / self.case.numerics.time_step_s).round() as u64;
         let settle = self.case.run.settle_time_s;
-        let capacity = ((self.case.run.duration_s - settle) / self.case.run.output_interval_s)
-            .ceil()
-            .max(0.0) as usize
-            + 2;
-        let mut recorder = Recorder::new(channels, every, capacity, settle);
+        let duration = self.case.run.duration_s;
+        let selected = self.selected_channels();
+        let plotted = self.plotted_channels(&selected);
+        let speed_m_s = self.system.vehicle.speed_m_s();
+        let wheel_rotation_hz =
+            speed_m_s / (2.0 * std::f64::consts::PI * self.system.vehicle.wheel_radius_m(0));
+        let fs = 1.0 / interval_s;
+        // Samples in the statistics window: the segment is shortened to it when longer.
+        let window_samples = ((duration - settle) / interval_s).floor() as usize;
+        let nperseg = ((output.spectrum_segment_s / interval_s).round() as usize)
+            .min(window_samples)
+            .max(2);
+        let spectra_on = output.spectra && window_samples >= 2 && !selected.is_empty();
+        let mut spectrum = if spectra_on {
+            Some(SpectrumObserver::new(
+                selected.clone(),
+                every,
+                fs,
+                crate::signal::WelchOptions::new(nperseg),
+                settle,
+            )?)
+        } else {
+            None
+        };
+        let total_samples = (duration / interval_s).round() as usize + 1;
+        let revolution = if wheel_rotation_hz > 0.0 {
+            ((1.0 / wheel_rotation_hz) / interval_s).round() as usize
+        } else {
+            0
+        };
+        let trigger = crate::channels::find(
+            &descs,
+            crate::channels::Entity::Wheel(1),
+            Quantity::RailForce,
+        );
+        let mut plots = if plotted.is_empty() {
+            None
+        } else {
+            Some(PlotObserver::new(
+                plotted,
+                every,
+                total_samples,
+                ENVELOPE_BUCKETS,
+                trigger,
+                revolution.clamp(2, total_samples.max(2)),
+                settle,
+            )?)
+        };
+        let mut recorder = Recorder::new(&descs, recorded.clone(), every, sink)?;
         let mut stats = StatsObserver::new(channels, settle);
         let mut damage = MinerObserver::new(&self.system.vehicle, &self.bearing_life, settle)?;
         let performance = {
-            let mut observers: [&mut dyn Observer; 2] = [&mut recorder, &mut stats];
+            let mut observers: Vec<&mut dyn Observer> = vec![&mut recorder, &mut stats];
+            if let Some(s) = spectrum.as_mut() {
+                observers.push(s);
+            }
+            if let Some(p) = plots.as_mut() {
+                observers.push(p);
+            }
             run(
                 &mut self.system,
                 &mut self.state,
@@ -343,17 +483,40 @@ impl Simulation {
                 progress,
             )?
         };
-        let speed_m_s = self.system.vehicle.speed_m_s();
+        recorder.finish()?;
+        let spectra = spectrum.map(|s| {
+            let first = &s.estimators[0];
+            Spectra {
+                frequency_hz: first.frequencies(),
+                segment_samples: nperseg,
+                segment_s: nperseg as f64 * interval_s,
+                segments: first.segments(),
+                amplitude: s.estimators.iter().map(|e| e.amplitude()).collect(),
+                density: s.estimators.iter().map(|e| e.density()).collect(),
+                channels: s.selection,
+            }
+        });
+        let plots = plots.map(|p| {
+            let (envelope, p) = p.finish();
+            PlotData {
+                channels: p.selection,
+                envelope,
+                zoom_time_s: p.zoom_time_s,
+                zoom: p.zoom,
+            }
+        });
         Ok(RunOutput {
-            channels: self.system.channel_descs(),
-            time_s: recorder.time_s,
-            data: recorder.data,
+            channels: descs,
+            time_s: Vec::new(),
+            data: Vec::new(),
+            recorded,
+            spectra,
+            plots,
             stats: stats.stats,
             static_wheel_forces_n: self.static_wheel_forces_n.clone(),
             speed_m_s,
-            distance_m: speed_m_s * self.case.run.duration_s,
-            wheel_rotation_hz: speed_m_s
-                / (2.0 * std::f64::consts::PI * self.system.vehicle.wheel_radius_m(0)),
+            distance_m: speed_m_s * duration,
+            wheel_rotation_hz,
             mesh_frequency_hz: self.system.vehicle.mesh_frequency_hz(),
             bearings: damage.reports(),
             performance,

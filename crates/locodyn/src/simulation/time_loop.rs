@@ -142,7 +142,13 @@ pub fn run<V: Vehicle>(
         }
         if step % report_every == 0 {
             progress(step as f64 / steps as f64);
+            if let Some(e) = observers.iter_mut().find_map(|o| o.take_error()) {
+                return Err(e);
+            }
         }
+    }
+    if let Some(e) = observers.iter_mut().find_map(|o| o.take_error()) {
+        return Err(e);
     }
     let wall_s = started.elapsed().as_secs_f64();
     Ok(RunStats {
