@@ -6,13 +6,15 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use locodyn::case::{Case, IrregularityKind};
 use locodyn::channels::{ChannelDesc, Entity, Quantity};
-use locodyn::signal::{SpectrumOptions, Window, amplitude_spectrum, decimate_min_max};
 use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
 use locodyn::summary::Summary;
 
 use crate::exit::user_error;
 use crate::output::{StagedDir, write_columns};
 use crate::plot::{PlotSpec, Scale, Series, line_plot};
+use crate::sinks::{CsvSink, DutyChannels, LoadHistogram, ParquetSink, TeeSink};
+use locodyn::case::TimeHistoryFormat;
+use locodyn::simulation::{NullSink, SampleSink};
 
 /// Arguments of `locodyn run`.
 #[derive(Debug, clap::Args)]
@@ -28,6 +30,9 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Print the summary (the summary.json document) on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Reads a case file (or the reference case) with overrides.
@@ -104,9 +109,10 @@ pub fn run(args: RunArgs) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
     let started = Instant::now();
     let mut sim = Simulation::from_case(&case, &inputs)?;
+    let staged = StagedDir::new(&out_dir)?;
     let bar = progress_bar(args.quiet);
     let mut last = 0u64;
-    let output = sim.run(&mut |f| {
+    let (output, duty) = run_streaming(&mut sim, &staged, &case, &mut |f| {
         let pos = (f * 1000.0) as u64;
         if pos > last {
             bar.set_position(pos);
@@ -114,14 +120,96 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
     })?;
     bar.finish_and_clear();
-    let staged = StagedDir::new(&out_dir)?;
     write_results(&staged, &case, &output)?;
+    write_duty_cycles(&staged, &case, &output, &duty)?;
     let wall_total = started.elapsed().as_secs_f64();
     let dir = staged.commit()?;
-    if !args.quiet {
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary(&case, &output))?);
+    } else if !args.quiet {
         print_summary(&case, &output, &dir, wall_total);
     }
     Ok(())
+}
+
+/// The file metadata of a Parquet time history: who wrote it, the case, the time windows.
+fn parquet_metadata(case: &Case) -> Vec<(String, String)> {
+    vec![
+        ("locodyn.version".into(), locodyn::VERSION.into()),
+        ("locodyn.case_name".into(), case.name.clone()),
+        ("locodyn.time_history_from_s".into(), "0".into()),
+        (
+            "locodyn.statistics_from_s".into(),
+            case.run.settle_time_s.to_string(),
+        ),
+        (
+            "locodyn.interval_s".into(),
+            case.output.interval_s.to_string(),
+        ),
+        ("locodyn.speed_kmh".into(), case.run.speed_kmh.to_string()),
+        ("locodyn.case_toml".into(), case.to_toml_string()),
+    ]
+}
+
+/// The duty-cycle channels of every motor bearing (bearing forces and rotor speed), found by
+/// their descriptions, with the bearing id.
+fn duty_channels(descs: &[ChannelDesc], sim: &Simulation) -> Vec<(String, DutyChannels)> {
+    let mut out = Vec::new();
+    for site in sim.system.vehicle.bearing_sites() {
+        let e = Entity::Bearing {
+            motor: site.motor,
+            end: site.end,
+        };
+        let (Some(fx), Some(fz), Some(speed)) = (
+            locodyn::channels::find(descs, e, Quantity::BearingForceX),
+            locodyn::channels::find(descs, e, Quantity::BearingForceZ),
+            locodyn::channels::find(descs, Entity::Rotor(site.motor), Quantity::AngularSpeed),
+        ) else {
+            continue;
+        };
+        out.push((
+            format!("{}-{}", site.motor, site.end.as_str()),
+            DutyChannels { fx, fz, speed },
+        ));
+    }
+    out
+}
+
+/// Runs the simulation, streaming the channels `[output]` selects into the time-history file
+/// of `output.time_history` inside `dir` (nothing for `none`), and accumulating the duty-cycle
+/// histograms of every bearing; memory does not grow with the duration.
+pub fn run_streaming(
+    sim: &mut Simulation,
+    dir: &StagedDir,
+    case: &Case,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(RunOutput, Vec<(String, LoadHistogram)>)> {
+    let descs = sim.system.channel_descs();
+    let selection = sim.selected_channels();
+    let duty = duty_channels(&descs, sim);
+    let mut file: Box<dyn SampleSink> = match case.output.time_history {
+        TimeHistoryFormat::Csv => Box::new(CsvSink::new(&dir.path("timeseries.csv"))),
+        TimeHistoryFormat::Parquet => Box::new(ParquetSink::new(
+            &dir.path("timeseries.parquet"),
+            parquet_metadata(case),
+        )),
+        TimeHistoryFormat::None => Box::new(NullSink),
+    };
+    let mut tee = TeeSink::new(
+        file.as_mut(),
+        selection.clone(),
+        duty.iter().map(|d| d.1).collect(),
+        case.output.interval_s,
+    );
+    let all: Vec<usize> = (0..descs.len()).collect();
+    let mut output = sim.run_with(&mut tee, all, progress)?;
+    output.recorded = selection;
+    let histograms = duty
+        .into_iter()
+        .map(|d| d.0)
+        .zip(std::mem::take(&mut tee.histograms))
+        .collect();
+    Ok((output, histograms))
 }
 
 fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
@@ -146,18 +234,8 @@ pub fn summary(case: &Case, out: &RunOutput) -> Summary {
     Summary::new(case, out)
 }
 
-/// Channels that get figures (the paper's Figures 5–9 set; every channel is in the CSV files):
-/// everything of wheel, wheelset, gear, motor, rotor and the bearings of motor 1 but the
-/// excitation, bogie 1, the car body's acceleration, the single-wheel sprung mass, and the
-/// motor torque.
-fn plotted(c: &ChannelDesc) -> bool {
-    (c.entity.number() == Some(1) && c.quantity != Quantity::Excitation)
-        || c.is(Entity::CarBody, Quantity::Acceleration)
-        || c.entity == Entity::SprungMass
-        || c.entity == Entity::Drive
-}
-
-/// Writes the files of a run (summary, resolved case, time histories, spectra, plots, report).
+/// Writes the files of a run (summary, resolved case, spectra, plots, report, output.json);
+/// the time history was streamed during the run ([`run_streaming`]).
 pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
     let summary = summary(case, out);
     std::fs::write(
@@ -165,50 +243,102 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
         serde_json::to_string_pretty(&summary)?,
     )?;
     std::fs::write(dir.path("case.toml"), crate::cmd_init::commented(case))?;
-    // Time histories.
-    let mut header = vec!["time_s".to_string()];
-    header.extend(out.channels.iter().map(|c| c.name.clone()));
-    let mut cols: Vec<&[f64]> = vec![&out.time_s];
-    cols.extend(out.data.iter().map(|d| d.as_slice()));
-    write_columns(&dir.path("timeseries.csv"), &header, &cols).context("writing timeseries.csv")?;
-    // Spectra (mean removed, Hann window).
-    let fs = 1.0 / case.run.output_interval_s;
-    let opts = SpectrumOptions {
-        window: Window::Hann,
-        remove_mean: true,
-    };
-    let mut spectra = Vec::with_capacity(out.data.len());
-    for d in &out.data {
-        spectra.push(amplitude_spectrum(d, fs, opts)?);
+    write_output_description(dir, case, out)?;
+    // Spectra (Welch-averaged amplitude and PSD, from the settle time on).
+    if let Some(sp) = &out.spectra {
+        let mut header = vec!["frequency_hz".to_string()];
+        header.extend(
+            sp.channels
+                .iter()
+                .map(|&i| format!("{}_amplitude", out.channels[i].name)),
+        );
+        header.extend(
+            sp.channels
+                .iter()
+                .map(|&i| format!("{}_psd_per_hz", out.channels[i].name)),
+        );
+        let mut cols: Vec<&[f64]> = vec![&sp.frequency_hz];
+        cols.extend(sp.amplitude.iter().map(|a| a.as_slice()));
+        cols.extend(sp.density.iter().map(|a| a.as_slice()));
+        write_columns(&dir.path("spectra.csv"), &header, &cols)
+            .context("writing spectra.csv")?;
     }
-    let freq = spectra
-        .first()
-        .map(|s| s.frequency.clone())
-        .unwrap_or_default();
-    let mut header = vec!["frequency_hz".to_string()];
-    header.extend(out.channels.iter().map(|c| format!("{}_amplitude", c.name)));
-    let mut cols: Vec<&[f64]> = vec![&freq];
-    cols.extend(spectra.iter().map(|s| s.amplitude.as_slice()));
-    write_columns(&dir.path("spectra.csv"), &header, &cols).context("writing spectra.csv")?;
-    write_duty_cycles(dir, case, out)?;
-    // Plots: a time history and a spectrum per channel.
+    let figures = write_plots(dir, case, out)?;
+    crate::report::write_run_report(&dir.path("report.html"), dir, case, &summary, &figures)?;
+    Ok(())
+}
+
+/// `output.json`: what the files hold (time-history file and its columns with units, the time
+/// windows, the spectra's settings), for notebooks and for people.
+fn write_output_description(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
+    let file = match case.output.time_history {
+        TimeHistoryFormat::Csv => Some("timeseries.csv"),
+        TimeHistoryFormat::Parquet => Some("timeseries.parquet"),
+        TimeHistoryFormat::None => None,
+    };
+    let columns: Vec<serde_json::Value> = out
+        .recorded
+        .iter()
+        .map(|&i| {
+            let c = &out.channels[i];
+            serde_json::json!({"name": c.name, "unit": c.unit.symbol(), "quantity": c.label()})
+        })
+        .collect();
+    let spectra = out.spectra.as_ref().map(|s| {
+        serde_json::json!({
+            "file": "spectra.csv",
+            "method": "Welch: Hann window, 50 % overlap, mean removed per segment",
+            "segment_s": s.segment_s,
+            "segment_samples": s.segment_samples,
+            "segments": s.segments,
+            "resolution_hz": s.frequency_hz.get(1).copied().unwrap_or(0.0),
+            "from_s": case.run.settle_time_s,
+        })
+    });
+    let doc = serde_json::json!({
+        "time_history": file,
+        "time_history_from_s": 0.0,
+        "interval_s": case.output.interval_s,
+        "statistics_from_s": case.run.settle_time_s,
+        "note": "the time history starts at t = 0 s; statistics, spectra and lives exclude the settle time (run.settle_time_s)",
+        "columns": columns,
+        "spectra": spectra,
+    });
+    std::fs::write(
+        dir.path("output.json"),
+        serde_json::to_string_pretty(&doc)?,
+    )?;
+    Ok(())
+}
+
+/// Figures of the plotted channels (`output.plots`): the whole history, one wheel revolution
+/// around the largest wheel-1 impact, and the spectrum on a logarithmic frequency axis, each as
+/// SVG and 300 dpi PNG. Returns, per channel, its name and its SVG files.
+fn write_plots(
+    dir: &StagedDir,
+    case: &Case,
+    out: &RunOutput,
+) -> Result<Vec<(String, Vec<String>)>> {
+    let Some(pd) = &out.plots else {
+        return Ok(Vec::new());
+    };
     std::fs::create_dir_all(dir.path("plots"))?;
     let fw = out.wheel_rotation_hz;
     let mut markers = vec![(fw, "fw"), (2.0 * fw, "2fw"), (3.0 * fw, "3fw")];
     if let Some(fm) = out.mesh_frequency_hz {
         markers.push((fm, "fm"));
+        markers.push((2.0 * fm, "2fm"));
     }
     let mut figures = Vec::new();
-    for (i, ch) in out.channels.iter().enumerate() {
-        if !plotted(ch) {
-            continue;
-        }
+    for (k, &i) in pd.channels.iter().enumerate() {
+        let ch = &out.channels[i];
         let name = &ch.name;
-        let (what, unit) = (ch.label(), ch.unit.symbol());
-        let (t, y) = decimate_min_max(&out.time_s, &out.data[i], 4000)?;
-        let stem = dir.path(&format!("plots/{name}_time"));
+        let what = ch.label();
+        let unit = ch.unit.symbol();
+        let (t, y) = (&pd.envelope[k].0, &pd.envelope[k].1);
+        let mut files = Vec::new();
         line_plot(
-            &stem,
+            &dir.path(&format!("plots/{name}_time")),
             &PlotSpec {
                 title: &format!("{what} — {}", case.name),
                 x_label: "time, s",
@@ -217,75 +347,85 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
                 y_scale: Scale::Linear,
                 markers: &[],
             },
-            &[Series {
-                label: name,
-                x: &t,
-                y: &y,
-            }],
+            &[Series { label: name, x: t, y }],
         )?;
-        let fmax = (fs / 2.0).min(2000.0);
-        let n = spectra[i]
-            .frequency
-            .iter()
-            .take_while(|f| **f <= fmax)
-            .count();
-        let stem_s = dir.path(&format!("plots/{name}_spectrum"));
-        line_plot(
-            &stem_s,
-            &PlotSpec {
-                title: &format!("{what} — amplitude spectrum"),
-                x_label: "frequency, Hz",
-                y_label: &format!("amplitude, {unit}"),
-                x_scale: Scale::Linear,
-                y_scale: Scale::Linear,
-                markers: &markers,
-            },
-            &[Series {
-                label: name,
-                x: &spectra[i].frequency[..n],
-                y: &spectra[i].amplitude[..n],
-            }],
-        )?;
-        figures.push((
-            name.clone(),
-            format!("plots/{name}_time.svg"),
-            format!("plots/{name}_spectrum.svg"),
-        ));
+        files.push(format!("plots/{name}_time.svg"));
+        if pd.zoom_time_s.len() > 2 {
+            let t0 = pd.zoom_time_s[0];
+            let tz: Vec<f64> = pd.zoom_time_s.iter().map(|t| (t - t0) * 1e3).collect();
+            line_plot(
+                &dir.path(&format!("plots/{name}_zoom")),
+                &PlotSpec {
+                    title: &format!(
+                        "{what} — one wheel revolution from t = {t0:.3} s (largest impact)"
+                    ),
+                    x_label: "time from window start, ms",
+                    y_label: &format!("{what}, {unit}"),
+                    x_scale: Scale::Linear,
+                    y_scale: Scale::Linear,
+                    markers: &[],
+                },
+                &[Series {
+                    label: name,
+                    x: &tz,
+                    y: &pd.zoom[k],
+                }],
+            )?;
+            files.push(format!("plots/{name}_zoom.svg"));
+        }
+        if let Some(sp) = &out.spectra
+            && let Some(j) = sp.channels.iter().position(|&c| c == i)
+        {
+            let fmax = sp.frequency_hz.last().copied().unwrap_or(0.0);
+            let n = sp.frequency_hz.iter().take_while(|f| **f <= fmax).count();
+            line_plot(
+                &dir.path(&format!("plots/{name}_spectrum")),
+                &PlotSpec {
+                    title: &format!(
+                        "{what} — amplitude spectrum (Welch, {:.1} s segments)",
+                        sp.segment_s
+                    ),
+                    x_label: "frequency, Hz",
+                    y_label: &format!("amplitude, {unit}"),
+                    x_scale: Scale::Log,
+                    y_scale: Scale::Linear,
+                    markers: &markers,
+                },
+                &[Series {
+                    label: name,
+                    x: &sp.frequency_hz[1..n],
+                    y: &sp.amplitude[j][1..n],
+                }],
+            )?;
+            files.push(format!("plots/{name}_spectrum.svg"));
+        }
+        figures.push((name.clone(), files));
     }
-    crate::report::write_run_report(&dir.path("report.html"), dir, case, &summary, &figures)?;
-    Ok(())
+    Ok(figures)
 }
 
 /// Duty cycle of every motor bearing (radial load bins × time fraction × mean speed) from the
-/// recorded histories, as CSV that bearing tools import (one file per bearing).
-fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
-    let dt = case.run.output_interval_s;
-    for b in &out.bearings {
-        let bearing = locodyn::summary::bearing_entity(&b.id);
-        let motor = bearing.and_then(|e| e.number());
-        let (Some(e), Some(m)) = (bearing, motor) else {
-            continue;
-        };
-        let (Some(ix), Some(iz), Some(ir)) = (
-            out.find(e, Quantity::BearingForceX),
-            out.find(e, Quantity::BearingForceZ),
-            out.find(Entity::Rotor(m), Quantity::AngularSpeed),
-        ) else {
-            continue;
-        };
-        let loads: Vec<f64> = out.data[ix]
-            .iter()
-            .zip(&out.data[iz])
-            .map(|(x, z)| x.hypot(*z))
-            .collect();
-        let max = loads.iter().cloned().fold(0.0_f64, f64::max).max(1.0);
-        let mut duty = locodyn::life::miner::DutyCycle::uniform(max * 1.0001, 20)?;
-        for (p, w) in loads.iter().zip(&out.data[ir]) {
-            duty.add(*p, w.abs() * 60.0 / (2.0 * std::f64::consts::PI), dt);
+/// bounded load histograms of the run, as CSV that bearing tools import (one file per
+/// bearing). The fine histogram's bins (at most 4096, width ≤ max load/2048) are assigned to
+/// the 20 duty-cycle bins by their centre load.
+fn write_duty_cycles(
+    dir: &StagedDir,
+    _case: &Case,
+    _out: &RunOutput,
+    duty: &[(String, LoadHistogram)],
+) -> Result<()> {
+    for (id, h) in duty {
+        let max = h.max_n.max(1.0);
+        let mut cycle = locodyn::life::miner::DutyCycle::uniform(max * 1.0001, 20)?;
+        for k in 0..h.time_s.len() {
+            if h.time_s[k] > 0.0 {
+                let load = ((k as f64 + 0.5) * h.width_n).min(max);
+                cycle.add(load, h.speed_time[k] / h.time_s[k], h.time_s[k]);
+            }
         }
         let mut text =
             String::from("load_min_n,load_max_n,load_n,time_fraction,mean_speed_rpm,revolutions\n");
-        for bin in duty.bins() {
+        for bin in cycle.bins() {
             text.push_str(&format!(
                 "{:.1},{:.1},{:.1},{:.6e},{:.2},{:.6e}\n",
                 bin.load_min_n,
@@ -296,7 +436,7 @@ fn write_duty_cycles(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
                 bin.revolutions
             ));
         }
-        std::fs::write(dir.path(&format!("duty_cycle_bearing_{}.csv", b.id)), text)?;
+        std::fs::write(dir.path(&format!("duty_cycle_bearing_{id}.csv")), text)?;
     }
     Ok(())
 }

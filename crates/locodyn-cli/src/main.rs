@@ -11,6 +11,7 @@ mod output;
 mod params;
 mod plot;
 mod report;
+mod sinks;
 mod study;
 
 use clap::{Parser, Subcommand};

@@ -1,7 +1,12 @@
 //! Line plots (SVG and PNG) with an embedded font, so no system font is needed.
 //!
 //! One function, [`line_plot`], draws one or more x–y series on linear or logarithmic axes and
-//! writes both `<stem>.svg` and `<stem>.png`.
+//! writes both `<stem>.svg` and `<stem>.png`. Figures are sized for one 85 mm journal column:
+//! 1004 × 640 px, i.e. 85 × 54 mm at 300 dpi, with 8–9 pt text (33–37 px) and 0.7 pt lines
+//! (3 px). Axis labels are `quantity, unit`; on linear axes the values are scaled to an SI
+//! prefix (N → kN, m → mm or µm) or, for compound and dimensionless units, by a power of ten
+//! shown in the label (`×10⁻¹²`), so tick labels never read `0.0`. Marker labels (e.g. fw, 2fw,
+//! fm) are staggered over three heights so neighbours do not overlap.
 
 use std::path::Path;
 use std::sync::Once;
@@ -56,8 +61,16 @@ pub struct PlotSpec<'a> {
     pub markers: &'a [(f64, &'a str)],
 }
 
-const WIDTH: u32 = 1000;
-const HEIGHT: u32 = 560;
+/// 85 mm at 300 dpi.
+const WIDTH: u32 = 1004;
+/// 54 mm at 300 dpi.
+const HEIGHT: u32 = 640;
+/// Font sizes, px at 300 dpi: 8 pt ticks, 9 pt axis labels, 8 pt title.
+const TICK_PX: u32 = 30;
+const AXIS_PX: u32 = 34;
+const TITLE_PX: u32 = 28;
+/// Line width, px (0.7 pt at 300 dpi).
+const LINE_PX: u32 = 3;
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -83,6 +96,90 @@ pub fn line_plot(stem: &Path, spec: &PlotSpec, series: &[Series]) -> Result<()> 
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     Ok(())
+}
+
+const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+
+/// `10^e` as text with superscripts, e.g. `×10⁻¹²`.
+fn power_text(e: i32) -> String {
+    let mut s = String::from("×10");
+    if e < 0 {
+        s.push('⁻');
+    }
+    for d in e.unsigned_abs().to_string().chars() {
+        s.push(SUPERSCRIPT[d.to_digit(10).unwrap_or(0) as usize]);
+    }
+    s
+}
+
+/// The exponent (a multiple of 3) and the unit text for values up to `max_abs` in `unit`:
+/// an SI prefix for N, m, N·m and s (kN, µm, ms), a power of ten otherwise.
+pub fn scaled_unit(unit: &str, max_abs: f64) -> (i32, String) {
+    if !(max_abs.is_finite() && max_abs > 0.0) {
+        return (0, unit.to_string());
+    }
+    let e = ((max_abs.log10() + 1e-9).floor() / 3.0).floor() as i32 * 3;
+    if e == 0 {
+        return (0, unit.to_string());
+    }
+    let prefix = match e {
+        -12 => Some("p"),
+        -9 => Some("n"),
+        -6 => Some("µ"),
+        -3 => Some("m"),
+        3 => Some("k"),
+        6 => Some("M"),
+        9 => Some("G"),
+        _ => None,
+    };
+    let prefixable = matches!(unit, "N" | "m" | "N·m" | "s" | "Pa") && !(unit == "m" && e > 0);
+    match prefix {
+        Some(p) if prefixable => (e, format!("{p}{unit}")),
+        _ if unit == "1" || unit == "-" || unit.is_empty() => (e, power_text(e)),
+        _ => (e, format!("{} {unit}", power_text(e))),
+    }
+}
+
+/// Splits `quantity, unit` at the last `, `.
+fn split_label(label: &str) -> (&str, &str) {
+    match label.rsplit_once(", ") {
+        Some((q, u)) => (q, u),
+        None => (label, ""),
+    }
+}
+
+/// Tick text with as many decimals as the tick spacing `step` needs.
+fn tick_text(v: f64, step: f64) -> String {
+    let decimals = if step > 0.0 && step.is_finite() {
+        (-(step.log10().floor())).clamp(0.0, 6.0) as usize
+    } else {
+        2
+    };
+    let t = format!("{v:.decimals$}");
+    if t.starts_with('-') && t.trim_start_matches(['-', '0', '.']).is_empty() {
+        t[1..].to_string()
+    } else {
+        t
+    }
+}
+
+/// Tick text on a log axis: plain numbers from 0.001 to 99 999, powers of ten otherwise.
+fn log_tick_text(v: f64) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let e = v.log10().floor() as i32;
+    if (-3..5).contains(&e) {
+        let decimals = (-e).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        let m = v / 10f64.powi(e);
+        if (m - 1.0).abs() < 1e-6 {
+            format!("10{}", &power_text(e)[4..].replace('×', ""))
+        } else {
+            format!("{m:.0}{}", power_text(e))
+        }
+    }
 }
 
 fn keep(v: f64, scale: Scale) -> bool {
@@ -131,75 +228,150 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e:?}");
     root.fill(&WHITE).map_err(err)?;
-    let xs = range(
-        series.iter().flat_map(|s| s.x.iter().copied()),
-        spec.x_scale,
-    );
+    // Scale linear axes to an SI prefix or a power of ten shown in the label.
+    let max_abs = |vals: &mut dyn Iterator<Item = f64>| {
+        vals.filter(|v| v.is_finite())
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+    };
+    let (xq, xu) = split_label(spec.x_label);
+    let (yq, yu) = split_label(spec.y_label);
+    let (xe, xu) = if spec.x_scale == Scale::Linear && !xu.is_empty() {
+        scaled_unit(xu, max_abs(&mut series.iter().flat_map(|s| s.x.iter().copied())))
+    } else {
+        (0, xu.to_string())
+    };
+    let (ye, yu) = if spec.y_scale == Scale::Linear && !yu.is_empty() {
+        scaled_unit(yu, max_abs(&mut series.iter().flat_map(|s| s.y.iter().copied())))
+    } else {
+        (0, yu.to_string())
+    };
+    let x_label = if xu.is_empty() {
+        xq.to_string()
+    } else {
+        format!("{xq}, {xu}")
+    };
+    let y_label = if yu.is_empty() {
+        yq.to_string()
+    } else {
+        format!("{yq}, {yu}")
+    };
+    let (xf, yf) = (10f64.powi(-xe), 10f64.powi(-ye));
+    let scaled: Vec<(Vec<f64>, Vec<f64>)> = series
+        .iter()
+        .map(|s| {
+            (
+                s.x.iter().map(|v| v * xf).collect(),
+                s.y.iter().map(|v| v * yf).collect(),
+            )
+        })
+        .collect();
+    let markers: Vec<(f64, &str)> = spec.markers.iter().map(|(v, l)| (v * xf, *l)).collect();
+    let xs = range(scaled.iter().flat_map(|s| s.0.iter().copied()), spec.x_scale);
     let ys = range(
-        series.iter().flat_map(|s| {
-            s.x.iter()
-                .zip(s.y.iter())
+        scaled.iter().flat_map(|s| {
+            s.0.iter()
+                .zip(s.1.iter())
                 .filter(|(x, _)| keep(**x, spec.x_scale))
                 .map(|(_, y)| *y)
         }),
         spec.y_scale,
     );
+    // Leave room above the data for the staggered marker labels.
+    let ys = if markers.is_empty() {
+        ys
+    } else if spec.y_scale == Scale::Linear {
+        (ys.0, ys.1 + 0.25 * (ys.1 - ys.0))
+    } else {
+        (ys.0, ys.1 * (ys.1 / ys.0).powf(0.25))
+    };
+    let (xstep, ystep) = ((xs.1 - xs.0) / 6.0, (ys.1 - ys.0) / 6.0);
     let mut builder = ChartBuilder::on(root);
     builder
-        .caption(spec.title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(48)
-        .y_label_area_size(80);
+        .caption(spec.title, ("sans-serif", TITLE_PX))
+        .margin(16)
+        .margin_right(36)
+        .x_label_area_size(90)
+        .y_label_area_size(150);
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
+            let xfmt = |v: &f64| {
+                if spec.x_scale == Scale::Log {
+                    log_tick_text(*v)
+                } else {
+                    tick_text(*v, xstep)
+                }
+            };
+            let yfmt = |v: &f64| {
+                if spec.y_scale == Scale::Log {
+                    log_tick_text(*v)
+                } else {
+                    tick_text(*v, ystep)
+                }
+            };
             chart
                 .configure_mesh()
-                .x_desc(spec.x_label)
-                .y_desc(spec.y_label)
-                .label_style(("sans-serif", 14))
-                .axis_desc_style(("sans-serif", 16))
+                .x_desc(x_label.as_str())
+                .y_desc(y_label.as_str())
+                .x_labels(6)
+                .y_labels(6)
+                .x_label_formatter(&xfmt)
+                .y_label_formatter(&yfmt)
+                .label_style(("sans-serif", TICK_PX))
+                .axis_desc_style(("sans-serif", AXIS_PX))
+                .light_line_style(BLACK.mix(0.06))
+                .bold_line_style(BLACK.mix(0.15))
                 .draw()
                 .map_err(err)?;
-            for (i, s) in series.iter().enumerate() {
+            for (i, (s, (x, y))) in series.iter().zip(&scaled).enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
                 let points =
-                    s.x.iter()
-                        .zip(s.y.iter())
+                    x.iter()
+                        .zip(y.iter())
                         .filter(|(x, y)| keep(**x, spec.x_scale) && keep(**y, spec.y_scale))
                         .map(|(x, y)| (*x, *y));
                 chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(1)))
+                    .draw_series(LineSeries::new(points, colour.stroke_width(LINE_PX)))
                     .map_err(err)?
                     .label(s.label)
                     .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+                        PathElement::new(vec![(x, y), (x + 36, y)], colour.stroke_width(LINE_PX))
                     });
             }
-            for (value, label) in spec.markers {
+            let mut shown = 0usize;
+            for (value, label) in &markers {
                 if keep(*value, spec.x_scale) && *value >= xs.0 && *value <= xs.1 {
                     let line = vec![(*value, ys.0), (*value, ys.1)];
                     chart
                         .draw_series(std::iter::once(PathElement::new(
                             line,
-                            BLACK.mix(0.4).stroke_width(1),
+                            BLACK.mix(0.45).stroke_width(2),
                         )))
                         .map_err(err)?;
+                    // Three heights, top down, so neighbouring labels do not overlap.
+                    let level = (shown % 3) as f64;
+                    let y = if spec.y_scale == Scale::Linear {
+                        ys.1 - (0.02 + 0.075 * level) * (ys.1 - ys.0)
+                    } else {
+                        ys.1 / (ys.1 / ys.0).powf(0.02 + 0.075 * level)
+                    };
                     chart
                         .draw_series(std::iter::once(Text::new(
-                            label.to_string(),
-                            (*value, ys.1),
-                            ("sans-serif", 13),
+                            format!(" {label}"),
+                            (*value, y),
+                            ("sans-serif", TICK_PX),
                         )))
                         .map_err(err)?;
+                    shown += 1;
                 }
             }
             if series.len() > 1 {
                 chart
                     .configure_series_labels()
+                    .position(SeriesLabelPosition::LowerLeft)
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
-                    .label_font(("sans-serif", 14))
+                    .label_font(("sans-serif", TICK_PX))
                     .draw()
                     .map_err(err)?;
             }
@@ -266,5 +438,21 @@ mod tests {
         .unwrap();
         assert!(std::fs::metadata(stem.with_extension("svg")).unwrap().len() > 1000);
         assert!(std::fs::metadata(stem.with_extension("png")).unwrap().len() > 1000);
+    }
+
+    /// Units are scaled to SI prefixes or powers of ten (the examples: 180 000 N reads
+    /// as kN, damage ratios of 1e-12 as ×10⁻¹², 8 µm displacements as µm).
+    #[test]
+    fn units_scale_to_prefixes() {
+        assert_eq!(scaled_unit("N", 183_511.0), (3, "kN".to_string()));
+        assert_eq!(scaled_unit("1", 1.6e-11), (-12, "×10⁻¹²".to_string()));
+        assert_eq!(scaled_unit("m", 8.1e-6), (-6, "µm".to_string()));
+        assert_eq!(scaled_unit("m/s²", 43.5), (0, "m/s²".to_string()));
+        assert_eq!(scaled_unit("m/s²", 0.29), (-3, "×10⁻³ m/s²".to_string()));
+        assert_eq!(scaled_unit("N·m", 2202.0), (3, "kN·m".to_string()));
+        assert_eq!(tick_text(12.5, 2.5), "12");
+        assert_eq!(tick_text(-0.0001, 0.05), "0.00");
+        assert_eq!(log_tick_text(1000.0), "1000");
+        assert_eq!(log_tick_text(0.01), "0.01");
     }
 }

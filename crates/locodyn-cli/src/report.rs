@@ -20,14 +20,14 @@ pub fn write_run_report(
     dir: &StagedDir,
     case: &Case,
     summary: &Summary,
-    figures: &[(String, String, String)],
+    figures: &[(String, Vec<String>)],
 ) -> Result<()> {
     let mut html = String::new();
     html.push_str("<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>locodyn — ");
     html.push_str(&escape(&case.name));
     html.push_str("</title><style>body{font-family:sans-serif;max-width:1100px;margin:auto}\
         table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\
-        th{background:#eee}svg{max-width:100%;height:auto}pre{background:#f6f6f6;padding:8px;overflow:auto}</style></head><body>");
+        th{background:#eee}svg{max-width:100%;height:auto}pre{background:#f6f6f6;padding:8px;overflow:auto}.figs{display:grid;grid-template-columns:repeat(auto-fit,minmax(340px,1fr));gap:8px}</style></head><body>");
     html.push_str(&format!(
         "<h1>locodyn {} — case <code>{}</code></h1>",
         locodyn::VERSION,
@@ -58,15 +58,25 @@ pub fn write_run_report(
         "<p>Performance: {} steps, {:.2} s wall, {:.1}× faster than real time.</p>",
         perf.vehicle_steps, perf.wall_s, perf.real_time_factor
     ));
-    html.push_str("<h2>Figures</h2>");
-    for (name, time_svg, spec_svg) in figures {
-        html.push_str(&format!("<h3>{}</h3>", escape(name)));
-        for f in [time_svg, spec_svg] {
+    if !figures.is_empty() {
+        html.push_str(
+            "<h2>Figures</h2><p>Each channel: the whole history from t = 0 s, one wheel \
+             revolution around the largest wheel-1 impact, and the Welch-averaged amplitude \
+             spectrum (from the settle time on) on a logarithmic frequency axis, with the wheel \
+             rotation frequency f<sub>w</sub>, its harmonics and the mesh frequency \
+             f<sub>m</sub> and 2f<sub>m</sub> marked. PNG versions (300 dpi, 85 mm wide) are in \
+             plots/.</p>",
+        );
+    }
+    for (name, files) in figures {
+        html.push_str(&format!("<h3>{}</h3><div class=\"figs\">", escape(name)));
+        for f in files {
             let svg = std::fs::read_to_string(dir.path(f)).unwrap_or_default();
             html.push_str("<div>");
             html.push_str(&svg);
             html.push_str("</div>");
         }
+        html.push_str("</div>");
     }
     html.push_str("<h2>Resolved case</h2><pre>");
     html.push_str(&escape(&case.to_toml_string()));

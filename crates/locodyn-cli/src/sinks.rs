@@ -1,0 +1,317 @@
+//! Time-history sinks of `locodyn run`: the library hands decimated samples over in chunks
+//! ([`locodyn::simulation::SampleSink`]); these write them to `timeseries.csv` or
+//! `timeseries.parquet` as they come, so memory does not grow with the duration.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use locodyn::channels::ChannelDesc;
+use locodyn::simulation::SampleSink;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> locodyn::Error {
+    locodyn::Error::Output(format!("writing {}: {e}", path.display()))
+}
+
+/// `timeseries.csv`: one header line (`time_s` and the channel names, units in the names),
+/// one row per sample, values as `{:.7e}`.
+pub struct CsvSink {
+    path: PathBuf,
+    out: Option<BufWriter<File>>,
+    line: String,
+}
+
+impl CsvSink {
+    /// A sink writing to `path` (created at [`SampleSink::begin`]).
+    pub fn new(path: &Path) -> Self {
+        CsvSink {
+            path: path.to_path_buf(),
+            out: None,
+            line: String::new(),
+        }
+    }
+}
+
+impl SampleSink for CsvSink {
+    fn begin(&mut self, channels: &[ChannelDesc]) -> locodyn::Result<()> {
+        let f = File::create(&self.path).map_err(|e| io_err(&self.path, e))?;
+        let mut w = BufWriter::with_capacity(1 << 20, f);
+        let mut header = String::from("time_s");
+        for c in channels {
+            header.push(',');
+            header.push_str(&c.name);
+        }
+        header.push('\n');
+        w.write_all(header.as_bytes())
+            .map_err(|e| io_err(&self.path, e))?;
+        self.out = Some(w);
+        Ok(())
+    }
+
+    fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> locodyn::Result<()> {
+        use std::fmt::Write as _;
+        let Some(w) = self.out.as_mut() else {
+            return Err(io_err(&self.path, "not started"));
+        };
+        for (i, t) in time_s.iter().enumerate() {
+            self.line.clear();
+            let _ = write!(self.line, "{t:.7e}");
+            for c in columns {
+                let _ = write!(self.line, ",{:.7e}", c[i]);
+            }
+            self.line.push('\n');
+            w.write_all(self.line.as_bytes())
+                .map_err(|e| io_err(&self.path, e))?;
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> locodyn::Result<()> {
+        if let Some(mut w) = self.out.take() {
+            w.flush().map_err(|e| io_err(&self.path, e))?;
+            w.get_ref().sync_all().map_err(|e| io_err(&self.path, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Values buffered per Parquet row group (≈ 16 MB of f64): a row group holds
+/// `PARQUET_GROUP_VALUES / channels` rows, at least one chunk.
+const PARQUET_GROUP_VALUES: usize = 1 << 21;
+
+/// `timeseries.parquet`: one Float64 column per channel (`time_s` first), each with its unit
+/// (`unit`) and description (`quantity`) in the column (Arrow field) metadata; the case name,
+/// the locodyn version, the resolved case and the time windows in the file's key–value
+/// metadata. Snappy-compressed, no column statistics.
+pub struct ParquetSink {
+    path: PathBuf,
+    metadata: Vec<(String, String)>,
+    schema: Option<Arc<Schema>>,
+    writer: Option<ArrowWriter<File>>,
+}
+
+impl ParquetSink {
+    /// A sink writing to `path`, with `metadata` (key, value) in the file.
+    pub fn new(path: &Path, metadata: Vec<(String, String)>) -> Self {
+        ParquetSink {
+            path: path.to_path_buf(),
+            metadata,
+            schema: None,
+            writer: None,
+        }
+    }
+}
+
+impl SampleSink for ParquetSink {
+    fn begin(&mut self, channels: &[ChannelDesc]) -> locodyn::Result<()> {
+        let field = |name: &str, unit: &str, what: &str| {
+            Field::new(name, DataType::Float64, false).with_metadata(HashMap::from([
+                ("unit".to_string(), unit.to_string()),
+                ("quantity".to_string(), what.to_string()),
+            ]))
+        };
+        let mut fields = vec![field("time_s", "s", "time from the start of the run")];
+        fields.extend(
+            channels
+                .iter()
+                .map(|c| field(&c.name, c.unit.symbol(), &c.label())),
+        );
+        let schema = Arc::new(Schema::new(fields));
+        let rows = (PARQUET_GROUP_VALUES / (channels.len() + 1))
+            .max(locodyn::simulation::CHUNK_SAMPLES);
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_statistics_enabled(EnabledStatistics::None)
+            .set_max_row_group_row_count(Some(rows))
+            .set_key_value_metadata(Some(
+                self.metadata
+                    .iter()
+                    .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                    .collect(),
+            ))
+            .build();
+        let f = File::create(&self.path).map_err(|e| io_err(&self.path, e))?;
+        self.writer = Some(
+            ArrowWriter::try_new(f, schema.clone(), Some(props))
+                .map_err(|e| io_err(&self.path, e))?,
+        );
+        self.schema = Some(schema);
+        Ok(())
+    }
+
+    fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> locodyn::Result<()> {
+        let (Some(w), Some(schema)) = (self.writer.as_mut(), self.schema.as_ref()) else {
+            return Err(io_err(&self.path, "not started"));
+        };
+        let mut arrays: Vec<ArrayRef> = Vec::with_capacity(columns.len() + 1);
+        arrays.push(Arc::new(Float64Array::from(time_s.to_vec())));
+        for c in columns {
+            arrays.push(Arc::new(Float64Array::from(c.clone())));
+        }
+        let batch =
+            RecordBatch::try_new(schema.clone(), arrays).map_err(|e| io_err(&self.path, e))?;
+        w.write(&batch).map_err(|e| io_err(&self.path, e))
+    }
+
+    fn finish(&mut self) -> locodyn::Result<()> {
+        if let Some(w) = self.writer.take() {
+            let f = w.into_inner().map_err(|e| io_err(&self.path, e))?;
+            f.sync_all().map_err(|e| io_err(&self.path, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Radial-load histogram of one bearing for its duty cycle, bounded: bins of width `width_n`
+/// from 0, the width doubling (pairs of bins merged, exactly) whenever the load exceeds
+/// [`FINE_BINS`] bins. Each bin holds its time, s, and its time-weighted speed sum, r/min·s.
+#[derive(Debug, Clone)]
+pub struct LoadHistogram {
+    /// Bin width, N.
+    pub width_n: f64,
+    /// Time per bin, s.
+    pub time_s: Vec<f64>,
+    /// Σ speed·dt per bin, (r/min)·s.
+    pub speed_time: Vec<f64>,
+    /// Largest load seen, N.
+    pub max_n: f64,
+}
+
+/// Most bins of a [`LoadHistogram`].
+pub const FINE_BINS: usize = 4096;
+
+impl LoadHistogram {
+    fn new() -> Self {
+        LoadHistogram {
+            width_n: 1.0,
+            time_s: vec![0.0; FINE_BINS],
+            speed_time: vec![0.0; FINE_BINS],
+            max_n: 0.0,
+        }
+    }
+
+    fn add(&mut self, load_n: f64, rpm: f64, dt_s: f64) {
+        let load = load_n.max(0.0);
+        self.max_n = self.max_n.max(load);
+        while (load / self.width_n) as usize >= FINE_BINS {
+            for k in 0..FINE_BINS / 2 {
+                self.time_s[k] = self.time_s[2 * k] + self.time_s[2 * k + 1];
+                self.speed_time[k] = self.speed_time[2 * k] + self.speed_time[2 * k + 1];
+            }
+            for k in FINE_BINS / 2..FINE_BINS {
+                self.time_s[k] = 0.0;
+                self.speed_time[k] = 0.0;
+            }
+            self.width_n *= 2.0;
+        }
+        let k = (load / self.width_n) as usize;
+        self.time_s[k] += dt_s;
+        self.speed_time[k] += rpm * dt_s;
+    }
+}
+
+/// Where the duty-cycle channels of one bearing are (positions in all channels).
+#[derive(Debug, Clone, Copy)]
+pub struct DutyChannels {
+    /// Bearing force x, z and rotor angular speed.
+    pub fx: usize,
+    /// See `fx`.
+    pub fz: usize,
+    /// See `fx`.
+    pub speed: usize,
+}
+
+/// A sink that receives every channel, passes the selected ones on to `inner` and keeps a
+/// bounded load histogram per bearing for the duty cycles.
+pub struct TeeSink<'a> {
+    inner: &'a mut dyn SampleSink,
+    selection: Vec<usize>,
+    duty: Vec<DutyChannels>,
+    /// One histogram per entry of `duty`.
+    pub histograms: Vec<LoadHistogram>,
+    dt_s: f64,
+    buffer: Vec<Vec<f64>>,
+}
+
+impl<'a> TeeSink<'a> {
+    /// Passes the channels at `selection` to `inner`; accumulates `duty` with sample interval
+    /// `dt_s`.
+    pub fn new(
+        inner: &'a mut dyn SampleSink,
+        selection: Vec<usize>,
+        duty: Vec<DutyChannels>,
+        dt_s: f64,
+    ) -> Self {
+        TeeSink {
+            inner,
+            histograms: duty.iter().map(|_| LoadHistogram::new()).collect(),
+            selection,
+            duty,
+            dt_s,
+            buffer: Vec::new(),
+        }
+    }
+}
+
+impl SampleSink for TeeSink<'_> {
+    fn begin(&mut self, channels: &[ChannelDesc]) -> locodyn::Result<()> {
+        let sel: Vec<ChannelDesc> = self
+            .selection
+            .iter()
+            .map(|&i| channels[i].clone())
+            .collect();
+        self.buffer = vec![Vec::new(); sel.len()];
+        self.inner.begin(&sel)
+    }
+
+    fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> locodyn::Result<()> {
+        for (h, d) in self.histograms.iter_mut().zip(&self.duty) {
+            for i in 0..time_s.len() {
+                let load = columns[d.fx][i].hypot(columns[d.fz][i]);
+                let rpm = columns[d.speed][i].abs() * 60.0 / (2.0 * std::f64::consts::PI);
+                h.add(load, rpm, self.dt_s);
+            }
+        }
+        for (b, &i) in self.buffer.iter_mut().zip(&self.selection) {
+            b.clear();
+            b.extend_from_slice(&columns[i]);
+        }
+        self.inner.write_chunk(time_s, &self.buffer)
+    }
+
+    fn finish(&mut self) -> locodyn::Result<()> {
+        self.inner.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Merging pairs of bins when the load outgrows the histogram keeps every second of time
+    /// and every speed·time (exact sums), and the width doubles as needed.
+    #[test]
+    fn histogram_doubling_keeps_time() {
+        let mut h = LoadHistogram::new();
+        let mut total = 0.0;
+        for i in 0..100_000 {
+            let load = (i as f64 * 0.37) % 50_000.0;
+            h.add(load, 1000.0, 1e-3);
+            total += 1e-3;
+        }
+        let t: f64 = h.time_s.iter().sum();
+        let st: f64 = h.speed_time.iter().sum();
+        assert!((t - total).abs() < 1e-9, "{t} vs {total}");
+        assert!((st - 1000.0 * total).abs() < 1e-6);
+        assert!(h.width_n * FINE_BINS as f64 > h.max_n);
+        assert!(h.width_n <= 16.0, "width {}", h.width_n);
+    }
+}
