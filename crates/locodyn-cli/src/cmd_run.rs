@@ -334,6 +334,7 @@ fn write_plots(
         let ch = &out.channels[i];
         let name = &ch.name;
         let what = ch.label();
+        let quantity = ch.quantity.label();
         let unit = ch.unit.symbol();
         let (t, y) = (&pd.envelope[k].0, &pd.envelope[k].1);
         let mut files = Vec::new();
@@ -342,7 +343,7 @@ fn write_plots(
             &PlotSpec {
                 title: &format!("{what} — {}", case.name),
                 x_label: "time, s",
-                y_label: &format!("{what}, {unit}"),
+                y_label: &format!("{quantity}, {unit}"),
                 x_scale: Scale::Linear,
                 y_scale: Scale::Linear,
                 markers: &[],
@@ -360,7 +361,7 @@ fn write_plots(
                         "{what} — one wheel revolution from t = {t0:.3} s (largest impact)"
                     ),
                     x_label: "time from window start, ms",
-                    y_label: &format!("{what}, {unit}"),
+                    y_label: &format!("{quantity}, {unit}"),
                     x_scale: Scale::Linear,
                     y_scale: Scale::Linear,
                     markers: &[],

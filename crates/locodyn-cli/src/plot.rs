@@ -325,13 +325,18 @@ where
                 .map_err(err)?;
             for (i, (s, (x, y))) in series.iter().zip(&scaled).enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
-                let points =
-                    x.iter()
-                        .zip(y.iter())
-                        .filter(|(x, y)| keep(**x, spec.x_scale) && keep(**y, spec.y_scale))
-                        .map(|(x, y)| (*x, *y));
+                let points: Vec<(f64, f64)> = x
+                    .iter()
+                    .zip(y.iter())
+                    .filter(|(x, y)| keep(**x, spec.x_scale) && keep(**y, spec.y_scale))
+                    .map(|(x, y)| (*x, *y))
+                    .collect();
+                // Segment by segment: a thick polyline's mitre joins spike far out of the axes
+                // at the sharp turns of a min/max envelope.
                 chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(LINE_PX)))
+                    .draw_series(points.windows(2).map(|w| {
+                        PathElement::new(vec![w[0], w[1]], colour.stroke_width(LINE_PX))
+                    }))
                     .map_err(err)?
                     .label(s.label)
                     .legend(move |(x, y)| {
