@@ -125,7 +125,10 @@ pub fn run(args: RunArgs) -> Result<()> {
     let wall_total = started.elapsed().as_secs_f64();
     let dir = staged.commit()?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary(&case, &output))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary(&case, &output))?
+        );
     } else if !args.quiet {
         print_summary(&case, &output, &dir, wall_total);
     }
@@ -260,8 +263,7 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
         let mut cols: Vec<&[f64]> = vec![&sp.frequency_hz];
         cols.extend(sp.amplitude.iter().map(|a| a.as_slice()));
         cols.extend(sp.density.iter().map(|a| a.as_slice()));
-        write_columns(&dir.path("spectra.csv"), &header, &cols)
-            .context("writing spectra.csv")?;
+        write_columns(&dir.path("spectra.csv"), &header, &cols).context("writing spectra.csv")?;
     }
     let figures = write_plots(dir, case, out)?;
     crate::report::write_run_report(&dir.path("report.html"), dir, case, &summary, &figures)?;
@@ -304,10 +306,7 @@ fn write_output_description(dir: &StagedDir, case: &Case, out: &RunOutput) -> Re
         "columns": columns,
         "spectra": spectra,
     });
-    std::fs::write(
-        dir.path("output.json"),
-        serde_json::to_string_pretty(&doc)?,
-    )?;
+    std::fs::write(dir.path("output.json"), serde_json::to_string_pretty(&doc)?)?;
     Ok(())
 }
 
@@ -348,7 +347,11 @@ fn write_plots(
                 y_scale: Scale::Linear,
                 markers: &[],
             },
-            &[Series { label: name, x: t, y }],
+            &[Series {
+                label: name,
+                x: t,
+                y,
+            }],
         )?;
         files.push(format!("plots/{name}_time.svg"));
         if pd.zoom_time_s.len() > 2 {

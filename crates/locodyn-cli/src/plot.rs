@@ -236,12 +236,18 @@ where
     let (xq, xu) = split_label(spec.x_label);
     let (yq, yu) = split_label(spec.y_label);
     let (xe, xu) = if spec.x_scale == Scale::Linear && !xu.is_empty() {
-        scaled_unit(xu, max_abs(&mut series.iter().flat_map(|s| s.x.iter().copied())))
+        scaled_unit(
+            xu,
+            max_abs(&mut series.iter().flat_map(|s| s.x.iter().copied())),
+        )
     } else {
         (0, xu.to_string())
     };
     let (ye, yu) = if spec.y_scale == Scale::Linear && !yu.is_empty() {
-        scaled_unit(yu, max_abs(&mut series.iter().flat_map(|s| s.y.iter().copied())))
+        scaled_unit(
+            yu,
+            max_abs(&mut series.iter().flat_map(|s| s.y.iter().copied())),
+        )
     } else {
         (0, yu.to_string())
     };
@@ -266,7 +272,10 @@ where
         })
         .collect();
     let markers: Vec<(f64, &str)> = spec.markers.iter().map(|(v, l)| (v * xf, *l)).collect();
-    let xs = range(scaled.iter().flat_map(|s| s.0.iter().copied()), spec.x_scale);
+    let xs = range(
+        scaled.iter().flat_map(|s| s.0.iter().copied()),
+        spec.x_scale,
+    );
     let ys = range(
         scaled.iter().flat_map(|s| {
             s.0.iter()
@@ -334,9 +343,11 @@ where
                 // Segment by segment: a thick polyline's mitre joins spike far out of the axes
                 // at the sharp turns of a min/max envelope.
                 chart
-                    .draw_series(points.windows(2).map(|w| {
-                        PathElement::new(vec![w[0], w[1]], colour.stroke_width(LINE_PX))
-                    }))
+                    .draw_series(
+                        points.windows(2).map(|w| {
+                            PathElement::new(vec![w[0], w[1]], colour.stroke_width(LINE_PX))
+                        }),
+                    )
                     .map_err(err)?
                     .label(s.label)
                     .legend(move |(x, y)| {

@@ -125,8 +125,8 @@ impl SampleSink for ParquetSink {
                 .map(|c| field(&c.name, c.unit.symbol(), &c.label())),
         );
         let schema = Arc::new(Schema::new(fields));
-        let rows = (PARQUET_GROUP_VALUES / (channels.len() + 1))
-            .max(locodyn::simulation::CHUNK_SAMPLES);
+        let rows =
+            (PARQUET_GROUP_VALUES / (channels.len() + 1)).max(locodyn::simulation::CHUNK_SAMPLES);
         let props = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
             .set_statistics_enabled(EnabledStatistics::None)

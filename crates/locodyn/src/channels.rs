@@ -420,7 +420,10 @@ mod tests {
         assert!(glob_match("*", ""));
         assert!(glob_match("bearing_?_de_*_n", "bearing_3_de_fx_n"));
         assert!(!glob_match("bearing_?_de_*_n", "bearing_3_de_fx_m"));
-        assert!(glob_match("*_damage_ratio_*", "bearing_1_de_damage_ratio_lp"));
+        assert!(glob_match(
+            "*_damage_ratio_*",
+            "bearing_1_de_damage_ratio_lp"
+        ));
         assert!(glob_match("a*b*c", "aXbYbZc"));
         assert!(!glob_match("a*b*c", "aXbYbZ"));
         assert!(glob_match("exact", "exact"));

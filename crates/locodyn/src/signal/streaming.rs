@@ -184,7 +184,8 @@ impl StreamingWelch {
     pub fn buffer_bytes(&self) -> usize {
         (self.ring.capacity() + self.acc.capacity() + self.input.capacity())
             * std::mem::size_of::<f64>()
-            + (self.output.capacity() + self.scratch.capacity()) * std::mem::size_of::<Complex<f64>>()
+            + (self.output.capacity() + self.scratch.capacity())
+                * std::mem::size_of::<Complex<f64>>()
     }
 }
 

@@ -13,8 +13,6 @@ pub use observer::{
     CHUNK_SAMPLES, ChannelStats, MemorySink, NullSink, Observer, PlotObserver, Recorder,
     SampleSink, SpectrumObserver, StatsObserver,
 };
-pub use scenario::{
-    ExternalInputs, PlotData, RunOutput, Simulation, Spectra, locomotive_params,
-};
+pub use scenario::{ExternalInputs, PlotData, RunOutput, Simulation, Spectra, locomotive_params};
 pub use system::{System, SystemLayout};
 pub use time_loop::{Integrator, RunSettings, RunStats, run};

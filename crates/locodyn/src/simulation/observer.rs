@@ -283,7 +283,9 @@ impl SpectrumObserver {
         start_s: f64,
     ) -> Result<Self> {
         let mut estimators = Vec::with_capacity(selection.len());
-        if let Some(first) = selection.first().map(|_| StreamingWelch::new(sample_rate_hz, options))
+        if let Some(first) = selection
+            .first()
+            .map(|_| StreamingWelch::new(sample_rate_hz, options))
         {
             let first = first?;
             for _ in 1..selection.len() {
