@@ -14,6 +14,7 @@ use std::sync::Once;
 use anyhow::{Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/fonts/DejaVuSans-LICENSE.txt`).
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
@@ -371,12 +372,22 @@ where
                     } else {
                         ys.1 / (ys.1 / ys.0).powf(0.02 + 0.075 * level)
                     };
+                    // Labels in the right quarter of the axis stand left of their line, so
+                    // they are never clipped at the edge.
+                    let frac = match spec.x_scale {
+                        Scale::Linear => (value - xs.0) / (xs.1 - xs.0),
+                        Scale::Log => (value / xs.0).ln() / (xs.1 / xs.0).ln(),
+                    };
+                    let (text, anchor) = if frac > 0.75 {
+                        (format!("{label} "), HPos::Right)
+                    } else {
+                        (format!(" {label}"), HPos::Left)
+                    };
+                    let style = ("sans-serif", TICK_PX)
+                        .into_text_style(root)
+                        .pos(Pos::new(anchor, VPos::Top));
                     chart
-                        .draw_series(std::iter::once(Text::new(
-                            format!(" {label}"),
-                            (*value, y),
-                            ("sans-serif", TICK_PX),
-                        )))
+                        .draw_series(std::iter::once(Text::new(text, (*value, y), style)))
                         .map_err(err)?;
                     shown += 1;
                 }

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Screenshots of a run's report.html in headless Chromium (Debian's `chromium` package:
+# `apt-get install -y chromium`), and the default figures, into docs/figures/.
+# Not part of the test suite.
+#
+#   scripts/screenshot-report.sh [RESULT_DIR]   # default: runs the reference case into out/reference
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dir="${1:-}"
+if [ -z "$dir" ]; then
+    cargo build --release -p locodyn-cli
+    dir=out/reference
+    target/release/locodyn run --out "$dir" -q
+fi
+chromium_bin="$(command -v chromium || command -v chromium-browser || true)"
+if [ -z "$chromium_bin" ]; then
+    echo "chromium not found: apt-get install -y chromium" >&2
+    exit 2
+fi
+mkdir -p docs/figures
+report="$(realpath "$dir/report.html")"
+shoot() { # name width height
+    "$chromium_bin" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+        --window-size="$2,$3" --screenshot="$PWD/docs/figures/$1" "file://$report" 2>/dev/null
+}
+shoot report-top.png 1200 1400
+shoot report-full.png 1200 6000
+for f in wheel_1_rail_force_n_time wheel_1_rail_force_n_zoom wheel_1_rail_force_n_spectrum \
+         gear_1_mesh_force_n_spectrum bearing_1_de_damage_ratio_lp_time \
+         bearing_1_de_roller_1_load_n_zoom; do
+    cp "$dir/plots/$f.png" "$dir/plots/$f.svg" docs/figures/
+done
+echo "screenshots and figures in docs/figures"
