@@ -39,6 +39,7 @@ fn every_v0_1_case_key_still_accepted() {
     let renamed = |key: &str| -> String {
         match key {
             "run.time_step_s" => "numerics.time_step_s".into(),
+            "run.output_interval_s" => "output.interval_s".into(),
             "vehicle.locomotive.motor_bearings.substeps" => "numerics.bearing_substeps".into(),
             "vehicle.locomotive.motor_bearings.drive_end_preset" => {
                 "vehicle.locomotive.motor_bearings.drive_end".into()
@@ -96,7 +97,7 @@ fn every_v0_1_case_key_still_accepted() {
     }
 }
 
-/// The deprecated keys `run.time_step_s`, `motor_bearings.substeps` and
+/// The deprecated keys `run.time_step_s`, `run.output_interval_s`, `motor_bearings.substeps` and
 /// `motor_bearings.drive_end_preset` / `non_drive_end_preset` give the same resolved case as
 /// their replacements (expected: the case written with the new keys), produce a deprecation
 /// note each, are never written, and conflict with their replacement.
@@ -110,7 +111,7 @@ fn deprecated_keys_give_the_same_case() {
     )
     .unwrap();
     let new = Case::from_toml_str(
-        "[run]\noutput_interval_s = 2.5e-4\n\
+        "[output]\ninterval_s = 2.5e-4\n\
          [numerics]\ntime_step_s = 2.5e-5\nbearing_substeps = 3\n\
          [vehicle.locomotive.motor_bearings]\n\
          drive_end = \"NU2316-EST\"\nnon_drive_end = \"NU2214EG15\"\n",
@@ -124,13 +125,15 @@ fn deprecated_keys_give_the_same_case() {
         old.vehicle.locomotive.motor_bearings.drive_end,
         BearingSpec::preset("NU2316-EST")
     );
-    assert_eq!(old.deprecations().len(), 4, "{:?}", old.deprecations());
+    assert_eq!(old.deprecations().len(), 5, "{:?}", old.deprecations());
+    assert_eq!(old.output.interval_s, 2.5e-4);
     assert!(new.deprecations().is_empty());
     let written = old.to_toml_string();
     for k in [
         "drive_end_preset",
         "\nsubsteps =",
         "\ntime_step_s = 2.5e-5\noutput",
+        "output_interval_s",
     ] {
         assert!(!written.contains(k), "{k} written:\n{written}");
     }
