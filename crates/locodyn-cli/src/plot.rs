@@ -88,12 +88,12 @@ pub fn line_plot(stem: &Path, spec: &PlotSpec, series: &[Series]) -> Result<()> 
     let png = stem.with_extension("png");
     {
         let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, spec, series).with_context(|| format!("drawing {}", svg.display()))?;
+        draw(&root, spec, series, false).with_context(|| format!("drawing {}", svg.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     {
         let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, spec, series).with_context(|| format!("drawing {}", png.display()))?;
+        draw(&root, spec, series, true).with_context(|| format!("drawing {}", png.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     Ok(())
@@ -223,6 +223,7 @@ fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     spec: &PlotSpec,
     series: &[Series],
+    segments: bool,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -341,19 +342,22 @@ where
                     .filter(|(x, y)| keep(**x, spec.x_scale) && keep(**y, spec.y_scale))
                     .map(|(x, y)| (*x, *y))
                     .collect();
-                // Segment by segment: a thick polyline's mitre joins spike far out of the axes
-                // at the sharp turns of a min/max envelope.
-                chart
-                    .draw_series(
-                        points.windows(2).map(|w| {
-                            PathElement::new(vec![w[0], w[1]], colour.stroke_width(LINE_PX))
-                        }),
+                // In bitmaps segment by segment: the rasteriser's mitre joins of a thick
+                // polyline spike far out of the axes at the sharp turns of a min/max envelope.
+                // SVG viewers limit mitres themselves, and one polyline keeps the file small.
+                let style = colour.stroke_width(LINE_PX);
+                let drawn = if segments {
+                    chart.draw_series(
+                        points
+                            .windows(2)
+                            .map(|w| PathElement::new(vec![w[0], w[1]], style)),
                     )
-                    .map_err(err)?
-                    .label(s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 36, y)], colour.stroke_width(LINE_PX))
-                    });
+                } else {
+                    chart.draw_series(std::iter::once(PathElement::new(points, style)))
+                };
+                drawn.map_err(err)?.label(s.label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 36, y)], colour.stroke_width(LINE_PX))
+                });
             }
             let mut shown = 0usize;
             for (value, label) in &markers {
