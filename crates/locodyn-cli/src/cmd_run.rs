@@ -246,6 +246,9 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
         serde_json::to_string_pretty(&summary)?,
     )?;
     std::fs::write(dir.path("case.toml"), crate::cmd_init::commented(case))?;
+    if !out.time_s.is_empty() {
+        write_time_history_from_memory(dir, case, out)?;
+    }
     write_output_description(dir, case, out)?;
     // Spectra (Welch-averaged amplitude and PSD, from the settle time on).
     if let Some(sp) = &out.spectra {
@@ -270,6 +273,38 @@ pub fn write_results(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()
     Ok(())
 }
 
+/// The time history of a run kept in memory ([`Simulation::run`], e.g. a study's `--full`
+/// case): the channels `[output]` selects, through the same writers as a streamed run.
+fn write_time_history_from_memory(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
+    let mut sink: Box<dyn SampleSink> = match case.output.time_history {
+        TimeHistoryFormat::Csv => Box::new(CsvSink::new(&dir.path("timeseries.csv"))),
+        TimeHistoryFormat::Parquet => Box::new(ParquetSink::new(
+            &dir.path("timeseries.parquet"),
+            parquet_metadata(case),
+        )),
+        TimeHistoryFormat::None => return Ok(()),
+    };
+    let selection = case.output.select(&out.channels);
+    let descs: Vec<ChannelDesc> = selection.iter().map(|&i| out.channels[i].clone()).collect();
+    sink.begin(&descs)?;
+    let step = locodyn::simulation::CHUNK_SAMPLES;
+    let mut start = 0;
+    while start < out.time_s.len() {
+        let end = (start + step).min(out.time_s.len());
+        let cols: Vec<Vec<f64>> = selection
+            .iter()
+            .map(|&i| {
+                out.data[out.recorded.iter().position(|&r| r == i).unwrap_or(i)][start..end]
+                    .to_vec()
+            })
+            .collect();
+        sink.write_chunk(&out.time_s[start..end], &cols)?;
+        start = end;
+    }
+    sink.finish()?;
+    Ok(())
+}
+
 /// `output.json`: what the files hold (time-history file and its columns with units, the time
 /// windows, the spectra's settings), for notebooks and for people.
 fn write_output_description(dir: &StagedDir, case: &Case, out: &RunOutput) -> Result<()> {
@@ -278,8 +313,13 @@ fn write_output_description(dir: &StagedDir, case: &Case, out: &RunOutput) -> Re
         TimeHistoryFormat::Parquet => Some("timeseries.parquet"),
         TimeHistoryFormat::None => None,
     };
-    let columns: Vec<serde_json::Value> = out
-        .recorded
+    // A run kept in memory wrote the channels `[output]` selects; a streamed one its recorded.
+    let written = if out.time_s.is_empty() {
+        out.recorded.clone()
+    } else {
+        case.output.select(&out.channels)
+    };
+    let columns: Vec<serde_json::Value> = written
         .iter()
         .map(|&i| {
             let c = &out.channels[i];
