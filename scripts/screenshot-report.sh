@@ -24,7 +24,16 @@ shoot() { # name width height
         --window-size="$2,$3" --screenshot="$PWD/docs/figures/$1" "file://$report" 2>/dev/null
 }
 shoot report-top.png 1200 1400
-shoot report-full.png 1200 6000
+# The figure section alone (the report's own styles, its figures inlined), as a person sees it
+# after scrolling down.
+html="$(cat "$dir/report.html")"
+head_part="${html%%<body>*}<body>"
+figures="<h2>Figures</h2>${html#*<h2>Figures</h2>}"
+figures="${figures%%<h2>Resolved case</h2>*}"
+printf '%s%s</body></html>' "$head_part" "$figures" > "$dir/report-figures.html"
+report="$(realpath "$dir/report-figures.html")"
+shoot report-figures.png 1200 1600
+rm -f "$dir/report-figures.html"
 for f in wheel_1_rail_force_n_time wheel_1_rail_force_n_zoom wheel_1_rail_force_n_spectrum \
          gear_1_mesh_force_n_spectrum bearing_1_de_damage_ratio_lp_time \
          bearing_1_de_roller_1_load_n_zoom; do
