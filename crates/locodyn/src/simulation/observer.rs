@@ -312,6 +312,9 @@ impl Observer for SpectrumObserver {
     }
 }
 
+/// A min/max envelope: times (s) and values.
+pub type Envelope = (Vec<f64>, Vec<f64>);
+
 /// The data of the figures, bounded whatever the duration: a min/max envelope of the whole
 /// history of each plotted channel (about `2·points` points), and the samples of one window
 /// (one wheel revolution) around the largest value of a trigger channel after `start_s`.
@@ -388,7 +391,7 @@ impl PlotObserver {
 
     /// Finishes: returns the envelopes `(time s, value)` per plotted channel; a pending peak
     /// window near the end of the run is captured as it stands.
-    pub fn finish(mut self) -> (Vec<(Vec<f64>, Vec<f64>)>, Self) {
+    pub fn finish(mut self) -> (Vec<Envelope>, Self) {
         if self.pending.is_some() || (self.zoom_time_s.is_empty() && self.filled > 0) {
             self.capture();
             self.pending = None;
