@@ -330,7 +330,13 @@ fn run_flat_limit(
         );
         outln!(
             "{:>10} {:>9} {:>10} {:>20} {:>6} {:>8} {:>12}",
-            "speed km/h", "fraction", "limit mm", "bracket mm", "runs", "bearing", "paper mm"
+            "speed km/h",
+            "fraction",
+            "limit mm",
+            "bracket mm",
+            "runs",
+            "bearing",
+            "paper mm"
         );
         for l in &res.limits {
             outln!(

@@ -47,6 +47,7 @@ pub fn code_for(err: &anyhow::Error) -> i32 {
             return match lib {
                 locodyn::Error::Numerical { .. } => NUMERICAL,
                 locodyn::Error::InvalidInput { .. } | locodyn::Error::Parse(_) => BAD_INPUT,
+                locodyn::Error::Output(_) => IO,
             };
         }
     }

@@ -12,6 +12,7 @@ mod output;
 mod params;
 mod plot;
 mod report;
+mod sinks;
 mod study;
 
 use clap::{Parser, Subcommand};
