@@ -10,6 +10,9 @@ pub mod time_loop;
 
 pub use damage::MinerObserver;
 pub use observer::{ChannelStats, Observer, Recorder, StatsObserver};
-pub use scenario::{ExternalInputs, RunOutput, Simulation, locomotive_params};
+pub use scenario::{
+    ExternalInputs, RunOutput, Simulation, StepLimit, highest_frequency_rad_s, locomotive_params,
+    stable_time_step, zhai_critical_step_s, zhai_spectral_radius,
+};
 pub use system::{System, SystemLayout};
 pub use time_loop::{Integrator, RunSettings, RunStats, run};

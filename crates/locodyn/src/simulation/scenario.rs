@@ -343,8 +343,20 @@ impl Simulation {
         let vr = system.layout().vehicle.clone();
         for stage in 0..system.vehicle.static_stages() {
             system.vehicle.set_static_stage(stage, &mut x[vr.clone()]);
-            static_iterations +=
-                static_equilibrium(&mut system, &mut x, &v, &free, &case.numerics)?;
+            static_iterations += static_equilibrium(&mut system, &mut x, &v, &free, &case.numerics)
+                .map_err(|e| match e {
+                    // The last stage of a staged solve closes the roller–race contacts of the
+                    // motor bearings: a failure there is the bearings', not the time step's.
+                    Error::Numerical { time_s, what, .. } if stage > 0 => Error::Numerical {
+                        time_s,
+                        what: format!(
+                            "{what}, at the stage that closes the roller–race contacts of the \
+                             motor bearings"
+                        ),
+                        advice: bearing_static_advice(case),
+                    },
+                    other => other,
+                })?;
         }
         let running = system.vehicle.static_stages();
         system.vehicle.set_static_stage(running, &mut x[vr.clone()]);
@@ -410,6 +422,18 @@ impl Simulation {
     }
 }
 
+/// What to change when the motor bearings' roller contacts find no static equilibrium.
+fn bearing_static_advice(case: &Case) -> String {
+    let mb = &case.vehicle.locomotive.motor_bearings;
+    format!(
+        "The motor bearings' rollers did not settle on their races: the rotor is carried by \
+         vehicle.locomotive.motor_bearings (operating_clearance_um = {:.0} µm). Use a clearance \
+         within the 20–50 µm of a C3 bearing (docs/bearing.md §3) or set vehicle.locomotive.motor_bearings.model = \"linear\"; a \
+         smaller time step does not help",
+        mb.operating_clearance_m * 1e6
+    )
+}
+
 /// What `Simulation::build_parts` assembles before the static solve.
 struct Parts {
     vehicle: Box<dyn Vehicle>,
@@ -419,79 +443,321 @@ struct Parts {
     irregularity: Option<IrregularityProfile>,
 }
 
-/// Power iterations of the highest-frequency estimate.
-const OMEGA_ITERATIONS: usize = 60;
+/// Largest number of power iterations of the highest-frequency and highest-damping estimates
+/// (they stop earlier once the estimate changes by less than 1e-7 relative).
+const POWER_ITERATIONS: usize = 400;
+
+/// Finite-difference step of the linearisation, m (or rad) and m/s (or rad/s).
+const FD_STEP: f64 = 1e-9;
+
+/// Spectral radius of Zhai's amplification matrix for the test equation
+/// x'' + c·x' + ω²·x = 0 at Ω = ω·Δt and γ = c·Δt, with the scheme's ψ and φ. The state is
+/// (x_n, Δt·v_n, Δt²·a_{n−1}), so the matrix is dimensionless (docs/dynamics.md §1.2).
+pub fn zhai_spectral_radius(omega_dt: f64, c_dt: f64, psi: f64, phi: f64) -> f64 {
+    let (o2, g) = (omega_dt * omega_dt, c_dt);
+    let m = nalgebra::Matrix3::new(
+        1.0 - (0.5 + psi) * o2,
+        1.0 - (0.5 + psi) * g,
+        -psi,
+        -(1.0 + phi) * o2,
+        1.0 - (1.0 + phi) * g,
+        -phi,
+        -o2,
+        -g,
+        0.0,
+    );
+    m.complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max)
+}
+
+/// Largest step Δt (s) for which Zhai's method (ψ, φ) is stable on a mode of angular frequency
+/// `omega_rad_s` (rad/s) and damping rate `c_per_s` = c/m = 2ξω (1/s): the first Δt where the
+/// spectral radius of [`zhai_spectral_radius`] exceeds 1 (bisection to 1e-6 relative). Without
+/// damping and with ψ = φ = 1/2 it is 2/ω (the central-difference limit); for a pure damper
+/// (ω = 0) it is the real stability interval of the velocity update, 1/c for ψ = φ = 1/2
+/// (the two-step Adams–Bashforth method's interval (−1, 0]). `None` for a mode with neither.
+pub fn zhai_critical_step_s(omega_rad_s: f64, c_per_s: f64, psi: f64, phi: f64) -> Option<f64> {
+    let (w, c) = (omega_rad_s.max(0.0), c_per_s.max(0.0));
+    let scale = w.max(c);
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    let unstable = |dt: f64| zhai_spectral_radius(w * dt, c * dt, psi, phi) > 1.0 + 1e-9;
+    // Stable steps lie below the limit: march up from a step far below it, then bisect.
+    let mut lo = 1e-3 / scale;
+    let mut hi = lo;
+    while !unstable(hi) {
+        lo = hi;
+        hi *= 1.25;
+        if hi > 1e3 / scale {
+            return None;
+        }
+    }
+    while (hi - lo) > 1e-6 * hi {
+        let mid = 0.5 * (lo + hi);
+        if unstable(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(lo)
+}
+
+/// The mode of the linearised model that limits the explicit time step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepLimit {
+    /// Largest stable step of Zhai's method on that mode, s (before the safety margin).
+    pub critical_step_s: f64,
+    /// Angular frequency of the mode, rad/s.
+    pub omega_rad_s: f64,
+    /// Damping rate c/m of the mode, 1/s (damping ratio ξ = c/(2ω)).
+    pub damping_per_s: f64,
+    /// Position of the mode's largest component in the state vector.
+    pub dof: usize,
+    /// What the mode is: the stiffest mode, the most damped mode, or one DOF on its own.
+    pub kind: &'static str,
+}
+
+/// −(∂a/∂x)·u (`stiffness = true`) or −(∂a/∂v)·u, by central differences of the pure derivative.
+fn jacobian_times<V: Vehicle>(
+    system: &mut System<V>,
+    x: &[f64],
+    v: &[f64],
+    u: &[f64],
+    stiffness: bool,
+    out: &mut [f64],
+) -> Result<()> {
+    let n = x.len();
+    let (mut p, mut m) = if stiffness {
+        (x.to_vec(), x.to_vec())
+    } else {
+        (v.to_vec(), v.to_vec())
+    };
+    for i in 0..n {
+        p[i] += FD_STEP * u[i];
+        m[i] -= FD_STEP * u[i];
+    }
+    let (mut ap, mut am) = (vec![0.0; n], vec![0.0; n]);
+    if stiffness {
+        system.accelerations(0.0, &p, v, &mut ap)?;
+        system.accelerations(0.0, &m, v, &mut am)?;
+    } else {
+        system.accelerations(0.0, x, &p, &mut ap)?;
+        system.accelerations(0.0, x, &m, &mut am)?;
+    }
+    for i in 0..n {
+        out[i] = -(ap[i] - am[i]) / (2.0 * FD_STEP);
+    }
+    Ok(())
+}
+
+/// Dominant eigenvalue magnitude of the stiffness part (`stiffness = true`, ω², 1/s²) or the
+/// damping part (c/m, 1/s) of the linearised model, and its mode (unit vector), by power
+/// iteration (Golub & Van Loan's power method) until the estimate settles.
+fn dominant<V: Vehicle>(
+    system: &mut System<V>,
+    x: &[f64],
+    v: &[f64],
+    stiffness: bool,
+) -> Result<(f64, Vec<f64>)> {
+    let n = x.len();
+    let norm = |u: &[f64]| u.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let mut u: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (1.3 * i as f64).sin()).collect();
+    let s = norm(&u);
+    u.iter_mut().for_each(|c| *c /= s);
+    let mut w = vec![0.0; n];
+    let mut lambda = 0.0;
+    for _ in 0..POWER_ITERATIONS {
+        jacobian_times(system, x, v, &u, stiffness, &mut w)?;
+        let l = norm(&w);
+        if !(l.is_finite() && l > 0.0) {
+            return Ok((0.0, u));
+        }
+        for i in 0..n {
+            u[i] = w[i] / l;
+        }
+        let settled = (l - lambda).abs() < 1e-7 * l;
+        lambda = l;
+        if settled {
+            break;
+        }
+    }
+    Ok((lambda, u))
+}
+
+/// Rayleigh quotient u·(J·u)/(u·u) of the stiffness or damping part along `u`.
+fn rayleigh<V: Vehicle>(
+    system: &mut System<V>,
+    x: &[f64],
+    v: &[f64],
+    u: &[f64],
+    stiffness: bool,
+) -> Result<f64> {
+    let mut w = vec![0.0; u.len()];
+    jacobian_times(system, x, v, u, stiffness, &mut w)?;
+    let uu: f64 = u.iter().map(|c| c * c).sum();
+    Ok(u.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>() / uu)
+}
 
 /// Highest natural angular frequency ω_max (rad/s) of the model linearised at the state
 /// `(x, v)`, and the position of the largest component of its mode: the spectral radius of
 /// the stiffness part J = −∂a/∂x (central differences of the pure derivative) by power
-/// iteration (Golub & Van Loan's power method; every stiffness of the model is in J: Hertz
-/// contacts, rail pads and modes, the mesh, the bearing contacts, the suspensions).
+/// iteration. Every stiffness of the model is in J: Hertz contacts linearised at their load,
+/// rail pads and modes, the mesh, the roller–race contacts of the bearings (the rollers held,
+/// as during a step), the motor-axle bearings and the suspensions.
 pub fn highest_frequency_rad_s<V: Vehicle>(
     system: &mut System<V>,
     x: &[f64],
     v: &[f64],
 ) -> Result<(f64, usize)> {
-    let n = x.len();
-    let mut u: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (1.3 * i as f64).sin()).collect();
-    let norm = |u: &[f64]| u.iter().map(|c| c * c).sum::<f64>().sqrt();
-    let scale = norm(&u);
-    u.iter_mut().for_each(|c| *c /= scale);
-    let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
-    let (mut ap, mut am) = (vec![0.0; n], vec![0.0; n]);
-    let h = 1e-9;
-    let mut lambda = 0.0;
-    for _ in 0..OMEGA_ITERATIONS {
-        for i in 0..n {
-            xp[i] = x[i] + h * u[i];
-            xm[i] = x[i] - h * u[i];
-        }
-        system.accelerations(0.0, &xp, v, &mut ap)?;
-        system.accelerations(0.0, &xm, v, &mut am)?;
-        for i in 0..n {
-            u[i] = -(ap[i] - am[i]) / (2.0 * h);
-        }
-        lambda = norm(&u);
-        if !(lambda.is_finite() && lambda > 0.0) {
-            return Ok((0.0, 0));
-        }
-        u.iter_mut().for_each(|c| *c /= lambda);
-    }
-    // Leave the contacts and sub-models as at the state itself.
-    system.accelerations(0.0, x, v, &mut ap)?;
-    let top = (0..n)
-        .max_by(|&i, &j| u[i].abs().total_cmp(&u[j].abs()))
-        .unwrap_or(0);
-    Ok((lambda.sqrt(), top))
+    let (l, u) = dominant(system, x, v, true)?;
+    let a = &mut vec![0.0; x.len()];
+    system.accelerations(0.0, x, v, a)?;
+    Ok((l.sqrt(), argmax_abs(&u)))
 }
 
-/// Zhai's explicit method is stable for ω·Δt < 2 (docs/dynamics.md §1.2): checks the time step
-/// against the stiffest element of the whole model at static equilibrium, not only the rail.
+fn argmax_abs(u: &[f64]) -> usize {
+    (0..u.len())
+        .max_by(|&i, &j| u[i].abs().total_cmp(&u[j].abs()))
+        .unwrap_or(0)
+}
+
+/// The largest stable step of Zhai's method (ψ, φ) for the model linearised at `(x, v)`, and
+/// the mode that sets it. Stiffness and damping both limit an explicit method (with ψ = φ = 1/2
+/// the limit is ω·Δt < 2 undamped, 1.35 at ξ = 0.2, and Δt < m/c for a pure damper), so every
+/// candidate mode is checked with its own frequency and damping: the stiffest mode (power
+/// iteration on −∂a/∂x, its damping by the Rayleigh quotient of −∂a/∂v), the most damped mode
+/// (power iteration on −∂a/∂v, its stiffness by Rayleigh quotient), and every DOF on its own
+/// (the diagonal of both parts, each a Rayleigh quotient of a unit vector, which catches a
+/// stiff damper or contact on a light body). The sub-model states are held, as during a step.
+pub fn stable_time_step<V: Vehicle>(
+    system: &mut System<V>,
+    x: &[f64],
+    v: &[f64],
+    psi: f64,
+    phi: f64,
+) -> Result<Option<StepLimit>> {
+    let n = x.len();
+    let mut candidates: Vec<(f64, f64, usize, &'static str)> = Vec::new();
+    let (k_top, u) = dominant(system, x, v, true)?;
+    let c_u = rayleigh(system, x, v, &u, false)?;
+    candidates.push((k_top.sqrt(), c_u, argmax_abs(&u), "the stiffest mode"));
+    let (c_top, w) = dominant(system, x, v, false)?;
+    let k_w = rayleigh(system, x, v, &w, true)?;
+    candidates.push((
+        k_w.max(0.0).sqrt(),
+        c_top,
+        argmax_abs(&w),
+        "the most damped mode",
+    ));
+    let mut e = vec![0.0; n];
+    let (mut kx, mut cx) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..n {
+        e[i] = 1.0;
+        jacobian_times(system, x, v, &e, true, &mut kx)?;
+        jacobian_times(system, x, v, &e, false, &mut cx)?;
+        e[i] = 0.0;
+        candidates.push((kx[i].max(0.0).sqrt(), cx[i], i, "a single DOF"));
+    }
+    let a = &mut vec![0.0; n];
+    system.accelerations(0.0, x, v, a)?;
+    Ok(candidates
+        .into_iter()
+        .filter_map(|(w, c, dof, kind)| {
+            zhai_critical_step_s(w, c, psi, phi).map(|dt| StepLimit {
+                critical_step_s: dt,
+                omega_rad_s: w,
+                damping_per_s: c.max(0.0),
+                dof,
+                kind,
+            })
+        })
+        .min_by(|a, b| a.critical_step_s.total_cmp(&b.critical_step_s)))
+}
+
+/// What the DOF at `i` of the state vector is, for messages.
+fn dof_label<V: Vehicle>(system: &System<V>, i: usize) -> String {
+    let layout = system.layout();
+    if layout.track.contains(&i) {
+        let j = i - layout.track.start;
+        let t = &system.track;
+        if j < t.mode_count() {
+            format!(
+                "rail mode {j} of the track (track.rail_pad_* stiffness and damping, \
+                 track.rail_min_wavelength_m)"
+            )
+        } else if t.sleeper_range().contains(&j) {
+            format!(
+                "sleeper {} of the track (track.* pad, ballast stiffness and damping)",
+                j - t.sleeper_range().start + 1
+            )
+        } else {
+            format!(
+                "ballast block {} of the track (track.* ballast and subgrade stiffness and damping)",
+                j - t.ballast_range().start + 1
+            )
+        }
+    } else {
+        format!(
+            "vehicle DOF {i} (Hertz contacts, gear mesh, motor-bearing contacts and dampers, \
+             suspensions)"
+        )
+    }
+}
+
+/// Zhai's explicit method is stable only below a step set by the stiffness and the damping of
+/// every mode (docs/dynamics.md §1.2): checks the time step against the linearised model at
+/// static equilibrium, with `numerics.stability_margin` as the share of the limit ω·Δt = 2 that
+/// is allowed (margin/2 of the critical step of the limiting mode).
 fn check_time_step<V: Vehicle>(
     system: &mut System<V>,
     x: &[f64],
     v: &[f64],
     case: &Case,
 ) -> Result<()> {
-    let (omega, top) = highest_frequency_rad_s(system, x, v)?;
-    let dt = case.numerics.time_step_s;
-    let margin = case.numerics.stability_margin;
-    if omega * dt > margin {
-        let layout = system.layout();
-        let part = if layout.track.contains(&top) {
-            "the rail modes under the Hertz contacts (contact.hertz_constant_m_n23, track.rail_min_wavelength_m)"
+    let num = &case.numerics;
+    let psi = if num.integrator == super::Integrator::Zhai {
+        num.zhai_psi
+    } else {
+        // RK4's real stability interval (2.785) and imaginary reach (2.83) exceed Zhai's 2:
+        // Zhai's limit with ψ = φ = 1/2 is a safe bound for it.
+        0.5
+    };
+    let phi = if num.integrator == super::Integrator::Zhai {
+        num.zhai_phi
+    } else {
+        0.5
+    };
+    let Some(limit) = stable_time_step(system, x, v, psi, phi)? else {
+        return Ok(());
+    };
+    let dt = num.time_step_s;
+    let allowed = limit.critical_step_s * num.stability_margin / 2.0;
+    if dt > allowed {
+        let xi = if limit.omega_rad_s > 0.0 {
+            limit.damping_per_s / (2.0 * limit.omega_rad_s)
         } else {
-            "the vehicle (Hertz contacts on the wheelsets, gear mesh on the rotors, motor-bearing contacts, suspensions)"
+            f64::INFINITY
         };
         return Err(Error::invalid(
             "numerics.time_step_s",
             dt,
             format!(
-                "the stiffest mode of the model at static equilibrium has ω_max = {omega:.4e} rad/s \
-                 ({:.0} Hz, dominated by {part}); Zhai's method needs ω_max·Δt < {margin} \
-                 (numerics.stability_margin): allowed ≤ {:.3e} s",
-                omega / (2.0 * std::f64::consts::PI),
-                margin / omega
+                "allowed ≤ {allowed:.3e} s. Zhai's explicit method is stable on the model \
+                 linearised at static equilibrium only up to Δt = {:.3e} s, set by {} with \
+                 ω = {:.4e} rad/s ({:.0} Hz) and damping c/m = {:.4e} 1/s (ξ = {xi:.3}), \
+                 located at {}; numerics.stability_margin = {} allows {:.0} % of it",
+                limit.critical_step_s,
+                limit.kind,
+                limit.omega_rad_s,
+                limit.omega_rad_s / (2.0 * std::f64::consts::PI),
+                limit.damping_per_s,
+                dof_label(system, limit.dof),
+                num.stability_margin,
+                50.0 * num.stability_margin
             ),
         ));
     }

@@ -74,8 +74,13 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             for (k, &i) in idx.iter().enumerate() {
                 x[i] = x0[k] + scale * dx[k];
             }
-            model.accelerations(0.0, x, v, &mut a)?;
-            let r = norm(&a);
+            // A trial state the model refuses (a contact pressed past its guard by a long
+            // Newton step) is a step to shorten, not a failure of the case.
+            let r = match model.accelerations(0.0, x, v, &mut a) {
+                Ok(()) => norm(&a),
+                Err(e) if scale < 1e-4 => return Err(e),
+                Err(_) => f64::INFINITY,
+            };
             if r < r0 || scale < 1e-4 {
                 r0 = r;
                 break;
