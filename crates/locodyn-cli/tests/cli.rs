@@ -499,6 +499,39 @@ fn study_validation_writes_nothing() {
     assert_eq!(code, 2, "{stderr}");
 }
 
+/// A time step beyond the stability limit of the linearised model (1.4e-4 s on the reference
+/// case, which blows up at t = 3.4 ms when run) is refused before the run with exit 2, naming
+/// the key, the limit in s and the element that sets it, and nothing is written.
+#[test]
+fn unstable_time_step_refused_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("unstable");
+    let (code, _, stderr) = locodyn(
+        &[
+            "run",
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "numerics.time_step_s=1.4e-4",
+            "--set",
+            "run.output_interval_s=1.4e-4",
+            "--set",
+            "run.duration_s=0.1",
+            "--set",
+            "run.settle_time_s=0.05",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("numerics.time_step_s"), "{stderr}");
+    assert!(
+        stderr.contains("allowed ≤") && stderr.contains(" s"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("rail mode"), "names the element: {stderr}");
+    assert!(!out.exists() && hidden_leftovers(dir.path(), "unstable").is_empty());
+}
+
 /// Exit statuses 3 and 4: a numerical failure names the component and the change; an I/O
 /// failure during the command (writing into /dev/full: "No space left on device") names the
 /// path and the OS error.
@@ -512,11 +545,9 @@ fn exit_statuses_three_and_four() {
             "--out",
             out.to_str().unwrap(),
             "--set",
-            "numerics.time_step_s=1.4e-4",
+            "numerics.max_contact_compression_m=1.5e-4",
             "--set",
-            "run.output_interval_s=1.4e-4",
-            "--set",
-            "run.duration_s=0.1",
+            "run.duration_s=0.3",
             "--set",
             "run.settle_time_s=0.05",
         ],
