@@ -13,6 +13,9 @@ pub use observer::{
     CHUNK_SAMPLES, ChannelStats, MemorySink, NullSink, Observer, PlotObserver, Recorder,
     SampleSink, SpectrumObserver, StatsObserver,
 };
-pub use scenario::{ExternalInputs, PlotData, RunOutput, Simulation, Spectra, locomotive_params};
+pub use scenario::{
+    ExternalInputs, PlotData, RunOutput, Simulation, Spectra, StepLimit, highest_frequency_rad_s,
+    locomotive_params, stable_time_step, zhai_critical_step_s, zhai_spectral_radius,
+};
 pub use system::{System, SystemLayout};
 pub use time_loop::{Integrator, RunSettings, RunStats, run};
