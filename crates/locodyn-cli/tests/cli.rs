@@ -401,8 +401,8 @@ fn checks_before_the_first_step() {
         ),
         (
             "one_sample",
-            "[run]\nduration_s = 0.3\nsettle_time_s = 0.295\noutput_interval_s = 0.01\n".into(),
-            &["run.duration_s", "run.output_interval_s", "run.settle_time_s", " s"],
+            "[run]\nduration_s = 0.3\nsettle_time_s = 0.295\n[output]\ninterval_s = 0.01\n".into(),
+            &["run.duration_s", "output.interval_s", "run.settle_time_s", " s"],
         ),
         (
             "bogie_without_wheelsets",
