@@ -199,3 +199,23 @@ fn flat_limit_bracket_holds_the_grid_crossing() {
     // The healthy run is the grid's 0 mm case.
     assert!((res.limits[0].healthy_life_km / lives[0] - 1.0).abs() < 1e-12);
 }
+
+/// A study case keeps only its summary (no time history, spectra or figure data), and that
+/// summary is the one a full run gives: same statistics and lives, apart from the wall time.
+#[test]
+fn summary_only_study_case_equals_a_full_run() {
+    let case = locodyn::case::Case::from_toml_str(
+        "[vehicle.locomotive.motor_bearings]\nmodel = \"linear\"\n",
+        &["run.duration_s=0.3".into(), "run.settle_time_s=0.1".into()],
+    )
+    .unwrap();
+    let lean = study::run_case(&case, &|_| Ok(Default::default())).unwrap();
+    let mut sim = locodyn::simulation::Simulation::from_case(&case, &Default::default()).unwrap();
+    let full = locodyn::summary::Summary::new(&case, &sim.run(&mut |_| {}).unwrap());
+    let strip = |s: &locodyn::summary::Summary| {
+        let mut v = serde_json::to_value(s).unwrap();
+        v.as_object_mut().unwrap().remove("performance");
+        v
+    };
+    assert_eq!(strip(&lean), strip(&full));
+}

@@ -17,7 +17,7 @@ use realfft::{RealFftPlanner, RealToComplex};
 
 use super::check_sample_rate;
 use super::welch::WelchOptions;
-use crate::{Error, Result};
+use crate::Result;
 
 /// A streaming Welch estimator of one signal.
 pub struct StreamingWelch {
@@ -49,16 +49,7 @@ impl StreamingWelch {
     /// Plans the estimator; checks the sample rate, `nperseg ≥ 2` and `noverlap < nperseg`.
     pub fn new(sample_rate: f64, options: WelchOptions) -> Result<Self> {
         check_sample_rate(sample_rate)?;
-        if options.nperseg < 2 || options.noverlap >= options.nperseg {
-            return Err(Error::invalid(
-                "nperseg",
-                options.nperseg,
-                format!(
-                    "must be at least 2 samples and above noverlap = {}",
-                    options.noverlap
-                ),
-            ));
-        }
+        options.validate()?;
         let fft = RealFftPlanner::<f64>::new().plan_fft_forward(options.nperseg);
         let window = Arc::new(options.window.coefficients(options.nperseg));
         Ok(Self::with_plan(fft, window, sample_rate, options))

@@ -112,6 +112,30 @@ impl Psd {
     }
 }
 
+impl WelchOptions {
+    /// Checks `nperseg ≥ 2` and `noverlap < nperseg` (both estimators, batch and streaming).
+    pub fn validate(&self) -> Result<()> {
+        if self.nperseg < 2 {
+            return Err(Error::invalid(
+                "nperseg",
+                self.nperseg,
+                "must be at least 2 samples",
+            ));
+        }
+        if self.noverlap >= self.nperseg {
+            return Err(Error::invalid(
+                "noverlap",
+                self.noverlap,
+                format!(
+                    "must be below nperseg = {} samples (50 % overlap is nperseg/2)",
+                    self.nperseg
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// A planned Welch estimator for one sample rate and segment length: plan, window and buffers
 /// are made once, so [`Welch::process`] does not allocate.
 pub struct Welch {
@@ -139,23 +163,7 @@ impl Welch {
     /// Plans the estimator; checks `nperseg ≥ 2`, `noverlap < nperseg` and the sample rate.
     pub fn new(sample_rate: f64, options: WelchOptions) -> Result<Self> {
         check_sample_rate(sample_rate)?;
-        if options.nperseg < 2 {
-            return Err(Error::invalid(
-                "nperseg",
-                options.nperseg,
-                "must be at least 2 samples",
-            ));
-        }
-        if options.noverlap >= options.nperseg {
-            return Err(Error::invalid(
-                "noverlap",
-                options.noverlap,
-                format!(
-                    "must be below nperseg = {} samples (50 % overlap is nperseg/2)",
-                    options.nperseg
-                ),
-            ));
-        }
+        options.validate()?;
         let fft = RealFftPlanner::<f64>::new().plan_fft_forward(options.nperseg);
         let window = options.window.coefficients(options.nperseg);
         let energy: f64 = window.iter().map(|w| w * w).sum();

@@ -51,7 +51,7 @@ pub use table::{
 
 use crate::Result;
 use crate::case::Case;
-use crate::simulation::{ExternalInputs, Simulation};
+use crate::simulation::{ExternalInputs, NullSink, Simulation};
 use crate::summary::Summary;
 
 /// Version of the `manifest.json` layout.
@@ -61,13 +61,18 @@ pub const MANIFEST_FORMAT: u32 = 1;
 pub const MAX_CASES: usize = 100_000;
 
 /// Runs one case of a study and returns its summary. `inputs` gives the case's external
-/// inputs (a measured irregularity profile, read by the caller).
+/// inputs (a measured irregularity profile, read by the caller). Only the summary is kept: no
+/// time history, spectra or figure data are recorded, so memory does not grow with the
+/// duration (the statistics and lives are the same as a full run's).
 pub fn run_case(
     case: &Case,
     inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
 ) -> Result<Summary> {
-    let mut sim = Simulation::from_case(case, &inputs(case)?)?;
-    let out = sim.run(&mut |_| {})?;
+    let mut summary_only = case.clone();
+    summary_only.output.spectra = false;
+    summary_only.output.plots = crate::case::PlotSelection::None;
+    let mut sim = Simulation::from_case(&summary_only, &inputs(case)?)?;
+    let out = sim.run_with(&mut NullSink, Vec::new(), &mut |_| {})?;
     Ok(Summary::new(case, &out))
 }
 
