@@ -33,7 +33,7 @@ fn gear_flag(flag: &str, v: f64, key: &str) -> Result<()> {
         &format!("{GEAR_KEY}.{key}"),
     )
 }
-use crate::plot::{PlotSpec, Scale, Series, line_plot};
+use locodyn_io::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Arguments of `locodyn gear`.
 #[derive(Debug, clap::Args)]
@@ -500,7 +500,7 @@ fn tvms(a: TvmsArgs) -> Result<()> {
         "out_dir": a.out.display().to_string(),
     });
 
-    crate::output::write_dir_atomically(&a.out, |dir| {
+    locodyn_io::folder::write_dir_atomically(&a.out, |dir| {
         let csv_path = dir.join("tvms.csv");
         let mut w = csv::Writer::from_path(&csv_path)
             .with_context(|| format!("creating {}", csv_path.display()))?;

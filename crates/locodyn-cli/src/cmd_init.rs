@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use locodyn::case::{Case, param_doc};
+use locodyn::case::{Case, PRESETS, commented_toml, preset};
 
 use crate::exit::user_error;
 
@@ -41,113 +41,15 @@ pub fn name_for_file(path: &std::path::Path) -> Option<String> {
     (!name.is_empty()).then_some(name)
 }
 
-/// The case of a preset.
-pub fn preset(name: &str) -> Result<Case> {
-    match name {
-        "reference" => Ok(Case::default()),
-        "healthy" => {
-            let mut c = Case::default();
-            c.name = "healthy".into();
-            c.defects.clear();
-            Ok(c)
-        }
-        other => Err(user_error(format!(
-            "unknown preset `{other}` for --preset; allowed: reference, healthy"
-        ))),
-    }
-}
-
-/// Renders a case as TOML with every key's description, unit, default, source and range.
-pub fn commented(case: &Case) -> String {
-    let defaults = Case::default();
-    let body = case.to_toml_string();
-    let default_body = defaults.to_toml_string();
-    let default_value = |key: &str| -> Option<String> {
-        let v: toml::Value = toml::from_str(&default_body).ok()?;
-        let mut node = &v;
-        for part in key.split('.') {
-            let part = part.trim_end_matches("[]");
-            node = match node {
-                toml::Value::Array(a) => a.first()?.get(part)?,
-                _ => node.get(part)?,
-            };
-        }
-        Some(node.to_string())
-    };
-    let mut out = String::new();
-    out.push_str(&format!(
-        "# locodyn {} case file. Units are in the key names; SI inside.\n\
-         # Every key is optional: a missing key takes the default shown in its comment.\n\
-         # Run it with `locodyn run this.toml`; override a key with --set key.path=value.\n\n",
-        locodyn::VERSION
-    ));
-    let mut table = String::new();
-    let mut array = false;
-    for line in body.lines() {
-        let trimmed = line.trim();
-        if let Some(name) = trimmed
-            .strip_prefix("[[")
-            .and_then(|s| s.strip_suffix("]]"))
-        {
-            table = name.to_string();
-            array = true;
-            out.push('\n');
-            out.push_str(line);
-            out.push('\n');
-            continue;
-        }
-        if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
-            table = name.to_string();
-            array = false;
-            out.push('\n');
-            out.push_str(line);
-            out.push('\n');
-            continue;
-        }
-        if let Some((key, _)) = trimmed.split_once(" = ") {
-            let path = if table.is_empty() {
-                key.to_string()
-            } else if array {
-                format!("{table}[].{key}")
-            } else {
-                format!("{table}.{key}")
-            };
-            if let Some(p) = param_doc(&path) {
-                out.push_str(&format!("# {} [{}]\n", p.doc.trim(), p.unit));
-                let mut meta = String::new();
-                if let Some(d) = default_value(&path) {
-                    meta.push_str(&format!("default {d}"));
-                }
-                if p.has_range() {
-                    meta.push_str(&format!("; allowed {}", p.range_ascii()));
-                }
-                if p.source != "-" {
-                    meta.push_str(&format!("; source: {}", p.source));
-                }
-                if !meta.is_empty() {
-                    out.push_str(&format!("# ({meta})\n"));
-                }
-            }
-        }
-        out.push_str(line);
-        out.push('\n');
-    }
-    out.push_str("\n# Deprecated keys, still read (a run writes the new key to case.toml):\n");
-    for (old, new) in locodyn::case::DEPRECATED_KEYS {
-        out.push_str(&format!("#   {old} -> {new}\n"));
-    }
-    if case.defects.is_empty() {
-        out.push_str(
-            "\n# Wheel defects: add [[defects]] tables (wheel, kind, length_mm, depth_mm, \
-             start_angle_deg, order, amplitude_mm, phase_deg).\n",
-        );
-    }
-    out
-}
-
 /// Runs `locodyn init`.
 pub fn run(args: InitArgs) -> Result<()> {
-    let mut case = preset(&args.preset)?;
+    let mut case = preset(&args.preset).map_err(|_| {
+        user_error(format!(
+            "unknown preset `{}` for --preset; allowed: {}",
+            args.preset,
+            PRESETS.join(", ")
+        ))
+    })?;
     if let Some(path) = &args.output {
         if path.is_dir() {
             return Err(user_error(format!(
@@ -166,13 +68,13 @@ pub fn run(args: InitArgs) -> Result<()> {
             case.name = name;
         }
     }
-    let text = commented(&case);
+    let text = commented_toml(&case);
     // The file must parse back to the same case.
     let back = Case::from_toml_str(&text, &[]).context("generated case does not parse")?;
     debug_assert_eq!(back, case);
     match args.output {
         Some(path) => {
-            crate::output::write_atomic(&path, text.as_bytes())?;
+            locodyn_io::folder::write_atomic(&path, text.as_bytes())?;
             eprintln!("wrote {}", path.display());
         }
         None => out!("{text}"),

@@ -11,9 +11,54 @@ use locodyn::study::{
     find_flat_limits, fmt_num, opt, point_bearings,
 };
 
-use crate::output::write_atomic;
+use locodyn_io::folder::write_atomic;
 
-use crate::study::{self, RunOptions};
+use locodyn_io::study::{self, RunOptions};
+
+/// The study's progress on standard error: a bar of finished cases with the log lines above
+/// it on a terminal, the log lines alone elsewhere (a batch job's log).
+struct CaseBar(indicatif::ProgressBar);
+
+impl CaseBar {
+    fn new(quiet: bool) -> Self {
+        use std::io::IsTerminal;
+        if quiet || !std::io::stderr().is_terminal() {
+            return CaseBar(indicatif::ProgressBar::hidden());
+        }
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} cases [{bar:40}] {pos}/{len} elapsed {elapsed} left ~{eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_draw_target(indicatif::ProgressDrawTarget::stderr_with_hz(4));
+        CaseBar(b)
+    }
+}
+
+impl study::StudyProgress for CaseBar {
+    fn start(&self, cases: usize) {
+        self.0.set_length(cases as u64);
+        if !self.0.is_hidden() {
+            self.0
+                .enable_steady_tick(std::time::Duration::from_millis(500));
+        }
+    }
+    fn line(&self, text: &str) {
+        if self.0.is_hidden() {
+            eprintln!("{text}");
+        } else {
+            self.0.println(text);
+        }
+    }
+    fn case_done(&self) {
+        self.0.inc(1);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
 
 /// Arguments of `locodyn study`.
 #[derive(Debug, clap::Args)]
@@ -245,7 +290,7 @@ fn run_flat_limit(
             let mut inputs = locodyn::simulation::ExternalInputs::default();
             if case.irregularity.kind == locodyn::case::IrregularityKind::Measured {
                 inputs.measured_profile = Some(
-                    crate::cmd_run::read_profile(&base_dir.join(&case.irregularity.file))
+                    locodyn_io::case_file::read_profile(&base_dir.join(&case.irregularity.file))
                         .map_err(|e| locodyn::Error::Parse(format!("{e:#}")))?,
                 );
             }
@@ -436,7 +481,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&plan.manifest.study));
     // Nothing is written before the output place and every case are checked.
-    crate::output::check_target("--out", &out, Some("manifest.json"))?;
+    locodyn_io::folder::check_target("--out", &out, Some("manifest.json"))?;
     study::check_cases(&plan)?;
     let outcome = study::run_study(
         &plan,
@@ -447,6 +492,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
             resume: args.resume,
             quiet: args.quiet,
         },
+        &CaseBar::new(args.quiet),
     )?;
     if !args.quiet {
         outln!(
@@ -497,7 +543,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
 /// Runs `locodyn merge`.
 pub fn run_merge(args: MergeArgs) -> Result<()> {
     let out = args.out.clone().unwrap_or_else(|| args.dirs[0].clone());
-    crate::output::check_target("--out", &out, Some("manifest.json"))?;
+    locodyn_io::folder::check_target("--out", &out, Some("manifest.json"))?;
     let rows = study::merge(&args.dirs, &out)?;
     let missing = rows.iter().filter(|r| r.status != Status::Ok).count();
     if !args.quiet {

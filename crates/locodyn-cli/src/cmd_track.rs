@@ -18,7 +18,7 @@ use locodyn::track::irregularity::{
 };
 
 use crate::exit::user_error;
-use crate::plot::{PlotSpec, Scale, Series, line_plot};
+use locodyn_io::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Arguments of `locodyn track`.
 #[derive(Debug, clap::Args)]
@@ -258,7 +258,7 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
         },
     });
 
-    crate::output::write_dir_atomically(&args.out, |dir| {
+    locodyn_io::folder::write_dir_atomically(&args.out, |dir| {
         // sample.csv
         let mut w = csv::Writer::from_path(dir.join("sample.csv"))?;
         w.write_record(["x_m", "elevation_m"])?;
@@ -450,11 +450,11 @@ mod tests {
     fn atomic_write_replaces_and_cleans_up() {
         let root = tempfile::tempdir().unwrap();
         let out = root.path().join("irr");
-        crate::output::write_dir_atomically(&out, |d| Ok(fs::write(d.join("a.txt"), "1")?))
+        locodyn_io::folder::write_dir_atomically(&out, |d| Ok(fs::write(d.join("a.txt"), "1")?))
             .unwrap();
         assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
         // A failing fill leaves the old directory as it was and no temporary behind.
-        let err = crate::output::write_dir_atomically(&out, |d| {
+        let err = locodyn_io::folder::write_dir_atomically(&out, |d| {
             fs::write(d.join("b.txt"), "2")?;
             anyhow::bail!("boom")
         });
@@ -462,7 +462,7 @@ mod tests {
         assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
         assert!(!out.join("b.txt").exists());
         // A successful fill replaces the whole directory.
-        crate::output::write_dir_atomically(&out, |d| Ok(fs::write(d.join("c.txt"), "3")?))
+        locodyn_io::folder::write_dir_atomically(&out, |d| Ok(fs::write(d.join("c.txt"), "3")?))
             .unwrap();
         assert!(!out.join("a.txt").exists() && out.join("c.txt").exists());
         let leftovers = fs::read_dir(root.path()).unwrap().count();

@@ -11,22 +11,7 @@ use std::fmt;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Bad arguments or a bad case that the library did not catch itself (exit status 2).
-#[derive(Debug)]
-pub struct UserError(pub String);
-
-impl fmt::Display for UserError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for UserError {}
-
-/// Shorthand: an [`anyhow::Error`] that exits with status 2.
-pub fn user_error(message: impl Into<String>) -> anyhow::Error {
-    anyhow::Error::new(UserError(message.into()))
-}
+pub use locodyn_io::user_error;
 
 /// Bad input or arguments.
 pub const BAD_INPUT: i32 = 2;
@@ -36,22 +21,15 @@ pub const NUMERICAL: i32 = 3;
 pub const IO: i32 = 4;
 
 /// Exit status for an error: 2 for bad input, 3 for a numerical failure, 4 for everything
-/// else, which in this binary is an I/O failure (files, CSV, JSON, plots: their errors carry
-/// the path through `anyhow` contexts).
+/// else, which in this binary is an I/O failure (see [`locodyn_io::kind_of`]).
 pub fn code_for(err: &anyhow::Error) -> i32 {
-    for cause in err.chain() {
-        if cause.downcast_ref::<UserError>().is_some() {
-            return BAD_INPUT;
-        }
-        if let Some(lib) = cause.downcast_ref::<locodyn::Error>() {
-            return match lib {
-                locodyn::Error::Numerical { .. } => NUMERICAL,
-                locodyn::Error::InvalidInput { .. } | locodyn::Error::Parse(_) => BAD_INPUT,
-                locodyn::Error::Output(_) => IO,
-            };
-        }
+    match locodyn_io::kind_of(err) {
+        locodyn_io::ErrorKind::BadInput => BAD_INPUT,
+        locodyn_io::ErrorKind::Numerical => NUMERICAL,
+        locodyn_io::ErrorKind::Io => IO,
+        // The command line installs no stop flag; were one raised, 130 is the shell's Ctrl-C.
+        locodyn_io::ErrorKind::Interrupted => 130,
     }
-    IO
 }
 
 /// Set once standard output is closed (a broken pipe): later output is dropped.

@@ -8,12 +8,7 @@ mod cmd_init;
 mod cmd_run;
 mod cmd_study;
 mod cmd_track;
-mod output;
 mod params;
-mod plot;
-mod report;
-mod sinks;
-mod study;
 
 use clap::{Parser, Subcommand};
 

@@ -31,6 +31,12 @@ pub enum Error {
         /// What to change.
         advice: String,
     },
+    /// The run was stopped from outside (its stop flag was raised, e.g. by Ctrl-C).
+    #[error("run interrupted at t = {time_s:.6} s")]
+    Interrupted {
+        /// Simulated time when the run stopped, s.
+        time_s: f64,
+    },
     /// A sample sink (a writer of time histories supplied by the caller) failed; the message
     /// names what was written and why (e.g. the path and the OS error).
     #[error("{0}")]

@@ -5,6 +5,7 @@
 //! Every key carries its unit in its name (`speed_kmh`, `flat_length_mm`); values are converted
 //! to SI once, when the model is built ([`crate::simulation::Simulation::from_case`]).
 
+mod commented;
 mod params;
 
 use serde::{Deserialize, Serialize};
@@ -14,6 +15,7 @@ use crate::solver::numerics::NumericsParams;
 use crate::{Error, Result};
 
 pub use crate::params::ParamDoc;
+pub use commented::{KeyEntry, PRESETS, commented_toml, documented_keys, preset};
 pub use params::{DEPRECATED_KEYS, is_case_key, param_doc};
 
 pub use crate::vehicle::SingleWheelParams;

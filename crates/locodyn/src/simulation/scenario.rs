@@ -1,5 +1,8 @@
 //! From a case to a running simulation and its results.
 
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
 use super::damage::MinerObserver;
 use super::observer::{
     ChannelStats, MemorySink, Observer, PlotObserver, Recorder, SampleSink, SpectrumObserver,
@@ -49,6 +52,9 @@ pub struct Simulation {
     pub static_iterations: usize,
     /// Lubrication and life settings of the motor bearings (for the Miner observer).
     pub bearing_life: BearingLifeSettings,
+    /// When set and raised (by another thread, e.g. on Ctrl-C), the run stops within a few
+    /// hundred steps with [`Error::Interrupted`].
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 /// Results of a run.
@@ -425,6 +431,7 @@ impl Simulation {
             static_wheel_forces_n,
             static_iterations,
             bearing_life,
+            stop: None,
         })
     }
 
@@ -542,6 +549,7 @@ impl Simulation {
                 &mut damage,
                 &mut observers,
                 progress,
+                self.stop.as_deref(),
             )?
         };
         recorder.finish()?;

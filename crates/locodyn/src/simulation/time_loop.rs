@@ -3,6 +3,7 @@
 //! [`crate::solver::SecondOrderModel`]), the Miner damage observer and the channel observers after
 //! every step, a non-finite guard, and progress reporting.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use super::damage::MinerObserver;
@@ -14,6 +15,10 @@ use crate::solver::rk4::Rk4Second;
 use crate::solver::zhai::{State, Zhai};
 use crate::vehicle::Vehicle;
 use crate::{Error, Result};
+
+/// Steps between two looks at the stop flag of [`run`] (about 13 ms of simulated time at the
+/// default step; a few ms of wall time).
+pub const STOP_CHECK_STEPS: u64 = 256;
 
 /// Settings of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,7 +92,8 @@ pub struct RunStats {
 
 /// Runs `system` from `state` for `settings.duration_s`: after every step the Miner observer
 /// `damage` adds the bearings' damage, then every observer sees the output channels;
-/// `progress(fraction)` is called about a hundred times.
+/// `progress(fraction)` is called about a hundred times. When `stop` is raised the run ends
+/// with [`Error::Interrupted`] (checked every [`STOP_CHECK_STEPS`] steps).
 pub fn run<V: Vehicle>(
     system: &mut System<V>,
     state: &mut State,
@@ -95,6 +101,7 @@ pub fn run<V: Vehicle>(
     damage: &mut MinerObserver,
     observers: &mut [&mut dyn Observer],
     progress: &mut dyn FnMut(f64),
+    stop: Option<&AtomicBool>,
 ) -> Result<RunStats> {
     let num = &settings.numerics;
     let dt_s = num.time_step_s;
@@ -150,6 +157,12 @@ pub fn run<V: Vehicle>(
         }
         for o in observers.iter_mut() {
             o.observe(step, state.t_s, &channels);
+        }
+        if step % STOP_CHECK_STEPS == 0
+            && let Some(flag) = stop
+            && flag.load(Ordering::Relaxed)
+        {
+            return Err(Error::Interrupted { time_s: state.t_s });
         }
         if step % report_every == 0 {
             progress(step as f64 / steps as f64);

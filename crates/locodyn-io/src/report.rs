@@ -6,7 +6,7 @@ use anyhow::Result;
 use locodyn::case::Case;
 use locodyn::summary::Summary;
 
-use crate::output::StagedDir;
+use crate::folder::StagedDir;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -21,7 +21,7 @@ pub fn write_run_report(
     dir: &StagedDir,
     case: &Case,
     summary: &Summary,
-    lives: &[crate::cmd_run::LifeRow],
+    lives: &[crate::run::LifeRow],
     figures: &[(String, Vec<String>)],
 ) -> Result<()> {
     let mut html = String::new();
@@ -86,7 +86,7 @@ pub fn write_run_report(
         "<p>Performance: {} steps, {:.2} s wall, {}.</p>",
         perf.vehicle_steps,
         perf.wall_s,
-        crate::cmd_run::real_time_text(perf.real_time_factor)
+        crate::run::real_time_text(perf.real_time_factor)
     ));
     if !figures.is_empty() {
         html.push_str(
@@ -112,6 +112,6 @@ pub fn write_run_report(
     html.push_str("<h2>Resolved case</h2><pre>");
     html.push_str(&escape(&case.to_toml_string()));
     html.push_str("</pre></body></html>");
-    crate::output::write_file(path, html)?;
+    crate::folder::write_file(path, html)?;
     Ok(())
 }

@@ -19,8 +19,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use locodyn::case::{Case, IrregularityKind};
-use locodyn::simulation::{ExternalInputs, RunOutput, Simulation};
+use locodyn::case::Case;
+use locodyn::simulation::{RunOutput, Simulation};
 use locodyn::study::{
     CaseInfo, Manifest, Metrics, PRESETS, Pick, Plan, Row, Shard, Spread, Status, StudySpec,
     SweepInfo, case_hash, json_cell, key_unit, metrics, opt, paper_comparison, points_table, sig,
@@ -31,8 +31,8 @@ use locodyn::summary::Summary;
 use rayon::prelude::*;
 use serde_json::Value as Json;
 
-use crate::exit::user_error;
-use crate::output::{StagedDir, write_atomic};
+use crate::error::user_error;
+use crate::folder::{StagedDir, write_atomic};
 use crate::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Loads a study: a preset name or a study file path.
@@ -76,6 +76,35 @@ pub struct RunOptions {
     pub resume: bool,
     /// No progress bar, no log lines.
     pub quiet: bool,
+}
+
+/// How a study run reports its progress; the command line shows a bar, the Python package
+/// nothing. Called from the worker threads.
+pub trait StudyProgress: Sync {
+    /// The run is about to run `cases` cases.
+    fn start(&self, _cases: usize) {}
+    /// A line of the study log (a case done or failed, the cases kept); also in study.log.
+    fn line(&self, text: &str);
+    /// One more case finished (done or failed).
+    fn case_done(&self) {}
+    /// The run ended.
+    fn finish(&self) {}
+}
+
+/// Progress lines on standard error, nothing else.
+pub struct StderrLines;
+
+impl StudyProgress for StderrLines {
+    fn line(&self, text: &str) {
+        eprintln!("{text}");
+    }
+}
+
+/// No progress at all (study.log still gets every line).
+pub struct NoProgress;
+
+impl StudyProgress for NoProgress {
+    fn line(&self, _text: &str) {}
 }
 
 /// What a study run did.
@@ -130,25 +159,15 @@ fn clean_stale(cases_dir: &Path, name: &str) {
 pub fn check_cases(plan: &Plan) -> Result<()> {
     for info in &plan.manifest.cases {
         let case = &plan.cases[info.index];
-        let mut inputs = ExternalInputs::default();
-        if case.irregularity.kind == IrregularityKind::Measured {
-            inputs.measured_profile = Some(
-                crate::cmd_run::read_profile(&plan.base_dir.join(&case.irregularity.file))
-                    .with_context(|| format!("study case {}", info.name))?,
-            );
-        }
+        let inputs = crate::case_file::external_inputs(case, &plan.base_dir)
+            .with_context(|| format!("study case {}", info.name))?;
         Simulation::check(case, &inputs).with_context(|| format!("study case {}", info.name))?;
     }
     Ok(())
 }
 
 fn simulate(case: &Case, base_dir: &Path) -> Result<RunOutput> {
-    let mut inputs = ExternalInputs::default();
-    if case.irregularity.kind == IrregularityKind::Measured {
-        inputs.measured_profile = Some(crate::cmd_run::read_profile(
-            &base_dir.join(&case.irregularity.file),
-        )?);
-    }
+    let inputs = crate::case_file::external_inputs(case, base_dir)?;
     let mut sim = Simulation::from_case(case, &inputs)?;
     Ok(sim.run(&mut |_| {})?)
 }
@@ -217,18 +236,18 @@ fn run_case(
                     case.run.duration_s, case.run.speed_kmh, p.steps, p.wall_s, p.real_time_factor
                 );
                 if plan.full_output {
-                    crate::cmd_run::write_results(&staged, case, output)?;
+                    crate::run::write_results(&staged, case, output)?;
                 } else {
-                    crate::output::write_file(
+                    crate::folder::write_file(
                         &staged.path("case.toml"),
-                        crate::cmd_init::commented(case),
+                        locodyn::case::commented_toml(case),
                     )?;
                 }
                 let _ = writeln!(log, "case total {:.3} s", started.elapsed().as_secs_f64());
                 let _ = writeln!(log, "status: ok");
-                crate::output::write_file(&staged.path("log.txt"), log.as_bytes())?;
+                crate::folder::write_file(&staged.path("log.txt"), log.as_bytes())?;
                 // summary.json last: a folder with it is a finished case.
-                let summary = crate::cmd_run::summary(case, output);
+                let summary = crate::run::summary(case, output);
                 std::fs::write(
                     staged.path("summary.json"),
                     serde_json::to_string_pretty(&summary)?,
@@ -236,12 +255,12 @@ fn run_case(
             }
             Err(e) => {
                 let _ = writeln!(log, "status: failed: {e:#}");
-                crate::output::write_file(
+                crate::folder::write_file(
                     &staged.path("case.toml"),
-                    crate::cmd_init::commented(case),
+                    locodyn::case::commented_toml(case),
                 )?;
-                crate::output::write_file(&staged.path("error.txt"), format!("{e:#}\n"))?;
-                crate::output::write_file(&staged.path("log.txt"), log.as_bytes())?;
+                crate::folder::write_file(&staged.path("error.txt"), format!("{e:#}\n"))?;
+                crate::folder::write_file(&staged.path("log.txt"), log.as_bytes())?;
             }
         }
         staged.commit()?;
@@ -272,13 +291,17 @@ fn describe(info: &CaseInfo, keys: &[String]) -> String {
 
 /// Runs the cases of a study (the shard's, and with `resume` only the unfinished ones), then
 /// writes the study outputs of the output folder.
-pub fn run_study(plan: &Plan, opts: &RunOptions) -> Result<RunOutcome> {
+pub fn run_study(
+    plan: &Plan,
+    opts: &RunOptions,
+    progress: &dyn StudyProgress,
+) -> Result<RunOutcome> {
     let started = Instant::now();
     let out = &opts.out;
     let cases_dir = out.join("cases");
     std::fs::create_dir_all(&cases_dir)
         .with_context(|| format!("creating {}", cases_dir.display()))?;
-    crate::output::write_marker(out)?;
+    crate::folder::write_marker(out)?;
     let manifest_path = out.join("manifest.json");
     if opts.resume
         && let Ok(text) = std::fs::read_to_string(&manifest_path)
@@ -334,27 +357,11 @@ pub fn run_study(plan: &Plan, opts: &RunOptions) -> Result<RunOutcome> {
         to_run.len(),
         opts.jobs
     ));
-    let bar = if opts.quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        let b = indicatif::ProgressBar::new(to_run.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} cases [{bar:40}] {pos}/{len} elapsed {elapsed} left ~{eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b.set_draw_target(indicatif::ProgressDrawTarget::stderr_with_hz(4));
-        b.enable_steady_tick(std::time::Duration::from_millis(500));
-        b
-    };
+    progress.start(to_run.len());
     let say = |line: String| {
         log_line(&line);
-        if opts.quiet {
-        } else if bar.is_hidden() {
-            eprintln!("{line}");
-        } else {
-            bar.println(line);
+        if !opts.quiet {
+            progress.line(&line);
         }
     };
     if !opts.quiet && kept > 0 {
@@ -383,12 +390,12 @@ pub fn run_study(plan: &Plan, opts: &RunOptions) -> Result<RunOutcome> {
                     )),
                     Err(e) => say(format!("[{k}/{n_run}] {} FAILED: {e:#}", info.name)),
                 }
-                bar.inc(1);
+                progress.case_done();
                 (info.index, r)
             })
             .collect()
     });
-    bar.finish_and_clear();
+    progress.finish();
     let failed: Vec<(usize, anyhow::Error)> = results
         .into_iter()
         .filter_map(|(i, r)| r.err().map(|e| (i, e)))
@@ -1156,7 +1163,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>> {
     }
     std::fs::create_dir_all(out.join("cases"))
         .with_context(|| format!("creating {}", out.join("cases").display()))?;
-    crate::output::write_marker(out)?;
+    crate::folder::write_marker(out)?;
     let out_canon = std::fs::canonicalize(out)?;
     for info in &manifest.cases {
         let target = case_dir(out, info);
@@ -1240,7 +1247,10 @@ mod tests {
         ] {
             let e = spec(text).unwrap_err().to_string();
             assert!(e.contains(key), "{text:?}: {e}");
-            assert_eq!(crate::exit::code_for(&spec(text).unwrap_err()), 2);
+            assert_eq!(
+                crate::error::kind_of(&spec(text).unwrap_err()),
+                crate::error::ErrorKind::BadInput
+            );
         }
     }
 
@@ -1312,8 +1322,8 @@ mod tests {
 
     #[test]
     fn metrics_come_from_the_typed_summary() {
-        let path =
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/summary-reference-1s.json");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../locodyn-cli/tests/fixtures/summary-reference-1s.json");
         let text = std::fs::read_to_string(path).unwrap();
         let s: Summary = serde_json::from_str(&text).unwrap();
         let j: Json = serde_json::from_str(&text).unwrap();

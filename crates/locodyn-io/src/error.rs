@@ -1,0 +1,57 @@
+//! What kind of failure an error is, for the command line's exit status and for the Python
+//! package's exception types.
+
+use std::fmt;
+
+/// Bad arguments or bad input that the library did not catch itself (a file that cannot be
+/// read, an unusable output path): the caller's to fix, found before anything is written.
+#[derive(Debug)]
+pub struct UserError(pub String);
+
+impl fmt::Display for UserError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UserError {}
+
+/// Shorthand: an [`anyhow::Error`] of kind [`ErrorKind::BadInput`].
+pub fn user_error(message: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(UserError(message.into()))
+}
+
+/// The three kinds of failure of the exit contract.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// Bad case, arguments or paths (exit status 2).
+    BadInput,
+    /// A run stopped by a numerical failure (exit status 3).
+    Numerical,
+    /// Reading or writing failed during the run (exit status 4).
+    Io,
+    /// The run was stopped from outside (Ctrl-C).
+    Interrupted,
+}
+
+/// The kind of an error: the first [`UserError`] or [`locodyn::Error`] in its chain decides;
+/// anything else (files, CSV, JSON, plots, whose errors carry the path through `anyhow`
+/// contexts) is an I/O failure.
+pub fn kind_of(err: &anyhow::Error) -> ErrorKind {
+    for cause in err.chain() {
+        if cause.downcast_ref::<UserError>().is_some() {
+            return ErrorKind::BadInput;
+        }
+        if let Some(lib) = cause.downcast_ref::<locodyn::Error>() {
+            return match lib {
+                locodyn::Error::Numerical { .. } => ErrorKind::Numerical,
+                locodyn::Error::Interrupted { .. } => ErrorKind::Interrupted,
+                locodyn::Error::InvalidInput { .. } | locodyn::Error::Parse(_) => {
+                    ErrorKind::BadInput
+                }
+                locodyn::Error::Output(_) => ErrorKind::Io,
+            };
+        }
+    }
+    ErrorKind::Io
+}

@@ -1,0 +1,331 @@
+"""locodyn: how wheel defects shorten the life of a locomotive's traction-motor bearings.
+
+A time-domain model of a Co'Co' locomotive on Zhai's ballasted track, with Hertz wheel-rail
+contact, wheel flats, track irregularity, the gear mesh and the roller dynamics of every
+traction-motor bearing; bearing fatigue damage is summed step by step (Lundberg-Palmgren and
+ISO 281 with Miner's rule) into a life in kilometres.
+
+Quantities are SI inside; every key and field name carries its unit (``speed_kmh``,
+``length_mm``, ``wheel_1_rail_force_n``).
+
+>>> import locodyn
+>>> case = locodyn.Case.reference()
+>>> case["run.duration_s"] = 1.0
+>>> result = locodyn.run(case)
+>>> result.lives["1-de"]["l10_lundberg_palmgren_km"]   # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Any, Callable, Dict, Iterable, Iterator, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._native import CaseError, NumericalError
+
+__version__: str = _native.__version__
+
+__all__ = [
+    "Case",
+    "CaseError",
+    "NumericalError",
+    "Result",
+    "run",
+    "study",
+    "__version__",
+]
+
+
+def _toml_value(value: Any) -> str:
+    """A Python value as a TOML literal, as ``--set key=value`` reads it."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(value, str):
+        return json.dumps(value)  # a JSON string is a TOML basic string
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(str(k))} = {_toml_value(v)}" for k, v in value.items()) + "}"
+    raise TypeError(f"cannot write a {type(value).__name__} as a case value")
+
+
+class Case:
+    """A case: every parameter of a run, the same keys as a case file and ``--set``.
+
+    Keys are dotted paths with the unit in the last part (``run.speed_kmh``,
+    ``defects.0.length_mm``). Every change is validated at once: a bad key or value raises
+    :class:`CaseError` naming the key, the value, the allowed range and the unit, and leaves the
+    case unchanged.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: "_native.Case") -> None:
+        self._native = native
+
+    @classmethod
+    def reference(cls) -> "Case":
+        """The reference case: HXD1C-class locomotive at 80 km/h, FRA class-6 rail, a 30 mm
+        edge-rounded flat on wheelset 1, every traction-motor bearing's rollers."""
+        return cls(_native.Case.preset("reference"))
+
+    @classmethod
+    def healthy(cls) -> "Case":
+        """The reference case without a wheel defect."""
+        return cls(_native.Case.preset("healthy"))
+
+    @classmethod
+    def from_toml(cls, path_or_text: Union[str, os.PathLike]) -> "Case":
+        """A case from a TOML file (a path) or from TOML text. Relative paths inside a file
+        (a measured irregularity) start from the file's folder."""
+        if isinstance(path_or_text, os.PathLike) or (
+            isinstance(path_or_text, str) and "\n" not in path_or_text and "=" not in path_or_text
+        ):
+            path = Path(path_or_text)
+            try:
+                text = path.read_text(encoding="utf-8")
+            except OSError as e:
+                raise OSError(e.errno, f"cannot read the case file {path}: {e.strerror}", str(path)) from None
+            return cls(_native.Case.from_toml(text, str(path.parent)))
+        return cls(_native.Case.from_toml(str(path_or_text)))
+
+    @staticmethod
+    def keys() -> List[Dict[str, str]]:
+        """Every documented key: ``key``, ``unit``, ``default``, ``range``, ``source`` and
+        ``doc`` (the table ``locodyn init`` writes as comments)."""
+        return json.loads(_native.Case.keys_json())
+
+    def set(self, key: str, value: Any) -> "Case":
+        """Sets ``key`` (a dotted path) to ``value``, exactly as ``--set key=value``; returns
+        the case, so calls chain."""
+        self._native.set(key, _toml_value(value))
+        return self
+
+    def get(self, key: str) -> Any:
+        """The value at a dotted key path."""
+        return json.loads(self._native.get(key))
+
+    def __getitem__(self, key: str) -> Any:
+        return self.get(key)
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.set(key, value)
+
+    def to_toml(self, commented: bool = True) -> str:
+        """The case as TOML (with every key documented, as ``locodyn init`` writes it, unless
+        ``commented`` is false)."""
+        return self._native.to_toml(commented)
+
+    def copy(self) -> "Case":
+        """An independent copy."""
+        return Case(_native.Case.from_toml(self._native.to_toml(False), str(self._native.base_dir)))
+
+    @property
+    def name(self) -> str:
+        """The case name (the CLI writes results to ``out/<name>``)."""
+        return self._native.name
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Case) and self._native == other._native
+
+    def __repr__(self) -> str:
+        return (
+            f"<locodyn.Case {self.name!r}: {self.get('run.speed_kmh')} km/h, "
+            f"{self.get('run.duration_s')} s, {len(self.get('defects'))} defect(s)>"
+        )
+
+
+def _inf(v: Optional[float]) -> float:
+    return math.inf if v is None else v
+
+
+class Result:
+    """The result of :func:`run`: the summary, the lives, the recorded time histories
+    (numpy arrays, read-only views without a copy), the spectra, and a writer of the result
+    folder the command line writes."""
+
+    __slots__ = ("_native", "_summary", "_arrays", "_channels", "case")
+
+    def __init__(self, native: "_native.RunResult", case: Case) -> None:
+        self._native = native
+        self._summary: Optional[dict] = None
+        self._arrays: Dict[str, np.ndarray] = {}
+        self._channels: Optional[List[Dict[str, str]]] = None
+        self.case = case
+
+    @property
+    def summary(self) -> dict:
+        """The summary.json document of the run (statistics, peaks, lives, bearings, gears,
+        performance), exactly as the command line writes it."""
+        if self._summary is None:
+            self._summary = json.loads(self._native.summary_json())
+        return self._summary
+
+    @property
+    def lives(self) -> Dict[str, Dict[str, Any]]:
+        """Per motor bearing (``"1-de"``, ``"1-nde"``, ...): its designation and the three
+        lives of the terminal's table, in km and hours: ``l10_lundberg_palmgren_km`` (from
+        the roller loads), ``l10_iso281_basic_km`` ((C/P)^(10/3)) and
+        ``lnm_iso281_modified_km`` (a1 * aISO * L10); ``inf`` without damage."""
+        out = {}
+        for row in json.loads(self._native.lives_json()):
+            bearing = row.pop("bearing")
+            out[bearing] = {k: (v if k == "designation" else _inf(v)) for k, v in row.items()}
+        return out
+
+    def channels(self) -> List[Dict[str, str]]:
+        """Descriptions of the recorded channels (``name``, ``unit``, ``quantity``, ``label``,
+        ``entity``): the ones ``output.channels`` selects."""
+        if self._channels is None:
+            self._channels = json.loads(self._native.channels_json())
+        return list(self._channels)
+
+    def statistics(self) -> List[Dict[str, Any]]:
+        """Every channel of the model, recorded or not, with mean, rms, max and min from the
+        settle time on (the summary's statistics, with units)."""
+        return json.loads(self._native.statistics_json())
+
+    @staticmethod
+    def _view(b: bytes) -> np.ndarray:
+        a = np.frombuffer(b, dtype=np.float64)  # a read-only view of the bytes: no copy
+        return a
+
+    @property
+    def time_s(self) -> np.ndarray:
+        """Sample times, s, from t = 0 every ``output.interval_s``."""
+        a = self._arrays.get("\0time")
+        if a is None:
+            a = self._arrays["\0time"] = self._view(self._native.time_bytes())
+        return a
+
+    def channel(self, name: str) -> np.ndarray:
+        """The samples of a recorded channel (unit in its name, e.g. ``wheel_1_rail_force_n``)
+        as a read-only numpy array; ``KeyError`` if it was not recorded."""
+        a = self._arrays.get(name)
+        if a is None:
+            a = self._arrays[name] = self._view(self._native.channel_bytes(name))
+        return a
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.channel(name)
+
+    def to_pandas(self):
+        """The recorded channels as a pandas DataFrame indexed by ``time_s``; the units are in
+        ``df.attrs["units"]`` (column -> unit) and the case name in ``df.attrs["case"]``."""
+        import pandas as pd
+
+        names = [c["name"] for c in self.channels()]
+        df = pd.DataFrame({n: self.channel(n) for n in names}, index=pd.Index(self.time_s, name="time_s"))
+        df.attrs["units"] = {c["name"]: c["unit"] for c in self.channels()}
+        df.attrs["case"] = self.case.name
+        df.attrs["statistics_from_s"] = self.case.get("run.settle_time_s")
+        return df
+
+    def spectrum(self, name: str) -> Dict[str, Any]:
+        """The Welch spectrum of a channel (from the settle time on): ``frequency_hz``,
+        ``amplitude`` (the channel's unit) and ``psd_per_hz`` (unit²/Hz) as numpy arrays, with
+        ``unit``, ``segment_s`` and ``segments``."""
+        s = json.loads(self._native.spectrum_json(name))
+        for k in ("frequency_hz", "amplitude", "psd_per_hz"):
+            s[k] = np.asarray(s[k], dtype=np.float64)
+        return s
+
+    def write(self, dir: Union[str, os.PathLike], formats: Optional[Sequence[str]] = None) -> Path:
+        """Writes the result folder ``locodyn run --out DIR`` writes: summary.json, case.toml,
+        the time history in each of ``formats`` (``"csv"``, ``"parquet"``; default the case's
+        ``output.time_history``), output.json, spectra.csv, figures, report.html and the
+        bearings' duty cycles. ``dir`` must be absent, empty or an earlier locodyn result
+        (``CaseError`` otherwise); it appears whole or not at all."""
+        if isinstance(formats, str):
+            formats = [formats]
+        return Path(self._native.write(os.fspath(dir), None if formats is None else list(formats)))
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return f"<locodyn.Result {self.case.name!r}: {len(self.time_s)} samples of {len(self.channels())} channels, {len(s.get('bearings', []))} bearings>"
+
+
+class _StderrProgress:
+    """A one-line progress display on standard error."""
+
+    def __init__(self, label: str) -> None:
+        self.label = label
+        self.tty = sys.stderr.isatty()
+        self.last = -1
+
+    def __call__(self, fraction: float) -> None:
+        percent = int(fraction * 100)
+        if percent == self.last or (not self.tty and percent % 10 and percent < 100):
+            return
+        self.last = percent
+        end = "" if self.tty and percent < 100 else "\n"
+        sys.stderr.write(f"\rlocodyn: {self.label} {percent:3d}%{end}")
+        sys.stderr.flush()
+
+
+def run(case: Case, progress: Union[bool, Callable[[float], Any]] = False) -> Result:
+    """Runs a case and returns its :class:`Result` (the channels ``output.channels`` selects
+    are kept in memory, every ``output.interval_s``).
+
+    The GIL is released while the simulation runs; Ctrl-C stops it with
+    ``KeyboardInterrupt``. ``progress=True`` shows a progress line on standard error; a
+    callable gets the finished fraction (0..1) about every 20 ms. Raises :class:`CaseError`
+    for a case that cannot run and :class:`NumericalError` (with ``time_s`` and ``advice``)
+    when the integration fails.
+    """
+    if not isinstance(case, Case):
+        raise TypeError(f"run() takes a locodyn.Case, not {type(case).__name__}")
+    cb: Optional[Callable[[float], Any]]
+    if progress is True:
+        cb = _StderrProgress(case.name)
+    elif progress is False or progress is None:
+        cb = None
+    else:
+        cb = progress
+    return Result(_native.run(case._native, cb), case)
+
+
+def study(
+    spec_or_preset: Union[str, os.PathLike],
+    jobs: Optional[int] = None,
+    out: Optional[Union[str, os.PathLike]] = None,
+    resume: bool = False,
+    set: Iterable[str] = (),
+):
+    """Runs a parameter study and returns its table (the CLI's study.csv) as a pandas
+    DataFrame.
+
+    ``spec_or_preset`` is a built-in study (``"paper"``, ``"flat-length"``, ``"speed"``), the
+    path of a study file, or study TOML text. ``set`` holds ``key=value`` overrides of every
+    case (e.g. ``"run.duration_s=2"``). Cases run in parallel inside Rust (``jobs`` threads,
+    default: every core). With ``out`` the study folder ``locodyn study --out`` writes is
+    written too (``resume=True`` keeps its finished cases).
+    """
+    import io
+
+    import pandas as pd
+
+    text = _native.study(
+        os.fspath(spec_or_preset),
+        list(set),
+        jobs,
+        None if out is None else os.fspath(out),
+        resume,
+    )
+    return pd.read_csv(io.StringIO(text))
+

@@ -1,0 +1,615 @@
+//! `locodyn._native`: the extension module behind the `locodyn` Python package.
+//!
+//! It is a thin layer over the library ([`locodyn`]) and its file writers ([`locodyn_io`]):
+//! cases, runs, results, studies and calculators cross the boundary as the library's own
+//! types, and documents (summary, channel descriptions, calculator reports) as the same JSON
+//! the command line writes, so Python and the CLI give the same numbers. Time histories cross
+//! as `bytes` of native-endian f64 that the Python side views with `numpy.frombuffer` (one
+//! copy when the run ends, none per access). Errors become `CaseError` (a `ValueError`),
+//! `NumericalError` (a `RuntimeError`), `OSError` or `KeyboardInterrupt`; a panic in a run is
+//! caught and reported as a `RuntimeError`, never carried across the boundary.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use locodyn::case::Case;
+use locodyn::simulation::{MemorySink, RunOutput, Simulation};
+use locodyn_io::sinks::LoadHistogram;
+use pyo3::exceptions::{PyKeyError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+
+pyo3::create_exception!(
+    _native,
+    CaseError,
+    PyValueError,
+    "A case key, argument or input file is not allowed. Attributes: key (dotted key path or \
+     argument, or None), value (as written), allowed (the allowed range or values, with the \
+     unit), unit (the key's unit, or None)."
+);
+pyo3::create_exception!(
+    _native,
+    NumericalError,
+    PyRuntimeError,
+    "A run stopped by a numerical failure. Attributes: time_s (simulated time of the failure, \
+     s), what (what was detected, naming the component), advice (what to change)."
+);
+
+/// The documented path of a key as `--set` writes it: `defects.0.length_mm` is documented as
+/// `defects[].length_mm`.
+fn documented_path(key: &str) -> String {
+    let mut out = String::new();
+    for part in key.split('.') {
+        if part.parse::<usize>().is_ok() {
+            out.push_str("[]");
+        } else {
+            if !out.is_empty() {
+                out.push('.');
+            }
+            out.push_str(part);
+        }
+    }
+    out
+}
+
+/// The first `` `quoted` `` word of a message: the key a parse error names.
+fn quoted_key(message: &str) -> Option<String> {
+    let start = message.find('`')? + 1;
+    let len = message[start..].find('`')?;
+    Some(message[start..start + len].to_string())
+}
+
+fn case_error(
+    py: Python<'_>,
+    message: String,
+    key: Option<String>,
+    value: Option<String>,
+    allowed: Option<String>,
+) -> PyErr {
+    let unit = key
+        .as_deref()
+        .and_then(|k| locodyn::case::param_doc(&documented_path(k)))
+        .map(|p| p.unit.to_string());
+    let err = CaseError::new_err(message);
+    let v = err.value(py);
+    let _ = v.setattr("key", key);
+    let _ = v.setattr("value", value);
+    let _ = v.setattr("allowed", allowed);
+    let _ = v.setattr("unit", unit);
+    err
+}
+
+/// The Python exception of an error (the kinds of `locodyn_io::kind_of`, with the library
+/// error's fields as attributes).
+fn to_py(py: Python<'_>, err: &anyhow::Error) -> PyErr {
+    let message = format!("{err:#}");
+    for cause in err.chain() {
+        if let Some(e) = cause.downcast_ref::<locodyn::Error>() {
+            return match e {
+                locodyn::Error::InvalidInput { key, value, reason } => case_error(
+                    py,
+                    message,
+                    Some(key.clone()),
+                    Some(value.clone()),
+                    Some(reason.clone()),
+                ),
+                locodyn::Error::Parse(text) => {
+                    case_error(py, message, quoted_key(text), None, None)
+                }
+                locodyn::Error::Numerical {
+                    time_s,
+                    what,
+                    advice,
+                } => {
+                    let err = NumericalError::new_err(message);
+                    let v = err.value(py);
+                    let _ = v.setattr("time_s", *time_s);
+                    let _ = v.setattr("what", what.clone());
+                    let _ = v.setattr("advice", advice.clone());
+                    err
+                }
+                locodyn::Error::Interrupted { .. } => PyKeyboardInterrupt::new_err(message),
+                locodyn::Error::Output(_) => PyOSError::new_err(message),
+            };
+        }
+        if cause.downcast_ref::<locodyn_io::UserError>().is_some() {
+            return case_error(py, message, quoted_key(&cause.to_string()), None, None);
+        }
+    }
+    PyOSError::new_err(message)
+}
+
+fn lib_err(py: Python<'_>, e: locodyn::Error) -> PyErr {
+    to_py(py, &anyhow::Error::new(e))
+}
+
+fn json_err(e: serde_json::Error) -> PyErr {
+    PyRuntimeError::new_err(format!("internal error: JSON: {e}"))
+}
+
+/// A case: every parameter of a run (`locodyn init` writes one with every key documented).
+#[pyclass(module = "locodyn._native", name = "Case")]
+#[derive(Clone)]
+struct PyCase {
+    case: Case,
+    /// Folder that relative paths in the case (a measured irregularity file) start from.
+    base_dir: PathBuf,
+}
+
+#[pymethods]
+impl PyCase {
+    /// A built-in preset: `reference` or `healthy`.
+    #[staticmethod]
+    fn preset(py: Python<'_>, name: &str) -> PyResult<Self> {
+        Ok(PyCase {
+            case: locodyn::case::preset(name).map_err(|e| lib_err(py, e))?,
+            base_dir: PathBuf::from("."),
+        })
+    }
+
+    /// A case from TOML text; relative file paths in it start from `base_dir`.
+    #[staticmethod]
+    #[pyo3(signature = (text, base_dir = None))]
+    fn from_toml(py: Python<'_>, text: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
+        let case = Case::from_toml_str(text, &[]).map_err(|e| lib_err(py, e))?;
+        Ok(PyCase {
+            case,
+            base_dir: base_dir.unwrap_or_else(|| PathBuf::from(".")),
+        })
+    }
+
+    /// Sets the key at a dotted path to a TOML value, exactly as `--set key=value`; the whole
+    /// case is validated again, and on error the case is left unchanged.
+    fn set(&mut self, py: Python<'_>, key: &str, value_toml: &str) -> PyResult<()> {
+        let text = self.case.to_toml_string();
+        self.case = Case::from_toml_str(&text, &[format!("{key}={value_toml}")])
+            .map_err(|e| lib_err(py, e))?;
+        Ok(())
+    }
+
+    /// The value at a dotted key path (`defects.0.length_mm`) as JSON.
+    fn get(&self, py: Python<'_>, key: &str) -> PyResult<String> {
+        let mut node = serde_json::to_value(&self.case).map_err(json_err)?;
+        for part in key.split('.') {
+            let next = match (&node, part.parse::<usize>()) {
+                (serde_json::Value::Array(a), Ok(i)) => a.get(i).cloned(),
+                (serde_json::Value::Object(o), _) => o.get(part).cloned(),
+                _ => None,
+            };
+            node = next.ok_or_else(|| {
+                case_error(
+                    py,
+                    format!("`{key}` is not a key of the case (no `{part}`)"),
+                    Some(key.to_string()),
+                    None,
+                    Some("a key of `locodyn.Case.keys()`".into()),
+                )
+            })?;
+        }
+        serde_json::to_string(&node).map_err(json_err)
+    }
+
+    /// The case as TOML; `commented` adds every key's description, unit, default, range and
+    /// source, as `locodyn init` writes it.
+    #[pyo3(signature = (commented = true))]
+    fn to_toml(&self, commented: bool) -> String {
+        if commented {
+            locodyn::case::commented_toml(&self.case)
+        } else {
+            self.case.to_toml_string()
+        }
+    }
+
+    /// The case name (results go to `out/<name>`).
+    #[getter]
+    fn name(&self) -> String {
+        self.case.name.clone()
+    }
+
+    /// Folder that relative paths in the case start from.
+    #[getter]
+    fn base_dir(&self) -> PathBuf {
+        self.base_dir.clone()
+    }
+
+    /// Notes on deprecated keys the case was read with.
+    fn deprecations(&self) -> Vec<String> {
+        self.case.deprecations()
+    }
+
+    /// Every documented key (key, unit, default, range, source, doc) as JSON.
+    #[staticmethod]
+    fn keys_json() -> PyResult<String> {
+        serde_json::to_string(&locodyn::case::documented_keys()).map_err(json_err)
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.case.to_toml_string() == other.case.to_toml_string()
+    }
+}
+
+/// What a finished run keeps: the run's output with its time history moved into Python
+/// `bytes` (f64, native endian), the bearings' duty-cycle histograms, and the summary.
+#[pyclass(module = "locodyn._native", name = "RunResult", frozen)]
+struct PyRunResult {
+    case: Case,
+    /// The run's output without `time_s` and `data` (they live in `time` and `columns`).
+    out: RunOutput,
+    duty: Vec<(String, LoadHistogram)>,
+    summary_json: String,
+    time: Py<PyBytes>,
+    /// The recorded channels (`out.recorded`), in order: name and samples.
+    columns: Vec<(String, Py<PyBytes>)>,
+}
+
+fn to_bytes(py: Python<'_>, v: &[f64]) -> Py<PyBytes> {
+    let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_ne_bytes()).collect();
+    PyBytes::new(py, &bytes).unbind()
+}
+
+fn from_bytes(b: &[u8]) -> Vec<f64> {
+    b.chunks_exact(8)
+        .map(|c| f64::from_ne_bytes(c.try_into().unwrap_or([0; 8])))
+        .collect()
+}
+
+fn channel_json(c: &locodyn::channels::ChannelDesc) -> serde_json::Value {
+    serde_json::json!({
+        "name": c.name,
+        "unit": c.unit.symbol(),
+        "quantity": c.quantity.label(),
+        "label": c.label(),
+        "entity": format!("{:?}", c.entity),
+    })
+}
+
+#[pymethods]
+impl PyRunResult {
+    /// The summary.json document of the run.
+    fn summary_json(&self) -> String {
+        self.summary_json.clone()
+    }
+
+    /// The recorded channels (the ones `[output]` selects) as JSON: name, unit, quantity,
+    /// label, entity.
+    fn channels_json(&self) -> PyResult<String> {
+        let v: Vec<serde_json::Value> = self
+            .out
+            .recorded
+            .iter()
+            .map(|&i| channel_json(&self.out.channels[i]))
+            .collect();
+        serde_json::to_string(&v).map_err(json_err)
+    }
+
+    /// Every channel of the model with its statistics (mean, rms, max, min from the settle
+    /// time on), recorded or not, as JSON.
+    fn statistics_json(&self) -> PyResult<String> {
+        let v: Vec<serde_json::Value> = self
+            .out
+            .channels
+            .iter()
+            .zip(&self.out.stats)
+            .map(|(c, s)| {
+                let mut j = channel_json(c);
+                j["mean"] = serde_json::json!(s.mean());
+                j["rms"] = serde_json::json!(s.rms());
+                j["max"] = serde_json::json!(s.max);
+                j["min"] = serde_json::json!(s.min);
+                j
+            })
+            .collect();
+        serde_json::to_string(&v).map_err(json_err)
+    }
+
+    /// Sample times, s (f64 bytes).
+    fn time_bytes(&self, py: Python<'_>) -> Py<PyBytes> {
+        self.time.clone_ref(py)
+    }
+
+    /// Samples of a recorded channel (f64 bytes); `KeyError` naming the recorded channels
+    /// otherwise.
+    fn channel_bytes(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyBytes>> {
+        if let Some((_, b)) = self.columns.iter().find(|(n, _)| n == name) {
+            return Ok(b.clone_ref(py));
+        }
+        let known = self.out.channels.iter().any(|c| c.name == name);
+        let recorded: Vec<&str> = self.columns.iter().map(|(n, _)| n.as_str()).collect();
+        Err(PyKeyError::new_err(if known {
+            format!(
+                "channel `{name}` was not recorded: `output.channels` selects {} channels; \
+                 add it there (a glob, e.g. \"*\" for all) before the run",
+                recorded.len()
+            )
+        } else {
+            format!("no channel `{name}`; recorded: {}", recorded.join(", "))
+        }))
+    }
+
+    /// The Welch spectrum of a channel as JSON: frequency_hz, amplitude (unit of the
+    /// channel), psd_per_hz (unit²/Hz), segment_s, segments; `KeyError` when it has none.
+    fn spectrum_json(&self, name: &str) -> PyResult<String> {
+        let Some(sp) = &self.out.spectra else {
+            return Err(PyKeyError::new_err(
+                "the run computed no spectra (output.spectra = false)",
+            ));
+        };
+        let Some(j) = sp
+            .channels
+            .iter()
+            .position(|&i| self.out.channels[i].name == name)
+        else {
+            return Err(PyKeyError::new_err(format!(
+                "no spectrum of `{name}`: spectra are computed for the channels `output.channels` selects"
+            )));
+        };
+        let c = &self.out.channels[sp.channels[j]];
+        serde_json::to_string(&serde_json::json!({
+            "name": c.name,
+            "unit": c.unit.symbol(),
+            "frequency_hz": sp.frequency_hz,
+            "amplitude": sp.amplitude[j],
+            "psd_per_hz": sp.density[j],
+            "segment_s": sp.segment_s,
+            "segments": sp.segments,
+        }))
+        .map_err(json_err)
+    }
+
+    /// The three lives of every motor bearing as JSON (the terminal's life table).
+    fn lives_json(&self) -> PyResult<String> {
+        let v: Vec<serde_json::Value> = self
+            .out
+            .bearings
+            .iter()
+            .map(|b| {
+                serde_json::json!({
+                    "bearing": b.id,
+                    "designation": b.designation,
+                    "l10_lundberg_palmgren_km": b.damage.lundberg_palmgren.life_km(),
+                    "l10_lundberg_palmgren_h": b.damage.lundberg_palmgren.life_hours(),
+                    "l10_iso281_basic_km": b.basic_iso281.life_km(),
+                    "l10_iso281_basic_h": b.basic_iso281.life_hours(),
+                    "lnm_iso281_modified_km": b.damage.iso281.life_km(),
+                    "lnm_iso281_modified_h": b.damage.iso281.life_hours(),
+                })
+            })
+            .collect();
+        serde_json::to_string(&v).map_err(json_err)
+    }
+
+    /// Writes the result folder the command line writes (summary.json, case.toml, the time
+    /// history in each of `formats` — "csv", "parquet" — or the case's `output.time_history`,
+    /// spectra, figures, report.html, duty cycles) to `dir`, which must be absent, empty or an
+    /// earlier locodyn result; returns its path.
+    #[pyo3(signature = (dir, formats = None))]
+    fn write(
+        &self,
+        py: Python<'_>,
+        dir: PathBuf,
+        formats: Option<Vec<String>>,
+    ) -> PyResult<PathBuf> {
+        use locodyn::case::TimeHistoryFormat as F;
+        let formats: Vec<F> = match formats {
+            None => vec![self.case.output.time_history],
+            Some(list) => list
+                .iter()
+                .map(|f| match f.as_str() {
+                    "csv" => Ok(F::Csv),
+                    "parquet" => Ok(F::Parquet),
+                    "none" => Ok(F::None),
+                    other => Err(case_error(
+                        py,
+                        format!("formats: `{other}` is not a time-history format; allowed: csv, parquet, none"),
+                        Some("formats".into()),
+                        Some(other.into()),
+                        Some("csv, parquet, none".into()),
+                    )),
+                })
+                .collect::<PyResult<_>>()?,
+        };
+        let mut out = self.out.clone();
+        out.time_s = from_bytes(self.time.as_bytes(py));
+        out.data = self
+            .columns
+            .iter()
+            .map(|(_, b)| from_bytes(b.as_bytes(py)))
+            .collect();
+        let case = &self.case;
+        let duty = &self.duty;
+        py.detach(|| -> anyhow::Result<PathBuf> {
+            locodyn_io::folder::check_target("dir", &dir, None)?;
+            let staged = locodyn_io::folder::StagedDir::new(&dir)?;
+            let mut first = case.clone();
+            first.output.time_history = formats.first().copied().unwrap_or(F::None);
+            locodyn_io::run::write_results(&staged, &first, &out)?;
+            for &f in formats.iter().skip(1) {
+                let mut other = case.clone();
+                other.output.time_history = f;
+                locodyn_io::run::write_time_history_from_memory(&staged, &other, &out)?;
+            }
+            locodyn_io::run::write_duty_cycles(&staged, case, &out, duty)?;
+            staged.commit()
+        })
+        .map_err(|e| to_py(py, &e))
+    }
+}
+
+/// Polls a worker thread with the GIL released; between polls, checks for Ctrl-C (raising
+/// `stop`) and reports `fraction` to `progress`. Returns the worker's result, or the Python
+/// error that stopped it.
+fn wait_for<T: Send>(
+    py: Python<'_>,
+    worker: std::thread::JoinHandle<T>,
+    stop: &AtomicBool,
+    fraction: &AtomicU64,
+    progress: Option<&Py<PyAny>>,
+) -> PyResult<T> {
+    let mut last = -1.0;
+    let mut pending: Option<PyErr> = None;
+    while !worker.is_finished() {
+        py.detach(|| std::thread::sleep(Duration::from_millis(20)));
+        if pending.is_some() {
+            continue;
+        }
+        if let Err(e) = py.check_signals() {
+            stop.store(true, Ordering::Relaxed);
+            pending = Some(e);
+            continue;
+        }
+        let f = f64::from_bits(fraction.load(Ordering::Relaxed));
+        if let Some(cb) = progress
+            && f > last
+        {
+            last = f;
+            if let Err(e) = cb.call1(py, (f,)) {
+                stop.store(true, Ordering::Relaxed);
+                pending = Some(e);
+            }
+        }
+    }
+    let joined = worker.join();
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    joined.map_err(|p| {
+        let text = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        PyRuntimeError::new_err(format!(
+            "internal error in the simulation (please report it with the case): {text}"
+        ))
+    })
+}
+
+/// Runs a case, keeping the channels `[output]` selects in memory. The GIL is released while
+/// it runs; Ctrl-C stops it with `KeyboardInterrupt`. `progress(fraction)` is called about
+/// every 20 ms while the fraction grows.
+#[pyfunction]
+#[pyo3(signature = (case, progress = None))]
+fn run(py: Python<'_>, case: &PyCase, progress: Option<Py<PyAny>>) -> PyResult<PyRunResult> {
+    let inputs = locodyn_io::case_file::external_inputs(&case.case, &case.base_dir)
+        .map_err(|e| to_py(py, &e))?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let fraction = Arc::new(AtomicU64::new(0));
+    let worker = {
+        let case = case.case.clone();
+        let stop = stop.clone();
+        let fraction = fraction.clone();
+        std::thread::Builder::new()
+            .name("locodyn-run".into())
+            .spawn(move || -> locodyn::Result<_> {
+                let mut sim = Simulation::from_case(&case, &inputs)?;
+                sim.stop = Some(stop);
+                let mut sink = MemorySink::default();
+                let (mut out, duty) = locodyn_io::run::run_into(&mut sim, &mut sink, &mut |f| {
+                    fraction.store(f.to_bits(), Ordering::Relaxed)
+                })?;
+                out.time_s = sink.time_s;
+                out.data = sink.data;
+                Ok((out, duty))
+            })
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot start the run thread: {e}")))?
+    };
+    let (mut out, duty) =
+        wait_for(py, worker, &stop, &fraction, progress.as_ref())?.map_err(|e| lib_err(py, e))?;
+    if let Some(cb) = &progress {
+        cb.call1(py, (1.0,))?;
+    }
+    let summary = locodyn_io::run::summary(&case.case, &out);
+    let summary_json = serde_json::to_string_pretty(&summary).map_err(json_err)?;
+    let time = to_bytes(py, &std::mem::take(&mut out.time_s));
+    let data = std::mem::take(&mut out.data);
+    let columns = out
+        .recorded
+        .iter()
+        .zip(&data)
+        .map(|(&i, d)| (out.channels[i].name.clone(), to_bytes(py, d)))
+        .collect();
+    Ok(PyRunResult {
+        case: case.case.clone(),
+        out,
+        duty,
+        summary_json,
+        time,
+        columns,
+    })
+}
+
+/// Runs a study (a built-in name, a study file path, or study TOML text) with `set`
+/// overrides of its cases, `jobs` cases in parallel; with `out`, into a study folder as
+/// `locodyn study --out` writes it (resumable). Returns the study.csv table text.
+#[pyfunction]
+#[pyo3(signature = (spec, set = Vec::new(), jobs = None, out = None, resume = false))]
+fn study(
+    py: Python<'_>,
+    spec: &str,
+    set: Vec<String>,
+    jobs: Option<usize>,
+    out: Option<PathBuf>,
+    resume: bool,
+) -> PyResult<String> {
+    let spec_text = spec.to_string();
+    py.detach(move || -> anyhow::Result<String> {
+        let study = if spec_text.contains('\n') || spec_text.contains('=') {
+            locodyn::study::parse_study(&spec_text, "(text)", std::path::Path::new("."), &|p| {
+                std::fs::read_to_string(p)
+            })?
+        } else {
+            locodyn_io::study::load_study(&spec_text)?
+        };
+        let plan = locodyn::study::expand(&study, &set, None)?;
+        locodyn_io::study::check_cases(&plan)?;
+        let jobs = jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .max(1);
+        let rows = match out {
+            Some(dir) => {
+                locodyn_io::folder::check_target("out", &dir, Some("manifest.json"))?;
+                let opts = locodyn_io::study::RunOptions {
+                    out: dir,
+                    jobs,
+                    shard: None,
+                    resume,
+                    quiet: true,
+                };
+                locodyn_io::study::run_study(&plan, &opts, &locodyn_io::study::NoProgress)?.rows
+            }
+            None => {
+                let base = plan.base_dir.clone();
+                locodyn::study::run(&plan, jobs, &|c: &Case| {
+                    locodyn_io::case_file::external_inputs(c, &base)
+                        .map_err(|e| locodyn::Error::Parse(format!("{e:#}")))
+                })
+            }
+        };
+        let csv = locodyn_io::study::table_csv(&plan.manifest, &rows)?;
+        Ok(String::from_utf8_lossy(&csv).into_owned())
+    })
+    .map_err(|e| to_py(py, &e))
+}
+
+/// Seconds of wall time since an arbitrary start, for timing the boundary from Python.
+#[pyfunction]
+fn monotonic_s() -> f64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", locodyn::VERSION)?;
+    m.add("CaseError", m.py().get_type::<CaseError>())?;
+    m.add("NumericalError", m.py().get_type::<NumericalError>())?;
+    m.add_class::<PyCase>()?;
+    m.add_class::<PyRunResult>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(monotonic_s, m)?)?;
+    Ok(())
+}
