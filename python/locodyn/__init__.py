@@ -113,7 +113,12 @@ class Case:
     def set(self, key: str, value: Any) -> "Case":
         """Sets ``key`` (a dotted path) to ``value``, exactly as ``--set key=value``; returns
         the case, so calls chain."""
-        self._native.set(key, _toml_value(value))
+        return self.update({key: value})
+
+    def update(self, values: Dict[str, Any]) -> "Case":
+        """Sets several keys at once, validated together (so ``run.duration_s`` and
+        ``run.settle_time_s`` can shrink in one step); returns the case."""
+        self._native.set_many([f"{k}={_toml_value(v)}" for k, v in values.items()])
         return self
 
     def get(self, key: str) -> Any:

@@ -22,7 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 pyo3::create_exception!(
-    _native,
+    locodyn,
     CaseError,
     PyValueError,
     "A case key, argument or input file is not allowed. Attributes: key (dotted key path or \
@@ -30,7 +30,7 @@ pyo3::create_exception!(
      unit), unit (the key's unit, or None)."
 );
 pyo3::create_exception!(
-    _native,
+    locodyn,
     NumericalError,
     PyRuntimeError,
     "A run stopped by a numerical failure. Attributes: time_s (simulated time of the failure, \
@@ -160,12 +160,12 @@ impl PyCase {
         })
     }
 
-    /// Sets the key at a dotted path to a TOML value, exactly as `--set key=value`; the whole
-    /// case is validated again, and on error the case is left unchanged.
-    fn set(&mut self, py: Python<'_>, key: &str, value_toml: &str) -> PyResult<()> {
+    /// Sets keys at dotted paths to TOML values (`key=value` items), exactly as `--set`
+    /// does, all at once; the whole case is validated again, and on error the case is left
+    /// unchanged.
+    fn set_many(&mut self, py: Python<'_>, items: Vec<String>) -> PyResult<()> {
         let text = self.case.to_toml_string();
-        self.case = Case::from_toml_str(&text, &[format!("{key}={value_toml}")])
-            .map_err(|e| lib_err(py, e))?;
+        self.case = Case::from_toml_str(&text, &items).map_err(|e| lib_err(py, e))?;
         Ok(())
     }
 
