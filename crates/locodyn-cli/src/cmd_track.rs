@@ -1,9 +1,8 @@
 //! `locodyn track` subcommands: `irregularity` writes a random sample of a track irregularity
 //! spectrum with its Welch PSD against the target.
 
-use crate::params::check_flag;
+use crate::params::flag_error;
 use locodyn::case::IrregularityCase;
-use locodyn::params::ParamTable;
 use std::fs;
 use std::path::PathBuf;
 
@@ -12,12 +11,10 @@ use clap::builder::{PossibleValue, PossibleValuesParser};
 use clap::{Subcommand, ValueEnum};
 use serde_json::json;
 
-use locodyn::signal::{RunningStats, WelchOptions, decimate_min_max, welch};
-use locodyn::track::irregularity::{
-    FadeIn, FadeShape, IrregularityProfile, IrregularitySpectrum, SampleSettings,
-};
+use locodyn::signal::decimate_min_max;
+use locodyn::track::calculator::{self, IrregularityInput, tidy};
+use locodyn::track::irregularity::{FadeShape, IrregularitySpectrum};
 
-use crate::exit::user_error;
 use crate::plot::{PlotSpec, Scale, Series, line_plot};
 
 /// Arguments of `locodyn track`.
@@ -102,161 +99,33 @@ pub fn run(args: TrackArgs) -> Result<()> {
     }
 }
 
-/// Library setting keys and the flags that set them (longest names first, so that replacing
-/// them in a message never hits a part of another name).
-const FLAGS: [(&str, &str); 6] = [
-    ("fade_in.zero_m", "--fade-zero-m"),
-    ("fade_in.ramp_m", "--fade-ramp-m"),
-    ("min_wavelength_m", "--min-wavelength-m"),
-    ("max_wavelength_m", "--max-wavelength-m"),
-    ("spacing_m", "--spacing-m"),
-    ("length_m", "--length-m"),
-];
-
-/// Re-words a library input error in terms of the command-line flags (exit status 2).
-fn flag_error(err: locodyn::Error) -> anyhow::Error {
-    match err {
-        locodyn::Error::InvalidInput { key, value, reason } => {
-            let rename = |text: &str| {
-                FLAGS
-                    .iter()
-                    .fold(text.to_string(), |t, (k, f)| t.replace(k, f))
-            };
-            user_error(format!(
-                "invalid value for `{}` = {value}: {}",
-                rename(&key),
-                rename(&reason)
-            ))
-        }
-        other => anyhow::Error::new(other),
-    }
-}
-
-/// The Welch segment in samples: a power of two ≥ 4·λ_max/Δx by default, at most `n`.
-fn welch_segment(args: &IrregularityArgs, n: usize) -> Result<usize> {
-    let largest = 1usize << (usize::BITS - 1 - n.leading_zeros());
-    match args.welch_segment_m {
-        None => {
-            let want = (4.0 * args.max_wavelength_m / args.spacing_m).ceil() as usize;
-            Ok(want.next_power_of_two().min(largest).max(2))
-        }
-        Some(seg) => {
-            let samples = (seg / args.spacing_m).round();
-            let max_m = tidy(n as f64 * args.spacing_m);
-            if !(seg.is_finite() && samples >= 8.0 && samples <= n as f64) {
-                return Err(user_error(format!(
-                    "invalid value for `--welch-segment-m` = {seg}: must be at least 8 samples \
-                     ({} m) and at most the analysed sample ({max_m} m)",
-                    tidy(8.0 * args.spacing_m)
-                )));
-            }
-            Ok(samples as usize)
-        }
-    }
-}
-
-/// Rounds a grid position for printing (0.15 rather than 0.15000000000000002).
-fn tidy(x: f64) -> f64 {
-    (x * 1e9).round() / 1e9
-}
-
-fn irregularity(args: IrregularityArgs) -> Result<()> {
-    let spectrum =
-        IrregularitySpectrum::from_key("--spectrum", &args.spectrum).map_err(flag_error)?;
-    // The band shares the definitions of the case keys irregularity.min/max_wavelength_m.
-    for (flag, v, key) in [
-        (
-            "--min-wavelength-m",
-            args.min_wavelength_m,
-            "min_wavelength_m",
-        ),
-        (
-            "--max-wavelength-m",
-            args.max_wavelength_m,
-            "max_wavelength_m",
-        ),
-    ] {
-        check_flag(
-            flag,
-            v,
-            v,
-            IrregularityCase::doc(key),
-            &format!("irregularity.{key}"),
-        )?;
-    }
-    let fade_in = FadeIn {
-        zero_m: args.fade_zero_m,
-        ramp_m: args.fade_ramp_m,
-        shape: match args.fade_shape {
+fn irregularity_input(a: &IrregularityArgs) -> IrregularityInput {
+    IrregularityInput {
+        spectrum: a.spectrum.clone(),
+        length_m: a.length_m,
+        min_wavelength_m: a.min_wavelength_m,
+        max_wavelength_m: a.max_wavelength_m,
+        spacing_m: a.spacing_m,
+        seed: a.seed,
+        fade_zero_m: a.fade_zero_m,
+        fade_ramp_m: a.fade_ramp_m,
+        fade_shape: match a.fade_shape {
             FadeShapeArg::Linear => FadeShape::Linear,
             FadeShapeArg::Cosine => FadeShape::Cosine,
         },
-    };
-    let settings = SampleSettings {
-        length_m: args.length_m,
-        min_wavelength_m: args.min_wavelength_m,
-        max_wavelength_m: args.max_wavelength_m,
-        spacing_m: Some(args.spacing_m),
-        fade_in,
-        seed: args.seed,
-    };
-    let profile = IrregularityProfile::from_spectrum(spectrum, &settings).map_err(flag_error)?;
-    let info = *profile.info().expect("a generated profile has its info");
-    let dx = args.spacing_m;
-    let z = profile.elevations();
+        welch_segment_m: a.welch_segment_m,
+    }
+}
 
-    // Statistics and PSD of the stationary part, after the fade-in.
-    let first = ((fade_in.end_m() / dx) * (1.0 - 1e-12)).ceil().max(0.0) as usize;
-    let analysed = &z[first.min(z.len())..];
-    let stats = RunningStats::from_slice(analysed);
-    let nperseg = welch_segment(&args, analysed.len())?;
-    let psd = welch(analysed, 1.0 / dx, &WelchOptions::new(nperseg)).map_err(flag_error)?;
-    let (band_lo, band_hi) = psd.confidence_factors(0.95).map_err(flag_error)?;
+fn irregularity(args: IrregularityArgs) -> Result<()> {
+    let out = calculator::irregularity(&irregularity_input(&args))
+        .map_err(flag_error::<IrregularityInput>)?;
+    let r = &out.report;
+    let (spectrum, dx) = (out.spectrum, args.spacing_m);
+    let z = &out.elevation_m;
+    let p = &out.psd;
     let (f_min, f_max) = (1.0 / args.max_wavelength_m, 1.0 / args.min_wavelength_m);
-    let tau = std::f64::consts::TAU;
-
-    let summary = json!({
-        "locodyn_version": locodyn::VERSION,
-        "spectrum": spectrum.key(),
-        "description": spectrum.description(),
-        "confidence": spectrum.confidence().tag(),
-        "sign_convention": "elevation positive downward (a dip)",
-        "length_m": args.length_m,
-        "spacing_m": dx,
-        "points": z.len(),
-        "min_wavelength_m": args.min_wavelength_m,
-        "max_wavelength_m": args.max_wavelength_m,
-        "omega_min_rad_per_m": info.omega_min_rad_per_m,
-        "omega_max_rad_per_m": info.omega_max_rad_per_m,
-        "seed": args.seed,
-        "generator": "harmonic superposition A_k = sqrt(2 S dOmega), ChaCha8 phases, inverse FFT",
-        "lines": info.lines,
-        "line_spacing_rad_per_m": info.line_spacing_rad_per_m,
-        "period_m": info.period_m,
-        "fade_in": {
-            "zero_m": fade_in.zero_m,
-            "ramp_m": fade_in.ramp_m,
-            "shape": format!("{:?}", fade_in.shape).to_lowercase(),
-        },
-        "analysed_from_m": tidy(first as f64 * dx),
-        "target_variance_m2": info.target_variance_m2,
-        "target_rms_m": info.target_rms_m(),
-        "sample_rms_m": stats.rms(),
-        "sample_std_m": stats.std(),
-        "sample_mean_m": stats.mean(),
-        "sample_min_m": stats.min(),
-        "sample_max_m": stats.max(),
-        "rms_ratio": stats.rms() / info.target_rms_m(),
-        "welch": {
-            "segment_m": nperseg as f64 * dx,
-            "segment_samples": nperseg,
-            "overlap": 0.5,
-            "window": "hann",
-            "segments": psd.segments,
-            "degrees_of_freedom": psd.degrees_of_freedom,
-            "resolution_cycles_per_m": psd.resolution(),
-        },
-    });
+    let summary = serde_json::to_value(r)?;
 
     crate::output::write_dir_atomically(&args.out, |dir| {
         // sample.csv
@@ -282,18 +151,18 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
         let mut plot_sample = Vec::new();
         let (mut band_f, mut band_target, mut band_low, mut band_high) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for (&f, &d) in psd.frequency.iter().zip(&psd.density).skip(1) {
-            let omega = tau * f;
-            let sample = d / tau; // m²/(cycle/m) → m²/(rad/m)
-            let target = spectrum.psd(omega);
-            let in_band = f >= f_min && f <= f_max;
+        for i in 0..p.spatial_frequency_cycles_per_m.len() {
+            let f = p.spatial_frequency_cycles_per_m[i];
+            let sample = p.sample_psd_m2_per_rad_per_m[i];
+            let target = p.target_psd_m2_per_rad_per_m[i];
+            let in_band = p.in_band[i];
             w.write_record([
                 format!("{f:e}"),
-                format!("{omega:e}"),
+                format!("{:e}", p.wavenumber_rad_per_m[i]),
                 format!("{sample:e}"),
                 format!("{target:e}"),
-                format!("{:e}", band_lo * target),
-                format!("{:e}", band_hi * target),
+                format!("{:e}", p.target_lower_95_m2_per_rad_per_m[i]),
+                format!("{:e}", p.target_upper_95_m2_per_rad_per_m[i]),
                 (in_band as u8).to_string(),
             ])?;
             // Plot in mm²/(rad/m), the unit of most published figures; the sample's leakage
@@ -305,8 +174,8 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
             if in_band {
                 band_f.push(f);
                 band_target.push(target * 1e6);
-                band_low.push(band_lo * target * 1e6);
-                band_high.push(band_hi * target * 1e6);
+                band_low.push(p.target_lower_95_m2_per_rad_per_m[i] * 1e6);
+                band_high.push(p.target_upper_95_m2_per_rad_per_m[i] * 1e6);
             }
         }
         w.flush()?;
@@ -386,59 +255,59 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
         let mut out = summary;
         out["out_dir"] = json!(args.out.display().to_string());
         outln!("{}", serde_json::to_string_pretty(&out)?);
-    } else {
-        let mm = 1e3;
+        return Ok(());
+    }
+    let mm = 1e3;
+    outln!(
+        "spectrum   {} — {} [{}]",
+        r.spectrum,
+        r.description,
+        r.confidence
+    );
+    outln!(
+        "band       {} … {} m ({:.4} … {:.4} rad/m), {} lines, seed {}",
+        r.min_wavelength_m,
+        r.max_wavelength_m,
+        r.omega_min_rad_per_m,
+        r.omega_max_rad_per_m,
+        r.lines,
+        r.seed
+    );
+    outln!(
+        "sample     {} m at {} m ({} points), elevation positive down",
+        r.length_m,
+        dx,
+        r.points
+    );
+    if r.analysed_from_m > 0.0 {
         outln!(
-            "spectrum   {} — {} [{}]",
-            spectrum.key(),
-            spectrum.description(),
-            spectrum.confidence().tag()
-        );
-        outln!(
-            "band       {} … {} m ({:.4} … {:.4} rad/m), {} lines, seed {}",
-            args.min_wavelength_m,
-            args.max_wavelength_m,
-            info.omega_min_rad_per_m,
-            info.omega_max_rad_per_m,
-            info.lines,
-            args.seed
-        );
-        outln!(
-            "sample     {} m at {} m ({} points), elevation positive down",
-            args.length_m,
-            dx,
-            z.len()
-        );
-        if first > 0 {
-            outln!(
-                "fade-in    zero {} m, ramp {} m; statistics from x = {} m",
-                fade_in.zero_m,
-                fade_in.ramp_m,
-                tidy(first as f64 * dx)
-            );
-        }
-        outln!(
-            "RMS        sample {:.4} mm, target √∫S dΩ {:.4} mm (ratio {:.4})",
-            stats.rms() * mm,
-            info.target_rms_m() * mm,
-            stats.rms() / info.target_rms_m()
-        );
-        outln!(
-            "range      {:.3} … {:.3} mm",
-            stats.min() * mm,
-            stats.max() * mm
-        );
-        outln!(
-            "Welch      {} m segments × {}, {:.0} degrees of freedom",
-            tidy(nperseg as f64 * dx),
-            psd.segments,
-            psd.degrees_of_freedom
-        );
-        outln!(
-            "written    {}/{{sample.csv, psd.csv, sample.svg|png, psd.svg|png, summary.json}}",
-            args.out.display()
+            "fade-in    zero {} m, ramp {} m; statistics from x = {} m",
+            r.fade_in.zero_m,
+            r.fade_in.ramp_m,
+            r.analysed_from_m
         );
     }
+    outln!(
+        "RMS        sample {:.4} mm, target √∫S dΩ {:.4} mm (ratio {:.4})",
+        r.sample_rms_m * mm,
+        r.target_rms_m * mm,
+        r.rms_ratio
+    );
+    outln!(
+        "range      {:.3} … {:.3} mm",
+        r.sample_min_m * mm,
+        r.sample_max_m * mm
+    );
+    outln!(
+        "Welch      {} m segments × {}, {:.0} degrees of freedom",
+        tidy(r.welch.segment_m),
+        r.welch.segments,
+        r.welch.degrees_of_freedom
+    );
+    outln!(
+        "written    {}/{{sample.csv, psd.csv, sample.svg|png, psd.svg|png, summary.json}}",
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -534,18 +403,5 @@ mod tests {
         assert!(e.to_string().contains("--spectrum"), "{e}");
         assert!(!out.exists());
         assert_eq!(fs::read_dir(root.path()).unwrap().count(), 0);
-    }
-
-    #[test]
-    fn library_keys_become_flags() {
-        let e = flag_error(locodyn::Error::invalid(
-            "spacing_m",
-            0.2,
-            "must be ≤ min_wavelength_m/4 = 0.125 m",
-        ));
-        let msg = e.to_string();
-        assert!(msg.contains("`--spacing-m` = 0.2"), "{msg}");
-        assert!(msg.contains("--min-wavelength-m/4"), "{msg}");
-        assert_eq!(crate::exit::code_for(&e), 2);
     }
 }

@@ -1,8 +1,7 @@
 //! Calculator flags that are library parameters take their default and their allowed range
 //! from the parameter's one definition (its [`ParamDoc`] and its struct's `Default`).
 
-use anyhow::Result;
-use locodyn::params::{ParamDoc, ParamTable, user_default_f64};
+use locodyn::params::{ParamTable, user_default_f64};
 use serde::Serialize;
 
 use crate::exit::user_error;
@@ -12,20 +11,48 @@ pub fn default_of<T: ParamTable + Default + Serialize>(key: &str) -> f64 {
     user_default_f64::<T>(key)
 }
 
-/// Checks a flag's value `v_key` (already in the unit of case key `key_path`) against the
-/// documented range; the message names the flag, the value as given, the range and the unit.
-pub fn check_flag(
-    flag: &str,
-    given: f64,
-    v_key: f64,
-    doc: &ParamDoc,
-    key_path: &str,
-) -> Result<()> {
-    if v_key.is_finite() && doc.contains(v_key) {
-        return Ok(());
+/// The flag of a calculator input field: `dw_mm` → `--dw-mm`.
+pub fn flag_of(field: &str) -> String {
+    format!("--{}", field.replace('_', "-"))
+}
+
+/// The field names of a calculator input `T` (and of its nested tables), from its serialised
+/// default.
+fn fields_of<T: Serialize + Default>() -> Vec<String> {
+    fn walk(v: &serde_json::Value, out: &mut Vec<String>) {
+        if let serde_json::Value::Object(map) = v {
+            for (k, child) in map {
+                out.push(k.clone());
+                walk(child, out);
+            }
+        }
     }
-    Err(user_error(format!(
-        "invalid {flag} = {given}: must be {} (the range of case key `{key_path}`)",
-        doc.range_text()
-    )))
+    let mut out = Vec::new();
+    walk(
+        &serde_json::to_value(T::default()).unwrap_or_default(),
+        &mut out,
+    );
+    out
+}
+
+/// A calculator's input error worded in its flags (exit status 2): the key and every
+/// backticked field of `T` in the reason become flags (`` `dw_mm` `` → `--dw-mm`); other
+/// backticked names (case keys) stay. Other errors pass through with their own status.
+pub fn flag_error<T: Serialize + Default>(err: locodyn::Error) -> anyhow::Error {
+    match err {
+        locodyn::Error::InvalidInput { key, value, reason } => {
+            let fields = fields_of::<T>();
+            let mut reason = reason;
+            for f in &fields {
+                reason = reason.replace(&format!("`{f}`"), &flag_of(f));
+            }
+            let name = if fields.contains(&key) {
+                flag_of(&key)
+            } else {
+                format!("`{key}`")
+            };
+            user_error(format!("invalid {name} = {value}: {reason}"))
+        }
+        other => anyhow::Error::new(other),
+    }
 }

@@ -11,7 +11,7 @@ use super::BearingGeometry;
 
 /// Defect-frequency factors per unit shaft (inner-ring) frequency, outer ring fixed,
 /// dimensionless (the form catalogues print).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct KinematicFactors {
     /// Cage (fundamental train) frequency FTF / f_i = (1 − γ)/2.
     pub ftf: f64,

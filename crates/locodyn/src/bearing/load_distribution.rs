@@ -49,7 +49,8 @@ pub fn iso16281_roller_stiffness(length_m: f64) -> f64 {
 }
 
 /// Which roller stiffness K_e to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum StiffnessModel {
     /// ISO/TS 16281: 35 948·L_we^(8/9) N/mm^(10/9) (the value of the docs/bearing.md §5.4 table).
     #[default]

@@ -1,6 +1,7 @@
 //! Rolling bearings: geometry, ratings (ISO 281, ISO 76), kinematics, static load distribution,
 //! and the roller–cage dynamics model of the traction motor bearing.
 
+pub mod calculator;
 pub mod dynamics;
 pub mod dynamics_params;
 pub mod geometry;

@@ -217,7 +217,8 @@ pub fn estimate_from_envelope(
 }
 
 /// ISO 5753-1 radial internal clearance groups.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ClearanceClass {
     /// Smaller than normal.
     C2,

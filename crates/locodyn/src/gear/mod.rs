@@ -23,6 +23,7 @@
 //! # Ok::<(), locodyn::Error>(())
 //! ```
 
+pub mod calculator;
 pub mod geometry;
 pub mod mesh;
 pub mod params;

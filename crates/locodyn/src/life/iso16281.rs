@@ -17,7 +17,8 @@ use crate::bearing::load_distribution::{LINE_CONTACT_EXPONENT, iso16281_roller_s
 use crate::{Error, Result};
 
 /// Roller profile (crowning drop p(x) from the roller's generatrix).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum RollerProfile {
     /// ISO/TS 16281 default logarithmic profile: p(x) = 0.00035·D_we·ln[1/(1 − (2x/L_we)²)] for
     /// L_we ≤ 2.5·D_we; longer rollers get a flat centre of L_we − 2.5·D_we and logarithmic ends

@@ -116,7 +116,8 @@ pub fn viscosity_ratio(
 }
 
 /// Contamination level of the ISO 281 guide table (docs/bearing.md §1.10, MESYS manual).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Cleanliness {
     /// Particles of the size of the film thickness, laboratory conditions.
     Extreme,

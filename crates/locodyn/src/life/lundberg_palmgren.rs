@@ -24,7 +24,8 @@ pub const STATIONARY_RING_EXPONENT: f64 = 4.5;
 pub const WEIBULL_SLOPE: f64 = 9.0 / 8.0;
 
 /// Which ring rotates relative to the (space-fixed) load.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum RotatingRing {
     /// Inner ring rotates (traction motor rotor): inner raceway exponent 4, outer 4.5.
     #[default]

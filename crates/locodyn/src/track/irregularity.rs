@@ -514,7 +514,8 @@ fn gauss_legendre_5(g: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
 }
 
 /// Shape of the fade-in ramp.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum FadeShape {
     /// Linear ramp from 0 to 1 (the MATLAB generator's choice; a kink at both ends).
     Linear,

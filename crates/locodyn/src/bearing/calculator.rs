@@ -1,0 +1,1471 @@
+//! The bearing calculators (`locodyn bearing rating | life | presets`, and the Python package):
+//! one typed input per calculator, deserialised with documented defaults and validated with
+//! errors that name the input field (in backticks inside a reason), and one typed report whose
+//! JSON is what `--json` prints.
+//!
+//! Sizes are in mm and loads in N, as catalogues print them; every field name carries its unit.
+//! Non-finite numbers (an infinite life without damage) serialise as JSON `null`.
+
+use serde::{Deserialize, Serialize};
+
+use super::BearingGeometry;
+use super::kinematics::{BearingFrequencies, KinematicFactors};
+use super::load_distribution::{StaticLoadDistribution, StiffnessModel};
+use super::presets::{self, BearingPreset, Clearance, ClearanceClass};
+use super::rating::Ratings;
+use crate::case::{InlineBearingGeometry, MotorBearingsParams};
+use crate::life::iso281::{
+    Cleanliness, Contamination, Iso281Life, Iso281Params, Lubrication, life_hours,
+    reference_viscosity_mm2_s,
+};
+use crate::life::iso16281::{
+    Iso16281, Iso16281Options, Iso16281Result, RollerProfile, modified_reference_life_mrev,
+};
+use crate::life::lundberg_palmgren::{LundbergPalmgren, RotatingRing};
+use crate::life::miner::{DamageAccumulator, DutyCycle};
+use crate::params::{ParamDoc, ParamTable, user_default_f64};
+use crate::{Error, Result};
+
+/// Largest load a calculator accepts, N (a locomotive motor bearing sees tens of kN).
+pub const MAX_LOAD_N: f64 = 1e8;
+/// Largest ring speed a calculator accepts, r/min.
+pub const MAX_SPEED_RPM: f64 = 100_000.0;
+
+/// Which bearing: a preset, or its internal geometry (Z, D_w, L_we, D_pw at least).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BearingInput {
+    /// Preset name, e.g. `NU214EG15` ([`presets::preset_names`]); excludes the geometry fields.
+    pub preset: Option<String>,
+    /// Number of rollers per row Z, count (3..=200).
+    pub z: Option<usize>,
+    /// Roller diameter D_we, mm.
+    pub dw_mm: Option<f64>,
+    /// Effective roller contact length L_we, mm.
+    pub lwe_mm: Option<f64>,
+    /// Overall roller length L_w, mm (default: L_we).
+    pub lw_mm: Option<f64>,
+    /// Pitch diameter of the roller set D_pw, mm.
+    pub dpw_mm: Option<f64>,
+    /// Number of roller rows i, count (1..=8; default 1).
+    pub rows: usize,
+    /// Nominal contact angle α, degrees (0 ≤ α < 45; 0 for NU/NJ/N; default 0).
+    pub contact_angle_deg: f64,
+    /// Bore diameter d, mm (needed with `clearance_class` when no preset is given).
+    pub bore_mm: Option<f64>,
+    /// Diametral radial operating clearance, µm (default 0).
+    pub clearance_um: Option<f64>,
+    /// ISO 5753-1 radial clearance group (unmounted, mid value of the range for the bore).
+    pub clearance_class: Option<ClearanceClass>,
+}
+
+impl Default for BearingInput {
+    fn default() -> Self {
+        BearingInput {
+            preset: None,
+            z: None,
+            dw_mm: None,
+            lwe_mm: None,
+            lw_mm: None,
+            dpw_mm: None,
+            rows: InlineBearingGeometry::default().rows,
+            contact_angle_deg: 0.0,
+            bore_mm: None,
+            clearance_um: None,
+            clearance_class: None,
+        }
+    }
+}
+
+impl BearingInput {
+    /// The input for a preset, zero clearance.
+    pub fn preset(name: &str) -> Self {
+        BearingInput {
+            preset: Some(name.to_string()),
+            ..Default::default()
+        }
+    }
+}
+
+/// A bearing resolved from a [`BearingInput`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedBearing {
+    /// The designation of a preset, or the geometry in words.
+    pub label: String,
+    /// The preset, if one was named.
+    pub preset: Option<&'static BearingPreset>,
+    /// The internal geometry (SI).
+    pub geometry: BearingGeometry,
+}
+
+/// Range check of `field` against the documentation of a case key (one definition per
+/// parameter): the reason names the range, its unit and the case key.
+fn check_doc(field: &str, v: f64, doc: &ParamDoc, key_path: &str) -> Result<()> {
+    if v.is_finite() && doc.contains(v) {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        field,
+        readable(v),
+        format!(
+            "must be {} (the range of case key `{key_path}`)",
+            doc.range_text()
+        ),
+    ))
+}
+
+/// A number as people read it: 1e300 rather than three hundred digits.
+fn readable(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
+/// Range check of a geometry field against the inline geometry table of the case.
+fn check_geometry(field: &str, v: f64, key: &str) -> Result<()> {
+    check_doc(
+        field,
+        v,
+        InlineBearingGeometry::doc(key),
+        &format!("vehicle.locomotive.motor_bearings.<end>.{key}"),
+    )
+}
+
+fn missing(field: &str) -> Error {
+    Error::invalid(
+        field,
+        "(none)",
+        "give `preset` or the geometry `z`, `dw_mm`, `lwe_mm`, `dpw_mm`",
+    )
+}
+
+impl BearingInput {
+    /// Validates the input and resolves the bearing.
+    pub fn resolve(&self) -> Result<ResolvedBearing> {
+        if let Some(b) = self.bore_mm
+            && !(b.is_finite() && b > 0.0 && b <= 5000.0)
+        {
+            return Err(Error::invalid(
+                "bore_mm",
+                b,
+                "bore diameter must be in (0, 5000] mm",
+            ));
+        }
+        if let Some(um) = self.clearance_um {
+            check_geometry("clearance_um", um, "diametral_clearance_um")?;
+        }
+        if let Some(name) = &self.preset {
+            if self.z.is_some()
+                || self.dw_mm.is_some()
+                || self.lwe_mm.is_some()
+                || self.lw_mm.is_some()
+                || self.dpw_mm.is_some()
+            {
+                return Err(Error::invalid(
+                    "preset",
+                    name,
+                    "a preset excludes the geometry `z`, `dw_mm`, `lwe_mm`, `lw_mm`, `dpw_mm`",
+                ));
+            }
+            let p = presets::preset(name).ok_or_else(|| {
+                Error::invalid(
+                    "preset",
+                    name,
+                    format!(
+                        "unknown bearing; known presets: {}",
+                        presets::preset_names().join(", ")
+                    ),
+                )
+            })?;
+            let bore = self.bore_mm.unwrap_or(p.bore_mm);
+            let c = self.clearance_m(Some(bore))?;
+            let geometry = p.geometry_with_clearance_m(c).map_err(|e| {
+                Error::invalid("clearance_um", c * 1e6, format!("with preset {name}: {e}"))
+            })?;
+            return Ok(ResolvedBearing {
+                label: p.designation.to_string(),
+                preset: Some(p),
+                geometry,
+            });
+        }
+        let z = self.z.ok_or_else(|| missing("z"))?;
+        let dw = self.dw_mm.ok_or_else(|| missing("dw_mm"))?;
+        let lwe = self.lwe_mm.ok_or_else(|| missing("lwe_mm"))?;
+        let dpw = self.dpw_mm.ok_or_else(|| missing("dpw_mm"))?;
+        check_geometry("z", z as f64, "roller_count")?;
+        check_geometry("rows", self.rows as f64, "rows")?;
+        check_geometry("dw_mm", dw, "roller_diameter_mm")?;
+        check_geometry("lwe_mm", lwe, "effective_length_mm")?;
+        check_geometry("dpw_mm", dpw, "pitch_diameter_mm")?;
+        let lw = self.lw_mm.unwrap_or(lwe);
+        check_geometry("lw_mm", lw, "roller_length_mm")?;
+        if lw < lwe {
+            return Err(Error::invalid(
+                "lw_mm",
+                lw,
+                format!("the overall roller length must be ≥ `lwe_mm` = {lwe} mm"),
+            ));
+        }
+        if dpw <= dw {
+            return Err(Error::invalid(
+                "dpw_mm",
+                dpw,
+                format!("the pitch diameter must exceed the roller diameter `dw_mm` = {dw} mm"),
+            ));
+        }
+        // Neighbouring rollers on the pitch circle are D_pw·sin(π/Z) apart (centre to centre);
+        // closer than D_w they would overlap.
+        let spacing = dpw * (std::f64::consts::PI / z as f64).sin();
+        if spacing <= dw {
+            return Err(Error::invalid(
+                "z",
+                z,
+                format!(
+                    "{z} rollers of `dw_mm` = {dw} mm do not fit on the pitch circle `dpw_mm` = \
+                     {dpw} mm (centre spacing {spacing:.3} mm ≤ D_w); at most {} rollers fit",
+                    max_rollers(dw, dpw)
+                ),
+            ));
+        }
+        let alpha = self.contact_angle_deg;
+        if !(alpha.is_finite() && (0.0..45.0).contains(&alpha)) {
+            return Err(Error::invalid(
+                "contact_angle_deg",
+                alpha,
+                "must be in [0, 45) degrees",
+            ));
+        }
+        if let Some(b) = self.bore_mm
+            && b >= dpw - dw
+        {
+            return Err(Error::invalid(
+                "bore_mm",
+                b,
+                format!(
+                    "the bore must be smaller than the inner raceway diameter `dpw_mm` − \
+                     `dw_mm` = {} mm",
+                    dpw - dw
+                ),
+            ));
+        }
+        let c = self.clearance_m(self.bore_mm)?;
+        let geometry = BearingGeometry::from_mm(z, self.rows, dw, lw, lwe, dpw, alpha, c * 1e3)?;
+        Ok(ResolvedBearing {
+            label: format!("Z={z} Dw={dw} mm Lwe={lwe} mm Dpw={dpw} mm i={}", self.rows),
+            preset: None,
+            geometry,
+        })
+    }
+
+    /// Diametral clearance, m: as given, from the clearance class and the bore, or 0.
+    fn clearance_m(&self, bore_mm: Option<f64>) -> Result<f64> {
+        if let (Some(_), Some(_)) = (self.clearance_um, self.clearance_class) {
+            return Err(Error::invalid(
+                "clearance_um",
+                self.clearance_um.unwrap_or(0.0),
+                "give either `clearance_um` or `clearance_class`, not both",
+            ));
+        }
+        if let Some(um) = self.clearance_um {
+            return Ok(um * 1e-6);
+        }
+        match self.clearance_class {
+            None => Ok(0.0),
+            Some(c) => {
+                let bore = bore_mm.ok_or_else(|| {
+                    Error::invalid(
+                        "clearance_class",
+                        c,
+                        "needs the bore: give `bore_mm` (mm) or `preset`",
+                    )
+                })?;
+                Clearance::Class(c).resolve_m(bore).map_err(|e| {
+                    Error::invalid(
+                        "clearance_class",
+                        c,
+                        format!("with bore d = {bore} mm: {e}"),
+                    )
+                })
+            }
+        }
+    }
+}
+
+/// The most rollers of diameter `dw` that fit on pitch diameter `dpw` without overlapping.
+fn max_rollers(dw: f64, dpw: f64) -> usize {
+    if dw >= dpw {
+        return 0;
+    }
+    (std::f64::consts::PI / (dw / dpw).asin()).ceil() as usize - 1
+}
+
+/// The ISO 281 rating of a resolved bearing; an out-of-table γ names the sizes to change.
+fn ratings_of(b: &ResolvedBearing) -> Result<Ratings> {
+    Ratings::from_geometry(&b.geometry).map_err(|e| {
+        Error::invalid(
+            "dw_mm",
+            b.geometry.roller_diameter_mm(),
+            format!(
+                "ISO 281 rating of {}: {e}; γ = D_w·cos α/D_pw must be 0.01..0.30 \
+                 (change `dw_mm` or `dpw_mm`)",
+                b.label
+            ),
+        )
+    })
+}
+
+/// A value rounded to 4 decimals for display (mm from m loses the last bits).
+fn r4(v: f64) -> f64 {
+    (v * 1e4).round() / 1e4
+}
+
+/// The internal geometry as reported (mm, degrees, µm; rounded to 4 decimals).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeometryReport {
+    /// Rollers per row Z.
+    pub roller_count: usize,
+    /// Roller rows i.
+    pub rows: usize,
+    /// D_we, mm.
+    pub roller_diameter_mm: f64,
+    /// L_w, mm.
+    pub roller_length_mm: f64,
+    /// L_we, mm.
+    pub effective_length_mm: f64,
+    /// D_pw, mm.
+    pub pitch_diameter_mm: f64,
+    /// α, degrees.
+    pub contact_angle_deg: f64,
+    /// Diametral operating clearance, µm.
+    pub diametral_clearance_um: f64,
+}
+
+impl GeometryReport {
+    /// The report of a geometry.
+    pub fn new(g: &BearingGeometry) -> Self {
+        GeometryReport {
+            roller_count: g.roller_count,
+            rows: g.rows,
+            roller_diameter_mm: r4(g.roller_diameter_mm()),
+            roller_length_mm: r4(g.roller_length_m * 1e3),
+            effective_length_mm: r4(g.effective_length_mm()),
+            pitch_diameter_mm: r4(g.pitch_diameter_mm()),
+            contact_angle_deg: r4(g.contact_angle_rad.to_degrees()),
+            diametral_clearance_um: r4(g.diametral_clearance_m * 1e6),
+        }
+    }
+}
+
+/// A preset as listed by `bearing presets`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PresetReport {
+    /// Lookup name.
+    pub name: &'static str,
+    /// Designation as printed.
+    pub designation: &'static str,
+    /// Bore d, mm.
+    pub bore_mm: f64,
+    /// Outside diameter D, mm.
+    pub outside_diameter_mm: f64,
+    /// Width B, mm.
+    pub width_mm: f64,
+    /// Catalogue C_r, N (null for estimates).
+    pub catalogue_dynamic_rating_n: Option<f64>,
+    /// Catalogue C_0r, N.
+    pub catalogue_static_rating_n: Option<f64>,
+    /// Catalogue C_u, N.
+    pub catalogue_fatigue_limit_n: Option<f64>,
+    /// Allowable speed with grease, r/min.
+    pub speed_limit_grease_rpm: Option<f64>,
+    /// Whether the internal geometry is an estimate.
+    pub estimate: bool,
+    /// Where the numbers come from.
+    pub source: &'static str,
+}
+
+impl PresetReport {
+    /// The report of a preset.
+    pub fn new(p: &'static BearingPreset) -> Self {
+        PresetReport {
+            name: p.name,
+            designation: p.designation,
+            bore_mm: p.bore_mm,
+            outside_diameter_mm: p.outside_diameter_mm,
+            width_mm: p.width_mm,
+            catalogue_dynamic_rating_n: p.catalogue_dynamic_n,
+            catalogue_static_rating_n: p.catalogue_static_n,
+            catalogue_fatigue_limit_n: p.catalogue_fatigue_limit_n,
+            speed_limit_grease_rpm: p.speed_limit_grease_rpm,
+            estimate: p.estimate,
+            source: p.source,
+        }
+    }
+}
+
+/// Every preset, in the order of [`presets::PRESETS`].
+pub fn preset_list() -> Vec<PresetReport> {
+    presets::PRESETS.iter().map(PresetReport::new).collect()
+}
+
+/// Input of `bearing rating`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RatingInput {
+    /// The bearing.
+    pub bearing: BearingInput,
+    /// Inner-ring speed for the frequencies in Hz, r/min (optional; (0, 100000]).
+    pub speed_rpm: Option<f64>,
+}
+
+/// Characteristic frequencies at a speed, Hz.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrequenciesReport {
+    /// Inner-ring speed, r/min.
+    pub speed_rpm: f64,
+    /// Shaft frequency, Hz.
+    pub shaft: f64,
+    /// Cage frequency, Hz.
+    pub ftf: f64,
+    /// Outer-race pass frequency, Hz.
+    pub bpfo: f64,
+    /// Inner-race pass frequency, Hz.
+    pub bpfi: f64,
+    /// Roller spin frequency, Hz.
+    pub bsf: f64,
+    /// Roller defect frequency 2·BSF, Hz.
+    pub two_bsf: f64,
+}
+
+/// Report of `bearing rating`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RatingReport {
+    /// Designation or geometry in words.
+    pub bearing: String,
+    /// The geometry.
+    pub geometry: GeometryReport,
+    /// γ = D_w·cos α/D_pw, dimensionless.
+    pub gamma: f64,
+    /// ISO 281 f_c, dimensionless.
+    pub fc: f64,
+    /// C_r (ISO 281, b_m = 1.1), N.
+    pub dynamic_rating_n: f64,
+    /// C_0r (ISO 76), N.
+    pub static_rating_n: f64,
+    /// C_u (ISO 281 Annex B), N.
+    pub fatigue_limit_n: f64,
+    /// Kinematic factors per shaft frequency (outer ring fixed, pure rolling), dimensionless.
+    pub factors_per_shaft_frequency: KinematicFactors,
+    /// The preset, if one was named.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<PresetReport>,
+    /// Frequencies at `speed_rpm`, if given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequencies_hz: Option<FrequenciesReport>,
+}
+
+fn check_speed(field: &str, n: f64) -> Result<()> {
+    if n.is_finite() && n > 0.0 && n <= MAX_SPEED_RPM {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            n,
+            format!("must be in (0, {MAX_SPEED_RPM}] r/min"),
+        ))
+    }
+}
+
+/// `bearing rating`: ISO 281 C_r, ISO 76 C_0r, ISO 281 Annex B C_u and the kinematic factors.
+pub fn rating(input: &RatingInput) -> Result<RatingReport> {
+    let b = input.bearing.resolve()?;
+    let r = ratings_of(&b)?;
+    if let Some(n) = input.speed_rpm {
+        check_speed("speed_rpm", n)?;
+    }
+    let report = RatingReport {
+        bearing: b.label.clone(),
+        geometry: GeometryReport::new(&b.geometry),
+        gamma: r.gamma,
+        fc: r.fc,
+        dynamic_rating_n: r.dynamic_n,
+        static_rating_n: r.static_n,
+        fatigue_limit_n: r.fatigue_limit_n,
+        factors_per_shaft_frequency: KinematicFactors::from_geometry(&b.geometry),
+        preset: b.preset.map(PresetReport::new),
+        frequencies_hz: input.speed_rpm.map(|n| {
+            let f = BearingFrequencies::new(&b.geometry, n / 60.0, 0.0);
+            FrequenciesReport {
+                speed_rpm: n,
+                shaft: n / 60.0,
+                ftf: f.cage_hz,
+                bpfo: f.bpfo_hz,
+                bpfi: f.bpfi_hz,
+                bsf: f.bsf_hz,
+                two_bsf: 2.0 * f.bsf_hz,
+            }
+        }),
+    };
+    finite_report(&report)?;
+    Ok(report)
+}
+
+/// A last guard: a report must not hide a non-finite number behind JSON `null` where a finite
+/// one is expected (the geometry checks should make this unreachable).
+fn finite_report(r: &RatingReport) -> Result<()> {
+    for (name, v) in [
+        ("dynamic_rating_n", r.dynamic_rating_n),
+        ("static_rating_n", r.static_rating_n),
+        ("fatigue_limit_n", r.fatigue_limit_n),
+        ("fc", r.fc),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::invalid(
+                "dw_mm",
+                r.geometry.roller_diameter_mm,
+                format!("the geometry gives {name} = {v}; check the sizes"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// How e_C follows from the cleanliness level.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LubricationKind {
+    /// e_C from the ISO 281 Annex A grease formula (depends on κ and D_pw).
+    #[default]
+    Grease,
+    /// e_C as the middle of the ISO 281 guide range for the cleanliness level.
+    Oil,
+}
+
+/// Input of `bearing life`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LifeInput {
+    /// The bearing.
+    pub bearing: BearingInput,
+    /// Constant radial load F_r, N ((0, 1e8]; P = F_r for α = 0). Needed by [`life`].
+    pub radial_load_n: Option<f64>,
+    /// Constant inner-ring speed relative to the outer ring, r/min ((0, 100000]). Needed by
+    /// [`life`].
+    pub speed_rpm: Option<f64>,
+    /// Vehicle speed for the life mileage of a load history, km/h ((0, 1000]; optional).
+    pub vehicle_speed_kmh: Option<f64>,
+    /// Load bins of a load history's duty cycle, count (1..=10000; default 20).
+    pub duty_cycle_bins: usize,
+    /// Kinematic viscosity of the (base) oil at operating temperature, mm²/s; enables a_ISO and
+    /// L_nm (default none: a_ISO = 1).
+    pub viscosity_mm2s: Option<f64>,
+    /// Contamination level for e_C (default normal).
+    pub cleanliness: Cleanliness,
+    /// How e_C follows from the cleanliness level (default grease).
+    pub lubrication: LubricationKind,
+    /// Contamination factor e_C given directly, dimensionless (0..=1); overrides `cleanliness`.
+    pub ec: Option<f64>,
+    /// Effective EP additives (ISO 281 rule: κ < 1 → κ = 1, a_ISO ≤ 3; default false).
+    pub ep_additives: bool,
+    /// Reliability for a_1, % (default: the case key's default).
+    pub reliability_percent: f64,
+    /// Lundberg–Palmgren capacity factor λ, dimensionless (default: the case key's default).
+    pub lambda: f64,
+    /// Roller stiffness model of the load distribution (default ISO/TS 16281).
+    pub stiffness: StiffnessModel,
+    /// Ring that rotates relative to the load (default inner).
+    pub rotating: RotatingRing,
+    /// ISO/TS 16281 laminae per roller, count (1..=1000; default 30).
+    pub laminae: usize,
+    /// ISO/TS 16281 roller profile (default logarithmic).
+    pub profile: RollerProfile,
+    /// ISO/TS 16281 misalignment of the inner ring in the load plane, mrad (|Θ| ≤ 10; default 0).
+    pub tilt_mrad: f64,
+}
+
+impl Default for LifeInput {
+    fn default() -> Self {
+        LifeInput {
+            bearing: BearingInput::default(),
+            radial_load_n: None,
+            speed_rpm: None,
+            vehicle_speed_kmh: None,
+            duty_cycle_bins: 20,
+            viscosity_mm2s: None,
+            cleanliness: Cleanliness::Normal,
+            lubrication: LubricationKind::Grease,
+            ec: None,
+            ep_additives: false,
+            reliability_percent: user_default_f64::<MotorBearingsParams>("reliability_percent"),
+            lambda: user_default_f64::<MotorBearingsParams>("lundberg_palmgren_lambda"),
+            stiffness: StiffnessModel::Iso16281,
+            rotating: RotatingRing::Inner,
+            laminae: 30,
+            profile: RollerProfile::Logarithmic,
+            tilt_mrad: 0.0,
+        }
+    }
+}
+
+/// Everything of a life calculation that does not depend on the load.
+#[derive(Debug, Clone)]
+pub struct LifeSetup {
+    /// The bearing.
+    pub bearing: ResolvedBearing,
+    /// Its ratings.
+    pub ratings: Ratings,
+    /// ISO 281 inputs.
+    pub iso_params: Iso281Params,
+    /// Lundberg–Palmgren model.
+    pub lp: LundbergPalmgren,
+    /// Static load distribution (roller loads from the resultant).
+    pub dist: StaticLoadDistribution,
+    /// ISO/TS 16281 model.
+    pub ts: Iso16281,
+}
+
+/// Range check of a field that is a key of `vehicle.locomotive.motor_bearings`.
+fn bearing_key(field: &str, v: f64, key: &str) -> Result<()> {
+    check_doc(
+        field,
+        v,
+        MotorBearingsParams::doc(key),
+        &format!("vehicle.locomotive.motor_bearings.{key}"),
+    )
+}
+
+impl LifeInput {
+    /// Validates everything but the load and builds the life models.
+    pub fn setup(&self) -> Result<LifeSetup> {
+        let bearing = self.bearing.resolve()?;
+        let ratings = ratings_of(&bearing)?;
+        let g = bearing.geometry.clone();
+        bearing_key(
+            "reliability_percent",
+            self.reliability_percent,
+            "reliability_percent",
+        )?;
+        bearing_key("lambda", self.lambda, "lundberg_palmgren_lambda")?;
+        if !(1..=1000).contains(&self.laminae) {
+            return Err(Error::invalid(
+                "laminae",
+                self.laminae,
+                "must be 1..=1000 laminae per roller",
+            ));
+        }
+        if !(self.tilt_mrad.is_finite() && self.tilt_mrad.abs() <= 10.0) {
+            return Err(Error::invalid(
+                "tilt_mrad",
+                self.tilt_mrad,
+                "misalignment must be in [-10, 10] mrad",
+            ));
+        }
+        if !(1..=10_000).contains(&self.duty_cycle_bins) {
+            return Err(Error::invalid(
+                "duty_cycle_bins",
+                self.duty_cycle_bins,
+                "must be 1..=10000 load bins",
+            ));
+        }
+        if let Some(v) = self.vehicle_speed_kmh
+            && !(v.is_finite() && v > 0.0 && v <= 1000.0)
+        {
+            return Err(Error::invalid(
+                "vehicle_speed_kmh",
+                v,
+                "must be in (0, 1000] km/h",
+            ));
+        }
+        if self.ec.is_some() && self.viscosity_mm2s.is_none() {
+            return Err(Error::invalid(
+                "ec",
+                self.ec.unwrap_or_default(),
+                "needs `viscosity_mm2s` (a_ISO needs the viscosity ratio κ)",
+            ));
+        }
+        let lubrication = match self.viscosity_mm2s {
+            None => None,
+            Some(nu) => {
+                bearing_key("viscosity_mm2s", nu, "viscosity_mm2_s")?;
+                let contamination = match self.ec {
+                    Some(ec) => {
+                        bearing_key("ec", ec, "contamination_factor")?;
+                        Contamination::Value(ec)
+                    }
+                    None => match self.lubrication {
+                        LubricationKind::Grease if self.cleanliness != Cleanliness::Extreme => {
+                            Contamination::Grease(self.cleanliness.grease_condition())
+                        }
+                        _ => Contamination::Guide(self.cleanliness),
+                    },
+                };
+                Some(Lubrication {
+                    viscosity_mm2_s: nu,
+                    contamination,
+                    ep_additives: self.ep_additives,
+                })
+            }
+        };
+        let iso_params = Iso281Params {
+            dynamic_rating_n: ratings.dynamic_n,
+            fatigue_limit_n: ratings.fatigue_limit_n,
+            pitch_diameter_mm: g.pitch_diameter_mm(),
+            reliability_percent: self.reliability_percent,
+            lubrication,
+        };
+        let lp = LundbergPalmgren::new(&g, self.lambda, self.rotating)?;
+        let dist = StaticLoadDistribution::from_model(&g, self.stiffness)?;
+        let opts = Iso16281Options {
+            laminae: self.laminae,
+            profile: self.profile,
+            tilt_rad: self.tilt_mrad * 1e-3,
+            rotating: self.rotating,
+            ..Default::default()
+        };
+        let ts = Iso16281::new(&g, ratings.dynamic_n, &opts)?;
+        Ok(LifeSetup {
+            bearing,
+            ratings,
+            iso_params,
+            lp,
+            dist,
+            ts,
+        })
+    }
+}
+
+/// ISO 281 part of a constant-load life.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Iso281Report {
+    /// Equivalent load P = F_r, N.
+    pub equivalent_load_n: f64,
+    /// Basic rating life L_10 = (C/P)^(10/3), Mrev.
+    pub l10_mrev: f64,
+    /// L_10 in hours at the speed, h.
+    pub l10h_h: f64,
+    /// Reliability factor a_1, dimensionless.
+    pub a1: f64,
+    /// Reference viscosity ν_1, mm²/s.
+    pub reference_viscosity_mm2s: f64,
+    /// Viscosity ratio κ (null without lubrication), dimensionless.
+    pub kappa: Option<f64>,
+    /// Contamination factor e_C (null without lubrication), dimensionless.
+    pub ec: Option<f64>,
+    /// Life modification factor a_ISO (null without lubrication), dimensionless.
+    pub a_iso: Option<f64>,
+    /// Modified life L_nm = a_1·a_ISO·L_10, Mrev.
+    pub lnm_mrev: f64,
+    /// L_nm in hours, h.
+    pub lnm_h: f64,
+}
+
+/// Lundberg–Palmgren part of a constant-load life.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LundbergPalmgrenReport {
+    /// Capacity factor λ, dimensionless.
+    pub lambda: f64,
+    /// Inner raceway capacity Q_ci, N.
+    pub inner_capacity_n: f64,
+    /// Outer raceway capacity Q_co, N.
+    pub outer_capacity_n: f64,
+    /// Radial displacement of the inner ring, µm.
+    pub displacement_um: f64,
+    /// Largest roller load Q_max, N.
+    pub max_roller_load_n: f64,
+    /// Q_max·Z/F_r, dimensionless (Stribeck's 4.08–5 for a zero-clearance roller bearing).
+    pub qmax_z_over_fr: f64,
+    /// Rollers carrying load.
+    pub loaded_rollers: usize,
+    /// Every roller's load, N (a roller on the load line first).
+    pub roller_loads_n: Vec<f64>,
+    /// Equivalent roller load of the inner raceway, N.
+    pub equivalent_load_inner_n: f64,
+    /// Equivalent roller load of the outer raceway, N.
+    pub equivalent_load_outer_n: f64,
+    /// Inner raceway life, Mrev.
+    pub inner_life_mrev: f64,
+    /// Outer raceway life, Mrev.
+    pub outer_life_mrev: f64,
+    /// Bearing L_10 from the roller loads, Mrev.
+    pub l10_mrev: f64,
+    /// L_10 in hours, h.
+    pub l10h_h: f64,
+}
+
+/// ISO/TS 16281 part of a constant-load life.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Iso16281Report {
+    /// Laminae per roller.
+    pub laminae: usize,
+    /// Radial displacement, µm.
+    pub displacement_um: f64,
+    /// Tilting moment, N·m.
+    pub moment_nm: f64,
+    /// Largest lamina load, N.
+    pub max_lamina_load_n: f64,
+    /// Largest roller load, N.
+    pub max_roller_load_n: f64,
+    /// Rollers carrying load.
+    pub loaded_rollers: usize,
+    /// Dynamic equivalent reference load P_ref, N.
+    pub p_ref_n: f64,
+    /// Reference rating life L_10r, Mrev.
+    pub l10r_mrev: f64,
+    /// L_10r in hours, h.
+    pub l10rh_h: f64,
+    /// Modified reference life L_nmr (null without lubrication), Mrev.
+    pub lnmr_mrev: Option<f64>,
+}
+
+impl Iso16281Report {
+    fn new(ts: &Iso16281Result, lnmr: Option<f64>, speed_rpm: f64, laminae: usize) -> Self {
+        Iso16281Report {
+            laminae,
+            displacement_um: ts.displacement_m * 1e6,
+            moment_nm: ts.moment_nm,
+            max_lamina_load_n: ts.max_lamina_load_n,
+            max_roller_load_n: ts.max_roller_load_n,
+            loaded_rollers: ts.loaded_rollers,
+            p_ref_n: ts.p_ref_n,
+            l10r_mrev: ts.l10r_mrev,
+            l10rh_h: life_hours(ts.l10r_mrev, speed_rpm),
+            lnmr_mrev: lnmr,
+        }
+    }
+}
+
+/// Report of `bearing life` at a constant load.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LifeReport {
+    /// Designation or geometry in words.
+    pub bearing: String,
+    /// The geometry.
+    pub geometry: GeometryReport,
+    /// F_r, N.
+    pub radial_load_n: f64,
+    /// Speed, r/min.
+    pub speed_rpm: f64,
+    /// C_r, N.
+    pub dynamic_rating_n: f64,
+    /// C_0r, N.
+    pub static_rating_n: f64,
+    /// C_u, N.
+    pub fatigue_limit_n: f64,
+    /// ISO 281.
+    pub iso281: Iso281Report,
+    /// Lundberg–Palmgren.
+    pub lundberg_palmgren: LundbergPalmgrenReport,
+    /// ISO/TS 16281.
+    pub iso16281: Iso16281Report,
+    /// Preset name, if one was named.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<&'static str>,
+}
+
+/// ISO 281 model at a speed; κ < 0.1 (outside the method) names the fields to change.
+fn iso_at_speed(s: &LifeSetup, speed_rpm: f64) -> Result<Iso281Life> {
+    s.iso_params.at_speed(speed_rpm).map_err(|e| {
+        Error::invalid(
+            "viscosity_mm2s",
+            s.iso_params
+                .lubrication
+                .map(|l| l.viscosity_mm2_s)
+                .unwrap_or(f64::NAN),
+            format!(
+                "ISO 281 a_ISO at {speed_rpm} r/min: {e}; raise `viscosity_mm2s` or omit it for \
+                 the basic life"
+            ),
+        )
+    })
+}
+
+/// Checks a life value that must come out finite (an overflow means an absurd input).
+fn finite_life(field: &str, value: f64, what: &str, life: f64) -> Result<f64> {
+    if life.is_finite() {
+        Ok(life)
+    } else {
+        Err(Error::invalid(
+            field,
+            readable(value),
+            format!("gives a non-finite {what} ({life}); the load is too small for this bearing"),
+        ))
+    }
+}
+
+/// `bearing life` at a constant radial load and speed: ISO 281 L_10 / L_nm, Lundberg–Palmgren
+/// L_10 from the roller loads, ISO/TS 16281 L_10r.
+pub fn life(input: &LifeInput) -> Result<LifeReport> {
+    let s = input.setup()?;
+    let f = input.radial_load_n.ok_or_else(|| {
+        Error::invalid(
+            "radial_load_n",
+            "(none)",
+            "a constant-load life needs the load, N",
+        )
+    })?;
+    if !(f.is_finite() && f > 0.0 && f <= MAX_LOAD_N) {
+        return Err(Error::invalid(
+            "radial_load_n",
+            readable(f),
+            format!("must be in (0, {MAX_LOAD_N:e}] N"),
+        ));
+    }
+    let n = input.speed_rpm.ok_or_else(|| {
+        Error::invalid(
+            "speed_rpm",
+            "(none)",
+            "a constant-load life needs the speed, r/min",
+        )
+    })?;
+    check_speed("speed_rpm", n)?;
+    let g = &s.bearing.geometry;
+    let iso = iso_at_speed(&s, n)?;
+    let l10 = finite_life("radial_load_n", f, "ISO 281 L_10", iso.basic_life_mrev(f))?;
+    let lnm = iso.modified_life_mrev(f);
+    let nu1 = reference_viscosity_mm2_s(n, g.pitch_diameter_mm())?;
+    let (eq, q) = s.dist.solve_radial(f)?;
+    let (qei, qeo) = s.lp.equivalent_loads_n(&q);
+    let (li, lo) = s.lp.ring_lives_mrev(&q);
+    let lp_l10 = finite_life(
+        "radial_load_n",
+        f,
+        "Lundberg–Palmgren L_10",
+        s.lp.life_mrev(&q),
+    )?;
+    let ts = s.ts.solve(f)?;
+    let has_lub = s.iso_params.lubrication.is_some();
+    let lnmr = has_lub.then(|| modified_reference_life_mrev(&ts, &iso));
+    Ok(LifeReport {
+        bearing: s.bearing.label.clone(),
+        geometry: GeometryReport::new(g),
+        radial_load_n: f,
+        speed_rpm: n,
+        dynamic_rating_n: s.ratings.dynamic_n,
+        static_rating_n: s.ratings.static_n,
+        fatigue_limit_n: s.ratings.fatigue_limit_n,
+        iso281: Iso281Report {
+            equivalent_load_n: f,
+            l10_mrev: l10,
+            l10h_h: life_hours(l10, n),
+            a1: iso.a1(),
+            reference_viscosity_mm2s: nu1,
+            kappa: iso.kappa(),
+            ec: has_lub.then(|| iso.contamination_factor()),
+            a_iso: has_lub.then(|| iso.a_iso(f)),
+            lnm_mrev: lnm,
+            lnm_h: life_hours(lnm, n),
+        },
+        lundberg_palmgren: LundbergPalmgrenReport {
+            lambda: input.lambda,
+            inner_capacity_n: s.lp.inner_capacity_n(),
+            outer_capacity_n: s.lp.outer_capacity_n(),
+            displacement_um: eq.displacement_m() * 1e6,
+            max_roller_load_n: eq.max_roller_load_n,
+            qmax_z_over_fr: eq.max_roller_load_n * g.roller_count as f64 / f,
+            loaded_rollers: eq.loaded_rollers,
+            roller_loads_n: q,
+            equivalent_load_inner_n: qei,
+            equivalent_load_outer_n: qeo,
+            inner_life_mrev: li,
+            outer_life_mrev: lo,
+            l10_mrev: lp_l10,
+            l10h_h: life_hours(lp_l10, n),
+        },
+        iso16281: Iso16281Report::new(&ts, lnmr, n, input.laminae),
+        preset: s.bearing.preset.map(|p| p.name),
+    })
+}
+
+/// A bearing load history: each row's values hold until the next row's time (Miner's rule per
+/// row interval). Borrowed columns, so numpy arrays and DataFrame columns pass without copies.
+#[derive(Debug, Clone, Copy)]
+pub struct LoadHistory<'a> {
+    /// Time, s (strictly increasing).
+    pub time_s: &'a [f64],
+    /// Horizontal (x) bearing load, N.
+    pub fx_n: &'a [f64],
+    /// Vertical (z) bearing load, N.
+    pub fz_n: &'a [f64],
+    /// Inner-ring speed relative to the outer ring, r/min (sign ignored).
+    pub speed_rpm: &'a [f64],
+}
+
+impl LoadHistory<'_> {
+    /// Checks the columns: equal lengths, at least two rows, finite values, loads ≤ 1e8 N,
+    /// speeds ≤ 100000 r/min, strictly increasing time. The error's key is `column[row]`
+    /// (row from 0).
+    pub fn validate(&self) -> Result<()> {
+        let n = self.time_s.len();
+        for (name, col) in [
+            ("fx_n", self.fx_n),
+            ("fz_n", self.fz_n),
+            ("speed_rpm", self.speed_rpm),
+        ] {
+            if col.len() != n {
+                return Err(Error::invalid(
+                    name,
+                    format!("{} rows", col.len()),
+                    format!("every column needs as many rows as `time_s` ({n})"),
+                ));
+            }
+        }
+        if n < 2 {
+            return Err(Error::invalid(
+                "time_s",
+                format!("{n} rows"),
+                "need at least 2 rows (one interval)",
+            ));
+        }
+        for i in 0..n {
+            for (name, v, unit) in [
+                ("time_s", self.time_s[i], "s"),
+                ("fx_n", self.fx_n[i], "N"),
+                ("fz_n", self.fz_n[i], "N"),
+                ("speed_rpm", self.speed_rpm[i], "r/min"),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::invalid(
+                        format!("{name}[{i}]"),
+                        v,
+                        format!("must be a finite number ({unit})"),
+                    ));
+                }
+            }
+            let f = self.fx_n[i].hypot(self.fz_n[i]);
+            if f > MAX_LOAD_N {
+                return Err(Error::invalid(
+                    format!("fz_n[{i}]"),
+                    readable(self.fz_n[i]),
+                    format!("the load √(fx² + fz²) = {f} N exceeds {MAX_LOAD_N:e} N"),
+                ));
+            }
+            if self.speed_rpm[i].abs() > MAX_SPEED_RPM {
+                return Err(Error::invalid(
+                    format!("speed_rpm[{i}]"),
+                    readable(self.speed_rpm[i]),
+                    format!("must be in [-{MAX_SPEED_RPM}, {MAX_SPEED_RPM}] r/min"),
+                ));
+            }
+            if i > 0 && self.time_s[i] <= self.time_s[i - 1] {
+                return Err(Error::invalid(
+                    format!("time_s[{i}]"),
+                    self.time_s[i],
+                    format!(
+                        "does not increase (previous {} s); time must be strictly increasing",
+                        self.time_s[i - 1]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Miner sums of a load history by one method.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MinerReport {
+    /// Damage D = Σ ε_i, dimensionless.
+    pub damage: f64,
+    /// Mean of the per-interval ε_i, dimensionless.
+    pub mean_damage_ratio: f64,
+    /// Largest ε_i, dimensionless.
+    pub max_damage_ratio: f64,
+    /// Life, rev (null without damage).
+    pub life_revolutions: f64,
+    /// Life, h (null without damage).
+    pub life_h: f64,
+    /// Life mileage, km (null without `vehicle_speed_kmh` or damage).
+    pub life_km: Option<f64>,
+}
+
+impl MinerReport {
+    fn new(acc: &DamageAccumulator, with_km: bool) -> Self {
+        MinerReport {
+            damage: acc.damage(),
+            mean_damage_ratio: acc.mean_damage_ratio(),
+            max_damage_ratio: acc.max_damage_ratio(),
+            life_revolutions: acc.life_revolutions(),
+            life_h: acc.life_hours(),
+            life_km: with_km.then(|| acc.life_km()),
+        }
+    }
+}
+
+/// Report of `bearing life` on a load history.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HistoryLifeReport {
+    /// Designation or geometry in words.
+    pub bearing: String,
+    /// The geometry.
+    pub geometry: GeometryReport,
+    /// Where the history came from (set by the caller, e.g. a file name).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub load_history: Option<String>,
+    /// Row intervals.
+    pub intervals: usize,
+    /// Last time − first time, s.
+    pub duration_s: f64,
+    /// Relative revolutions, rev.
+    pub revolutions: f64,
+    /// Distance run at `vehicle_speed_kmh`, m (0 without it).
+    pub distance_m: f64,
+    /// ISO 281 variable-load equivalent P of the duty cycle, N.
+    pub equivalent_load_n: f64,
+    /// Intervals so slow that κ < 0.1 (a_ISO = 0.1, its floor, used there).
+    pub rows_with_kappa_below_0_1: usize,
+    /// ISO 281 basic L_10 = (C/P)^(10/3) from the radial resultant (a_1 applied).
+    pub iso281_basic: MinerReport,
+    /// ISO 281 modified L_nm = a_1·a_ISO·L_10 from the radial resultant (= basic without
+    /// `viscosity_mm2s`).
+    pub iso281: MinerReport,
+    /// Lundberg–Palmgren L_10 from roller loads of the static load distribution.
+    pub lundberg_palmgren: MinerReport,
+    /// ISO/TS 16281 L_10r (L_nmr with `viscosity_mm2s`).
+    pub iso16281: MinerReport,
+}
+
+/// The life of a load history and its duty cycle.
+#[derive(Debug, Clone)]
+pub struct HistoryLife {
+    /// The report.
+    pub report: HistoryLifeReport,
+    /// Load-bin histogram of the history (`duty_cycle_bins` bins over [0, max load]).
+    pub duty_cycle: DutyCycle,
+}
+
+/// `bearing life` on a load history (Miner's rule per row interval, each row's values holding
+/// until the next row's time) by ISO 281 basic and modified, Lundberg–Palmgren (roller loads of
+/// the static distribution, a roller on the load line) and ISO/TS 16281.
+pub fn history_life(input: &LifeInput, history: &LoadHistory<'_>) -> Result<HistoryLife> {
+    let s = input.setup()?;
+    history.validate()?;
+    let z = s.bearing.geometry.roller_count;
+    let mut q = vec![0.0; z];
+    let mut lp_acc = DamageAccumulator::new();
+    let mut iso_acc = DamageAccumulator::new();
+    let mut ts_acc = DamageAccumulator::new();
+    let mut basic_acc = DamageAccumulator::new();
+    let mut kappa_clamped = 0usize;
+    let n = history.time_s.len();
+    let max_load = (0..n)
+        .map(|i| history.fx_n[i].hypot(history.fz_n[i]))
+        .fold(0.0, f64::max);
+    let mut duty = DutyCycle::uniform(max_load.max(1.0), input.duty_cycle_bins)?;
+    let v_ms = input.vehicle_speed_kmh.map(|v| v / 3.6);
+    // The κ = 0.1 floor for rows slower than the method allows (a_ISO = 0.1 there, its minimum).
+    let iso_floor = s
+        .iso_params
+        .with_kappa(s.iso_params.lubrication.map(|_| 0.1))?;
+    for i in 0..n - 1 {
+        let (fx, fz, rpm) = (history.fx_n[i], history.fz_n[i], history.speed_rpm[i]);
+        let dt = history.time_s[i + 1] - history.time_s[i];
+        let f = fx.hypot(fz);
+        let revs = rpm.abs() / 60.0 * dt;
+        let dist = v_ms.map(|v| v * dt).unwrap_or(0.0);
+        duty.add(f, rpm, dt);
+        for acc in [&mut lp_acc, &mut iso_acc, &mut ts_acc, &mut basic_acc] {
+            acc.add_travel(dist, dt);
+        }
+        if revs == 0.0 || f == 0.0 {
+            for acc in [&mut lp_acc, &mut iso_acc, &mut ts_acc, &mut basic_acc] {
+                acc.add(revs, f64::INFINITY);
+            }
+            continue;
+        }
+        // L-P: roller loads with a roller on the load line (docs/bearing.md §5.4 convention).
+        let cage = fz.atan2(fx);
+        s.dist.solve(fx, fz, cage, &mut q)?;
+        lp_acc.add_rate(revs, s.lp.damage_per_rev(&q));
+        // ISO 281 with a_ISO at this row's load and speed.
+        let iso = match s.iso_params.at_speed(rpm.abs()) {
+            Ok(m) => m,
+            Err(_) if s.iso_params.lubrication.is_some() => {
+                kappa_clamped += 1;
+                iso_floor
+            }
+            Err(e) => return Err(e),
+        };
+        iso_acc.add_rate(revs, iso.damage_per_rev(f));
+        basic_acc.add(revs, iso.basic_life_mrev(f) * 1e6);
+        let ts = s.ts.solve(f)?;
+        let ts_life = match s.iso_params.lubrication {
+            Some(_) => modified_reference_life_mrev(&ts, &iso),
+            None => ts.l10r_mrev,
+        };
+        ts_acc.add(revs, ts_life * 1e6);
+    }
+    let with_km = v_ms.is_some();
+    let report = HistoryLifeReport {
+        bearing: s.bearing.label.clone(),
+        geometry: GeometryReport::new(&s.bearing.geometry),
+        load_history: None,
+        intervals: n - 1,
+        duration_s: history.time_s[n - 1] - history.time_s[0],
+        revolutions: lp_acc.revolutions(),
+        distance_m: lp_acc.distance_m(),
+        equivalent_load_n: duty.equivalent_load_n(),
+        rows_with_kappa_below_0_1: kappa_clamped,
+        iso281_basic: MinerReport::new(&basic_acc, with_km),
+        iso281: MinerReport::new(&iso_acc, with_km),
+        lundberg_palmgren: MinerReport::new(&lp_acc, with_km),
+        iso16281: MinerReport::new(&ts_acc, with_km),
+    };
+    Ok(HistoryLife {
+        report,
+        duty_cycle: duty,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nu214() -> LifeInput {
+        LifeInput {
+            bearing: BearingInput::preset("NU214EG15"),
+            ..Default::default()
+        }
+    }
+
+    /// A preset and its published geometry (NU 214 EG15: Z = 17, D_w = 15, L_we = 14.4,
+    /// L_w = 16, D_pw = 98.5 mm; docs/bearing.md §3) resolve to the same bearing; the C3 class
+    /// gives the mid value of the presets module's ISO 5753-1 range for the 70 mm bore.
+    #[test]
+    fn preset_and_geometry_resolve_to_the_same_bearing() {
+        let a = BearingInput::preset("NU214EG15").resolve().unwrap();
+        let b = BearingInput {
+            z: Some(17),
+            dw_mm: Some(15.0),
+            lwe_mm: Some(14.4),
+            lw_mm: Some(16.0),
+            dpw_mm: Some(98.5),
+            ..Default::default()
+        }
+        .resolve()
+        .unwrap();
+        assert_eq!(a.geometry, b.geometry);
+        let c3 = BearingInput {
+            clearance_class: Some(ClearanceClass::C3),
+            ..BearingInput::preset("NU214EG15")
+        }
+        .resolve()
+        .unwrap();
+        assert!((c3.geometry.diametral_clearance_m - 82.5e-6).abs() < 1e-12);
+    }
+
+    fn key_of(e: Error) -> String {
+        match e {
+            Error::InvalidInput { key, .. } => key,
+            other => panic!("not an input error: {other}"),
+        }
+    }
+
+    /// Absurd geometry is refused naming the field (never an infinite rating): zero, negative,
+    /// huge sizes, a roller bigger than the pitch circle, rollers that overlap, a bore bigger
+    /// than the inner raceway.
+    #[test]
+    fn absurd_geometry_names_the_field() {
+        let base = BearingInput {
+            z: Some(17),
+            dw_mm: Some(15.0),
+            lwe_mm: Some(14.4),
+            dpw_mm: Some(98.5),
+            ..Default::default()
+        };
+        let cases: Vec<(BearingInput, &str)> = vec![
+            (
+                BearingInput {
+                    dw_mm: Some(0.0),
+                    ..base.clone()
+                },
+                "dw_mm",
+            ),
+            (
+                BearingInput {
+                    dw_mm: Some(-3.0),
+                    ..base.clone()
+                },
+                "dw_mm",
+            ),
+            (
+                BearingInput {
+                    dw_mm: Some(1e300),
+                    ..base.clone()
+                },
+                "dw_mm",
+            ),
+            (
+                BearingInput {
+                    lwe_mm: Some(1e9),
+                    ..base.clone()
+                },
+                "lwe_mm",
+            ),
+            (
+                BearingInput {
+                    dpw_mm: Some(f64::INFINITY),
+                    ..base.clone()
+                },
+                "dpw_mm",
+            ),
+            (
+                BearingInput {
+                    dpw_mm: Some(10.0),
+                    ..base.clone()
+                },
+                "dpw_mm",
+            ),
+            (
+                BearingInput {
+                    z: Some(40),
+                    ..base.clone()
+                },
+                "z",
+            ),
+            (
+                BearingInput {
+                    z: Some(2),
+                    ..base.clone()
+                },
+                "z",
+            ),
+            (
+                BearingInput {
+                    rows: 0,
+                    ..base.clone()
+                },
+                "rows",
+            ),
+            (
+                BearingInput {
+                    bore_mm: Some(90.0),
+                    ..base.clone()
+                },
+                "bore_mm",
+            ),
+            (
+                BearingInput {
+                    clearance_um: Some(-1.0),
+                    ..base.clone()
+                },
+                "clearance_um",
+            ),
+            (
+                BearingInput {
+                    contact_angle_deg: 60.0,
+                    ..base.clone()
+                },
+                "contact_angle_deg",
+            ),
+            (
+                BearingInput {
+                    dw_mm: Some(0.5),
+                    ..base.clone()
+                },
+                "dw_mm",
+            ),
+            (
+                BearingInput {
+                    z: None,
+                    ..base.clone()
+                },
+                "z",
+            ),
+        ];
+        for (input, field) in cases {
+            let e = rating(&RatingInput {
+                bearing: input,
+                speed_rpm: None,
+            })
+            .unwrap_err();
+            assert_eq!(key_of(e), field);
+        }
+        // 20 rollers of 15 mm fit on 98.5 mm (spacing 15.4 mm), 21 do not (14.7 mm).
+        assert_eq!(max_rollers(15.0, 98.5), 20);
+    }
+
+    /// A tiny load gives an infinite (overflowing) life: refused, not printed as `null`.
+    #[test]
+    fn overflowing_life_is_an_input_error() {
+        let e = life(&LifeInput {
+            radial_load_n: Some(1e-300),
+            speed_rpm: Some(1000.0),
+            ..nu214()
+        })
+        .unwrap_err();
+        assert_eq!(key_of(e), "radial_load_n");
+    }
+
+    /// docs/validation.md "Fatigue life": under a constant load the Miner sum of a history
+    /// equals the closed-form life of that load, for L-P, ISO 281 and ISO/TS 16281.
+    #[test]
+    fn constant_history_equals_the_closed_form_life() {
+        let t: Vec<f64> = (0..=100).map(|i| i as f64 * 0.01).collect();
+        let fx = vec![0.0; t.len()];
+        let fz = vec![10e3; t.len()];
+        let rpm = vec![1500.0; t.len()];
+        let h = LoadHistory {
+            time_s: &t,
+            fx_n: &fx,
+            fz_n: &fz,
+            speed_rpm: &rpm,
+        };
+        let input = nu214();
+        let d = history_life(&input, &h).unwrap().report;
+        let c = life(&LifeInput {
+            radial_load_n: Some(10e3),
+            speed_rpm: Some(1500.0),
+            ..input
+        })
+        .unwrap();
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        assert!(
+            rel(
+                d.lundberg_palmgren.life_revolutions,
+                c.lundberg_palmgren.l10_mrev * 1e6
+            ) < 1e-9
+        );
+        assert!(rel(d.iso281.life_revolutions, c.iso281.lnm_mrev * 1e6) < 1e-9);
+        assert!(rel(d.iso281_basic.life_revolutions, c.iso281.l10_mrev * 1e6) < 1e-9);
+        assert!(rel(d.iso16281.life_revolutions, c.iso16281.l10r_mrev * 1e6) < 1e-9);
+        assert!((d.revolutions - 25.0).abs() < 1e-9);
+        // Bad columns name the column and the row.
+        let mut bad_t = t.clone();
+        bad_t[5] = bad_t[4];
+        let e = history_life(
+            &nu214(),
+            &LoadHistory {
+                time_s: &bad_t,
+                ..h
+            },
+        )
+        .unwrap_err();
+        assert_eq!(key_of(e), "time_s[5]");
+        let e = history_life(
+            &nu214(),
+            &LoadHistory {
+                fz_n: &fz[..10],
+                ..h
+            },
+        )
+        .unwrap_err();
+        assert_eq!(key_of(e), "fz_n");
+    }
+
+    /// The input reads from JSON with its documented defaults; unknown fields are refused.
+    #[test]
+    fn input_deserialises_with_defaults() {
+        let a: LifeInput = serde_json::from_str(
+            r#"{"bearing": {"preset": "NU214EG15", "clearance_class": "c3"},
+                "radial_load_n": 1e4, "speed_rpm": 1500, "cleanliness": "very-severe",
+                "stiffness": "palmgren", "profile": "straight"}"#,
+        )
+        .unwrap();
+        assert_eq!(a.laminae, 30);
+        assert_eq!(a.cleanliness, Cleanliness::VerySevere);
+        assert_eq!(a.bearing.clearance_class, Some(ClearanceClass::C3));
+        assert!(life(&a).is_ok());
+        assert!(serde_json::from_str::<LifeInput>(r#"{"lamda": 1}"#).is_err());
+    }
+}
