@@ -7,11 +7,12 @@ use crate::params::{default_of, flag_error};
 use anyhow::Context;
 use clap::{Subcommand, ValueEnum};
 use locodyn::bearing::calculator::{
-    self, BearingInput, GeometryReport, HistoryLifeReport, LifeInput, LoadHistory, LubricationKind,
-    MinerReport, RatingInput,
+    self, BearingInput, DutyBinInput, GeometryReport, HistoryLifeReport, LifeInput, LoadHistory,
+    LubricationKind, MinerReport, RatingInput, RunBearing,
 };
 use locodyn::bearing::load_distribution::StiffnessModel;
 use locodyn::bearing::presets::{self, ClearanceClass};
+use locodyn::case::Case;
 use locodyn::case::{InlineBearingGeometry, MotorBearingsParams};
 use locodyn::life::iso281::{Cleanliness, life_hours};
 use locodyn::life::iso16281::RollerProfile;
@@ -174,20 +175,56 @@ struct LifeArgs {
     #[command(flatten)]
     geometry: GeometryArgs,
     /// Constant radial load F_r on the bearing [N, > 0] (P = F_r for α = 0).
-    #[arg(long = "radial-load-n", required_unless_present = "load_history")]
+    #[arg(
+        long = "radial-load-n",
+        required_unless_present_any = ["load_history", "duty_cycle", "from_run"],
+        conflicts_with_all = ["load_history", "duty_cycle", "from_run"]
+    )]
     radial_load_n: Option<f64>,
-    /// Constant inner-ring speed relative to the outer ring [r/min, > 0].
-    #[arg(long = "speed-rpm", required_unless_present = "load_history")]
+    /// Constant inner-ring speed relative to the outer ring [r/min, > 0]; with a load history
+    /// that has no speed column, the speed of every row.
+    #[arg(
+        long = "speed-rpm",
+        required_unless_present_any = ["load_history", "duty_cycle", "from_run"]
+    )]
     speed_rpm: Option<f64>,
-    /// Load history CSV with header `time_s,fx_n,fz_n,speed_rpm` [s, N, N, r/min]; each row's
-    /// values hold until the next row's time (Miner's rule per row interval).
-    #[arg(long = "load-history", conflicts_with_all = ["radial_load_n", "speed_rpm"])]
+    /// Load history: a CSV with header `time_s,fx_n,fz_n,speed_rpm` [s, N, N, r/min], or a
+    /// run's `timeseries.csv` / `timeseries.parquet` (select the bearing with --bearing; its
+    /// speed from the `rotor_<motor>_speed_rad_s` column, else --speed-rpm, else the run's
+    /// nominal speed with --from-run). Each row's values hold until the next row's time
+    /// (Miner's rule per row interval).
+    #[arg(long = "load-history", conflicts_with = "duty_cycle")]
     load_history: Option<PathBuf>,
+    /// Duty cycle to evaluate: a run's `duty_cycle_bearing_<id>.csv` or a file written by
+    /// --duty-cycle-out (bins of load_n, fx_n, fz_n, speed_rpm, revolutions).
+    #[arg(long = "duty-cycle")]
+    duty_cycle: Option<PathBuf>,
+    /// Bearing of a run's time history or of --from-run, as in a run's bearing ids, e.g. 1-de
+    /// or 3-nde [<motor>-de | <motor>-nde].
+    #[arg(long)]
+    bearing: Option<String>,
+    /// A run's result folder: takes the bearing (with its operating clearance), ν, e_C,
+    /// reliability, λ and the vehicle speed from its case.toml, the load history from its
+    /// timeseries.csv/.parquet (unless --load-history or --duty-cycle is given) from the run's
+    /// settle time on, and compares the lives with the run's summary.json.
+    #[arg(
+        long = "from-run",
+        conflicts_with_all = [
+            "preset", "z", "dw_mm", "lwe_mm", "lw_mm", "dpw_mm", "bore_mm", "clearance_um",
+            "clearance_class", "viscosity_mm2s", "ec", "reliability_percent", "lambda",
+            "vehicle_speed_kmh"
+        ]
+    )]
+    from_run: Option<PathBuf>,
+    /// Start of the Miner sum of a load history [s] (default: the run's settle time with
+    /// --from-run, else the first row).
+    #[arg(long = "from-s")]
+    from_s: Option<f64>,
     /// Vehicle speed for the life mileage of a load history [km/h, > 0] (optional).
-    #[arg(long = "vehicle-speed-kmh", requires = "load_history")]
+    #[arg(long = "vehicle-speed-kmh")]
     vehicle_speed_kmh: Option<f64>,
-    /// Write the load history's duty cycle (load bins, time fraction, mean speed) to this CSV.
-    #[arg(long = "duty-cycle-out", requires = "load_history")]
+    /// Write the load history's duty cycle (the format of a run's duty-cycle files) to this CSV.
+    #[arg(long = "duty-cycle-out", conflicts_with = "duty_cycle")]
     duty_cycle_out: Option<PathBuf>,
     /// Number of load bins of the duty cycle [count, 1..=10000].
     #[arg(long = "duty-cycle-bins", default_value_t = 20)]
@@ -392,8 +429,8 @@ fn print_geometry(g: &GeometryReport) {
 
 fn run_life(a: LifeArgs) -> anyhow::Result<()> {
     let input = life_input(&a);
-    if let Some(path) = &a.load_history {
-        return run_history(&a, &input, path);
+    if a.load_history.is_some() || a.duty_cycle.is_some() || a.from_run.is_some() {
+        return run_history(&a, &input);
     }
     let r = calculator::life(&input).map_err(flag_error::<LifeInput>)?;
     if a.json {
@@ -484,13 +521,17 @@ fn run_life(a: LifeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A load history's columns (time s, F_x N, F_z N, speed r/min).
+/// A load history's columns (time s, F_x N, F_z N, speed r/min) and where they came from.
 #[derive(Debug, Default)]
 struct HistoryColumns {
     time_s: Vec<f64>,
     fx_n: Vec<f64>,
     fz_n: Vec<f64>,
     speed_rpm: Vec<f64>,
+    /// File line of the first data row (CSV), for messages; 0 for Parquet.
+    first_line: usize,
+    /// Where the speed came from, in words.
+    speed_source: String,
 }
 
 impl HistoryColumns {
@@ -504,32 +545,145 @@ impl HistoryColumns {
     }
 }
 
-fn read_history(path: &Path) -> anyhow::Result<HistoryColumns> {
+/// Which columns of a load history file hold the bearing's loads and speed.
+struct HistoryLayout {
+    fx: String,
+    fz: String,
+    /// A speed column and its factor to r/min.
+    speed: Option<(String, f64)>,
+}
+
+/// The columns to read: a plain load history (`fx_n`, `fz_n`, `speed_rpm`) or a run's time
+/// history (`bearing_<m>_<end>_fx_n`, `…_fz_n`, `rotor_<m>_speed_rad_s`).
+fn history_layout(
+    path: &Path,
+    headers: &[String],
+    bearing: Option<&str>,
+) -> anyhow::Result<HistoryLayout> {
+    let has = |n: &str| headers.iter().any(|h| h == n);
+    if !has("time_s") {
+        return Err(user_error(format!(
+            "--load-history = {}: header must name the columns time_s, fx_n, fz_n, speed_rpm \
+             (s, N, N, r/min), or be a run's time history; `time_s` is missing (found: {})",
+            path.display(),
+            headers.join(",")
+        )));
+    }
+    if has("fx_n") && has("fz_n") {
+        return Ok(HistoryLayout {
+            fx: "fx_n".into(),
+            fz: "fz_n".into(),
+            speed: has("speed_rpm").then(|| ("speed_rpm".to_string(), 1.0)),
+        });
+    }
+    // A run's time history: bearings by their load channels.
+    let bearings: Vec<String> = headers
+        .iter()
+        .filter_map(|h| h.strip_prefix("bearing_")?.strip_suffix("_fx_n"))
+        .filter(|b| has(&format!("bearing_{b}_fz_n")))
+        .map(|b| b.replacen('_', "-", 1))
+        .collect();
+    let id = match (bearing, bearings.as_slice()) {
+        (Some(id), _) => id.to_string(),
+        (None, [only]) => only.clone(),
+        (None, []) => {
+            return Err(user_error(format!(
+                "--load-history = {}: neither fx_n/fz_n columns nor bearing load channels \
+                 (bearing_<motor>_<de|nde>_fx_n, _fz_n); a run records them with \
+                 --set 'output.channels=[\"key\", \"bearing_*_f?_n\", \"rotor_*_speed_rad_s\"]'",
+                path.display()
+            )));
+        }
+        (None, many) => {
+            return Err(user_error(format!(
+                "--load-history = {} holds bearings {}: choose one with --bearing",
+                path.display(),
+                many.join(", ")
+            )));
+        }
+    };
+    let stem = format!("bearing_{}", id.replacen('-', "_", 1));
+    let (fx, fz) = (format!("{stem}_fx_n"), format!("{stem}_fz_n"));
+    if !(has(&fx) && has(&fz)) {
+        return Err(user_error(format!(
+            "--bearing = {id}: the time history {} has no {fx}, {fz} (it holds bearings: {}); \
+             the default output.channels = [\"key\"] records bearing 1-de only; run with \
+             --set 'output.channels=[\"key\", \"{stem}_*\", \"rotor_*_speed_rad_s\"]'",
+            path.display(),
+            if bearings.is_empty() {
+                "none".into()
+            } else {
+                bearings.join(", ")
+            }
+        )));
+    }
+    let motor = id.split('-').next().unwrap_or("");
+    let rotor = format!("rotor_{motor}_speed_rad_s");
+    Ok(HistoryLayout {
+        fx,
+        fz,
+        speed: has(&rotor).then(|| (rotor, 60.0 / std::f64::consts::TAU)),
+    })
+}
+
+/// Reads a load history (CSV or Parquet, by the file name); without a speed column every row
+/// runs at `speed_rpm` (what the caller gives, else an error naming the ways to give one).
+fn read_history(
+    path: &Path,
+    bearing: Option<&str>,
+    speed_rpm: Option<(f64, &str)>,
+) -> anyhow::Result<HistoryColumns> {
+    let parquet = path.extension().is_some_and(|e| e == "parquet");
+    let (headers, columns, first_line) = if parquet {
+        read_parquet_columns(path)?
+    } else {
+        read_csv_columns(path)?
+    };
+    let layout = history_layout(path, &headers, bearing)?;
+    let col = |name: &str| -> Vec<f64> {
+        let i = headers.iter().position(|h| h == name).unwrap_or(0);
+        columns[i].clone()
+    };
+    let time_s = col("time_s");
+    let (speed, speed_source) = match (&layout.speed, speed_rpm) {
+        (Some((name, factor)), _) => (
+            col(name).iter().map(|v| v * factor).collect(),
+            format!("column {name}"),
+        ),
+        (None, Some((n, source))) => (vec![n; time_s.len()], source.to_string()),
+        (None, None) => {
+            return Err(user_error(format!(
+                "--load-history = {}: no speed column (speed_rpm, or rotor_<motor>_speed_rad_s \
+                 of a run); give --speed-rpm, or --from-run DIR for the run's nominal speed, or \
+                 record it with --set 'output.channels=[\"key\", \"rotor_*_speed_rad_s\"]'",
+                path.display()
+            )));
+        }
+    };
+    Ok(HistoryColumns {
+        fx_n: col(&layout.fx),
+        fz_n: col(&layout.fz),
+        speed_rpm: speed,
+        time_s,
+        first_line,
+        speed_source,
+    })
+}
+
+/// Every column of a CSV with a header line (finite numbers), the header and the file line of
+/// the first data row.
+fn read_csv_columns(path: &Path) -> anyhow::Result<(Vec<String>, Vec<Vec<f64>>, usize)> {
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
         .map_err(|e| user_error(format!("--load-history = {}: {e}", path.display())))?;
-    let headers = rdr
+    let headers: Vec<String> = rdr
         .headers()
         .map_err(|e| user_error(format!("--load-history = {}: {e}", path.display())))?
-        .clone();
-    let col = |name: &str| -> anyhow::Result<usize> {
-        headers.iter().position(|h| h == name).ok_or_else(|| {
-            user_error(format!(
-                "--load-history = {}: header must name the columns time_s, fx_n, fz_n, speed_rpm \
-                 (s, N, N, r/min); `{name}` is missing (found: {})",
-                path.display(),
-                headers.iter().collect::<Vec<_>>().join(",")
-            ))
-        })
-    };
-    let cols = [
-        (col("time_s")?, "time_s", "s"),
-        (col("fx_n")?, "fx_n", "N"),
-        (col("fz_n")?, "fz_n", "N"),
-        (col("speed_rpm")?, "speed_rpm", "r/min"),
-    ];
-    let mut h = HistoryColumns::default();
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut columns = vec![Vec::new(); headers.len()];
     for (i, rec) in rdr.records().enumerate() {
         let line = i + 2;
         let rec = rec.map_err(|e| {
@@ -538,77 +692,334 @@ fn read_history(path: &Path) -> anyhow::Result<HistoryColumns> {
                 path.display()
             ))
         })?;
-        let mut v = [0.0; 4];
-        for (slot, (c, name, unit)) in v.iter_mut().zip(cols) {
+        for (c, col) in columns.iter_mut().enumerate() {
             let txt = rec.get(c).unwrap_or("");
-            *slot = txt
+            let v = txt
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
                     user_error(format!(
-                        "--load-history = {} line {line}, column {name}: `{txt}` is not a finite \
-                         number ({unit})",
-                        path.display()
+                        "--load-history = {} line {line}, column {}: `{txt}` is not a finite \
+                         number",
+                        path.display(),
+                        headers[c]
                     ))
                 })?;
+            col.push(v);
         }
-        h.time_s.push(v[0]);
-        h.fx_n.push(v[1]);
-        h.fz_n.push(v[2]);
-        h.speed_rpm.push(v[3]);
     }
-    Ok(h)
+    Ok((headers, columns, 2))
 }
 
-/// A load-history error: a `column[row]` key names the file's line and column; other input
-/// errors name their flag.
+/// Every Float64 column of a Parquet file (a run's `timeseries.parquet`).
+fn read_parquet_columns(path: &Path) -> anyhow::Result<(Vec<String>, Vec<Vec<f64>>, usize)> {
+    use arrow_array::{Array, Float64Array};
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let bad = |e: &dyn std::fmt::Display| {
+        user_error(format!(
+            "--load-history = {}: not a readable Parquet file: {e}",
+            path.display()
+        ))
+    };
+    let file = std::fs::File::open(path)
+        .map_err(|e| user_error(format!("--load-history = {}: {e}", path.display())))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| bad(&e))?;
+    let headers: Vec<String> = builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    let mut columns = vec![Vec::new(); headers.len()];
+    for batch in builder.build().map_err(|e| bad(&e))? {
+        let batch = batch.map_err(|e| bad(&e))?;
+        for (c, col) in columns.iter_mut().enumerate() {
+            let a = batch
+                .column(c)
+                .as_any()
+                .downcast_ref::<Float64Array>()
+                .ok_or_else(|| {
+                    user_error(format!(
+                        "--load-history = {}: column {} is not Float64",
+                        path.display(),
+                        headers[c]
+                    ))
+                })?;
+            col.extend((0..a.len()).map(|i| a.value(i)));
+        }
+    }
+    Ok((headers, columns, 0))
+}
+
+/// A load-history error: a `column[row]` key names the file's line (or row) and column; other
+/// input errors name their flag.
 fn history_error(err: locodyn::Error, path: &Path, first_line: usize) -> anyhow::Error {
     if let locodyn::Error::InvalidInput { key, value, reason } = &err
         && let Some((column, row)) = key.strip_suffix(']').and_then(|k| k.split_once('['))
         && let Ok(row) = row.parse::<usize>()
     {
+        let place = if first_line > 0 {
+            format!("line {}", row + first_line)
+        } else {
+            format!("row {}", row + 1)
+        };
         return user_error(format!(
-            "--load-history = {} line {}, column {column} = {value}: {reason}",
-            path.display(),
-            row + first_line
+            "{} {place}, column {column} = {value}: {reason}",
+            path.display()
         ));
     }
     if let locodyn::Error::InvalidInput { key, reason, .. } = &err
-        && ["time_s", "fx_n", "fz_n", "speed_rpm"].contains(&key.as_str())
+        && ["time_s", "fx_n", "fz_n", "speed_rpm", "load_n"].contains(&key.as_str())
     {
-        return user_error(format!("--load-history = {}: {reason}", path.display()));
+        return user_error(format!("{}: {reason}", path.display()));
     }
     flag_error::<LifeInput>(err)
 }
 
-fn run_history(a: &LifeArgs, input: &LifeInput, path: &Path) -> anyhow::Result<()> {
-    // Validate the flags before reading the file.
+/// What `--from-run DIR` brings: the run's settings of the bearing and its lives.
+struct FromRun {
+    dir: PathBuf,
+    case: Case,
+    bearing: RunBearing,
+    id: String,
+    /// The run's summary.json entry of the bearing.
+    summary: Option<serde_json::Value>,
+}
+
+fn from_run(dir: &Path, bearing: Option<&str>) -> anyhow::Result<FromRun> {
+    let case_path = dir.join("case.toml");
+    let text = std::fs::read_to_string(&case_path).map_err(|e| {
+        user_error(format!(
+            "--from-run = {}: cannot read {} ({e}); give a run's result folder",
+            dir.display(),
+            case_path.display()
+        ))
+    })?;
+    let case = Case::from_toml_str(&text, &[])
+        .map_err(|e| user_error(format!("--from-run = {}: case.toml: {e}", dir.display())))?;
+    let id = bearing.unwrap_or("1-de").to_string();
+    let rb = calculator::run_bearing(&case, &id).map_err(|e| match e {
+        locodyn::Error::InvalidInput { value, reason, .. } => {
+            user_error(format!("invalid --bearing = {value}: {reason}"))
+        }
+        other => anyhow::Error::new(other),
+    })?;
+    let summary = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|s| {
+            s["bearings"]
+                .as_array()?
+                .iter()
+                .find(|b| b["id"] == id.as_str())
+                .cloned()
+        });
+    Ok(FromRun {
+        dir: dir.to_path_buf(),
+        case,
+        bearing: rb,
+        id,
+        summary,
+    })
+}
+
+/// The run's time history in `dir`: timeseries.csv or timeseries.parquet.
+fn run_history_file(dir: &Path) -> anyhow::Result<PathBuf> {
+    ["timeseries.csv", "timeseries.parquet"]
+        .iter()
+        .map(|f| dir.join(f))
+        .find(|p| p.exists())
+        .ok_or_else(|| {
+            user_error(format!(
+                "--from-run = {}: no timeseries.csv or timeseries.parquet (the run had \
+                 output.time_history = \"none\"?); give --load-history or --duty-cycle",
+                dir.display()
+            ))
+        })
+}
+
+fn run_history(a: &LifeArgs, input: &LifeInput) -> anyhow::Result<()> {
+    let run = match &a.from_run {
+        Some(dir) => Some(from_run(dir, a.bearing.as_deref())?),
+        None => None,
+    };
+    let mut input = input.clone();
+    if let Some(r) = &run {
+        input = LifeInput {
+            stiffness: input.stiffness,
+            rotating: input.rotating,
+            laminae: input.laminae,
+            profile: input.profile,
+            tilt_mrad: input.tilt_mrad,
+            duty_cycle_bins: input.duty_cycle_bins,
+            ..r.bearing.input.clone()
+        };
+    }
+    // Validate the flags before reading a file.
     input.setup().map_err(flag_error::<LifeInput>)?;
-    let rows = read_history(path)?;
-    let out = calculator::history_life(input, &rows.as_history())
-        .map_err(|e| history_error(e, path, 2))?;
+    if let Some(path) = &a.duty_cycle {
+        let bins = read_duty_cycle(path)?;
+        let mut r =
+            calculator::duty_cycle_life(&input, &bins.1).map_err(|e| history_error(e, path, 0))?;
+        r.load_history = Some(path.display().to_string());
+        return report_history(a, r, run.as_ref(), "the duty cycle's bins", None);
+    }
+    let path = match (&a.load_history, &run) {
+        (Some(p), _) => p.clone(),
+        (None, Some(r)) => run_history_file(&r.dir)?,
+        (None, None) => unreachable!("clap requires a load history, duty cycle or run"),
+    };
+    let nominal = run.as_ref().map(|r| r.bearing.nominal_speed_rpm);
+    let speed = match (a.speed_rpm, nominal) {
+        (Some(n), _) => Some((n, "--speed-rpm")),
+        (None, Some(n)) => Some((n, "the run's nominal rotor speed")),
+        (None, None) => None,
+    };
+    let bearing = a.bearing.as_deref().or(run.as_ref().map(|r| r.id.as_str()));
+    let rows = read_history(&path, bearing, speed)?;
+    let from_s = a
+        .from_s
+        .or(run.as_ref().map(|r| r.bearing.lives_from_s))
+        .unwrap_or(f64::NEG_INFINITY);
+    let history = rows.as_history().from_time(from_s);
+    let first_line = if rows.first_line > 0 {
+        rows.first_line + (rows.time_s.len() - history.time_s.len())
+    } else {
+        0
+    };
+    let out = calculator::history_life(&input, &history)
+        .map_err(|e| history_error(e, &path, first_line))?;
     let mut r = out.report;
     r.load_history = Some(path.display().to_string());
     if let Some(p) = &a.duty_cycle_out {
-        write_duty_cycle(p, &out.duty_cycle)?;
+        let header = duty_cycle_header(&r, run.as_ref(), &path, &history);
+        write_duty_cycle(p, &header, &out.duty_cycle)?;
     }
+    report_history(a, r, run.as_ref(), &rows.speed_source, Some(&history))
+}
+
+/// Prints (or prints as JSON) the lives of a load history or duty cycle; with a run, beside
+/// the run's own lives.
+fn report_history(
+    a: &LifeArgs,
+    r: HistoryLifeReport,
+    run: Option<&FromRun>,
+    speed_source: &str,
+    history: Option<&LoadHistory<'_>>,
+) -> anyhow::Result<()> {
+    let with_km = r.iso281.life_km.is_some();
+    let comparison = run.map(|run| compare_with_run(&r, run));
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&r)?);
+        let mut v = serde_json::to_value(&r)?;
+        v["speed_from"] = serde_json::json!(speed_source);
+        if let Some(h) = history {
+            v["from_s"] = serde_json::json!(h.time_s.first());
+        }
+        if let Some(c) = comparison {
+            v["run"] = c;
+        }
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    print_history(&r, a.vehicle_speed_kmh.is_some());
+    print_history(&r, with_km, speed_source, history);
+    if let (Some(run), Some(c)) = (run, comparison) {
+        print_comparison(run, &c);
+    }
     if let Some(p) = &a.duty_cycle_out {
         outln!("Duty cycle written to {}", p.display());
     }
     Ok(())
 }
 
-fn print_history(r: &HistoryLifeReport, with_km: bool) {
+/// The run's lives of the bearing (summary.json) beside these, life mileage in km.
+fn compare_with_run(r: &HistoryLifeReport, run: &FromRun) -> serde_json::Value {
+    let mut methods = serde_json::Map::new();
+    for (key, mine) in [
+        ("iso281_basic", &r.iso281_basic),
+        ("iso281", &r.iso281),
+        ("lundberg_palmgren", &r.lundberg_palmgren),
+    ] {
+        let theirs = run
+            .summary
+            .as_ref()
+            .and_then(|s| s[key]["life_km"].as_f64());
+        let ratio = match (mine.life_km, theirs) {
+            (Some(m), Some(t)) if t > 0.0 => Some(m / t),
+            _ => None,
+        };
+        methods.insert(
+            key.into(),
+            serde_json::json!({ "run_life_km": theirs, "life_km": mine.life_km, "ratio": ratio }),
+        );
+    }
+    serde_json::json!({
+        "dir": run.dir.display().to_string(),
+        "case": run.case.name,
+        "bearing": run.id,
+        "lives_from_s": run.bearing.lives_from_s,
+        "lives": methods,
+    })
+}
+
+fn print_comparison(run: &FromRun, c: &serde_json::Value) {
+    outln!(
+        "Compared with the run {} (case `{}`, bearing {}, lives from t = {} s; summary.json):",
+        run.dir.display(),
+        run.case.name,
+        run.id,
+        run.bearing.lives_from_s
+    );
+    outln!(
+        "  {:<44} {:>14} {:>14} {:>10}",
+        "life",
+        "run km",
+        "here km",
+        "here/run"
+    );
+    for (key, name) in [
+        ("iso281_basic", "L10 ISO 281 basic (C/P)^(10/3)"),
+        ("iso281", "Lnm ISO 281 modified (a1·aISO·L10)"),
+        ("lundberg_palmgren", "L10 Lundberg–Palmgren"),
+    ] {
+        let m = &c["lives"][key];
+        let f = |v: &serde_json::Value, prec: usize| {
+            v.as_f64()
+                .map_or("-".to_string(), |x| format!("{x:.prec$e}"))
+        };
+        outln!(
+            "  {:<44} {:>14} {:>14} {:>10}",
+            name,
+            f(&m["run_life_km"], 4),
+            f(&m["life_km"], 4),
+            m["ratio"]
+                .as_f64()
+                .map_or("-".to_string(), |x| format!("{x:.5}"))
+        );
+    }
+    outln!(
+        "  Why they can differ: the run sums every time step with the load at its end, a \
+         recorded history every sample with the load at its start (a decimated history \
+         samples the load, a duty cycle bins it); the run's Lundberg–Palmgren life uses the \
+         roller–cage model's own roller loads, this one the static distribution of (Fx, Fz); \
+         the run's a_ISO uses κ at the nominal rotor speed."
+    );
+}
+
+fn print_history(
+    r: &HistoryLifeReport,
+    with_km: bool,
+    speed_source: &str,
+    history: Option<&LoadHistory<'_>>,
+) {
     outln!("Bearing: {}", r.bearing);
     print_geometry(&r.geometry);
+    let from = history
+        .and_then(|h| h.time_s.first())
+        .map(|t| format!(" from t = {t} s"))
+        .unwrap_or_default();
     outln!(
-        "Load history {}: {} intervals over {} s, {:.1} revolutions, ISO equivalent load {:.1} N",
+        "Load history {}{from}: {} intervals over {} s, {:.1} revolutions (speed: {speed_source}), ISO equivalent load {:.1} N",
         r.load_history.as_deref().unwrap_or("-"),
         r.intervals,
         r.duration_s,
@@ -623,8 +1034,8 @@ fn print_history(r: &HistoryLifeReport, with_km: bool) {
         );
     }
     outln!(
-        "  {:<22} {:>12} {:>12} {:>16} {:>14} {:>12}",
-        "method",
+        "  {:<44} {:>12} {:>12} {:>16} {:>14} {:>12}",
+        "life",
         "damage D",
         "mean ε",
         "life rev",
@@ -632,10 +1043,13 @@ fn print_history(r: &HistoryLifeReport, with_km: bool) {
         "life km"
     );
     let rows: [(&str, &MinerReport); 4] = [
-        ("ISO 281 L_10 (basic)", &r.iso281_basic),
-        ("ISO 281 L_nm", &r.iso281),
-        ("Lundberg–Palmgren", &r.lundberg_palmgren),
-        ("ISO/TS 16281", &r.iso16281),
+        ("L10 ISO 281 basic (C/P)^(10/3)", &r.iso281_basic),
+        ("Lnm ISO 281 modified (a1·aISO·L10)", &r.iso281),
+        (
+            "L10 Lundberg–Palmgren (static roller loads)",
+            &r.lundberg_palmgren,
+        ),
+        ("L10r ISO/TS 16281 (laminae)", &r.iso16281),
     ];
     for (name, m) in rows {
         let km = match (with_km, m.life_km) {
@@ -643,7 +1057,7 @@ fn print_history(r: &HistoryLifeReport, with_km: bool) {
             _ => "-".into(),
         };
         outln!(
-            "  {:<22} {:>12.4e} {:>12.4e} {:>16.4e} {:>14.4e} {:>12}",
+            "  {:<44} {:>12.4e} {:>12.4e} {:>16.4e} {:>14.4e} {:>12}",
             name,
             m.damage,
             m.mean_damage_ratio,
@@ -654,31 +1068,117 @@ fn print_history(r: &HistoryLifeReport, with_km: bool) {
     }
 }
 
-fn write_duty_cycle(path: &Path, duty: &DutyCycle) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("cannot write --duty-cycle-out = {}", path.display()))?;
-    w.write_record([
-        "load_min_n",
-        "load_max_n",
-        "load_n",
-        "time_fraction",
-        "mean_speed_rpm",
-        "revolutions",
-    ])?;
+/// The `#` lines of a duty-cycle file written from a load history (the format of a run's).
+fn duty_cycle_header(
+    r: &HistoryLifeReport,
+    run: Option<&FromRun>,
+    path: &Path,
+    h: &LoadHistory<'_>,
+) -> String {
+    let (t0, t1) = (
+        h.time_s.first().copied().unwrap_or(0.0),
+        h.time_s.last().copied().unwrap_or(0.0),
+    );
+    let who = match run {
+        Some(run) => format!(
+            "motor bearing {} ({}), case `{}`, {} km/h",
+            run.id, r.bearing, run.case.name, run.case.run.speed_kmh
+        ),
+        None => format!("bearing {}", r.bearing),
+    };
+    format!(
+        "# locodyn {} duty cycle of {who}, from the load history {} from t = {t0} s to {t1} s\n",
+        locodyn::VERSION,
+        path.display()
+    )
+}
+
+/// Writes a duty cycle in the format of a run's duty-cycle files (`# ` header, then one row
+/// per bin).
+fn write_duty_cycle(path: &Path, header: &str, duty: &DutyCycle) -> anyhow::Result<()> {
+    let mut text = header.to_string();
+    text.push_str(DUTY_UNITS);
+    text.push_str(DUTY_COLUMNS);
+    text.push('\n');
     for b in duty.bins() {
-        w.write_record([
-            b.load_min_n.to_string(),
-            b.load_max_n.to_string(),
-            b.load_n.to_string(),
-            b.time_fraction.to_string(),
-            b.mean_speed_rpm.to_string(),
-            b.revolutions.to_string(),
-        ])
-        .with_context(|| format!("writing --duty-cycle-out = {}", path.display()))?;
+        text.push_str(&format!(
+            "{:.7e},{:.7e},{:.7e},{:.7e},{:.7e},{:.4},{:.7e},{:.7e},{:.7e}\n",
+            b.load_min_n,
+            b.load_max_n,
+            b.load_n,
+            b.fx_n,
+            b.fz_n,
+            b.fz_n.atan2(b.fx_n).to_degrees(),
+            b.time_fraction,
+            b.mean_speed_rpm,
+            b.revolutions
+        ));
     }
-    w.flush()
-        .with_context(|| format!("writing --duty-cycle-out = {}", path.display()))?;
-    Ok(())
+    std::fs::write(path, text)
+        .with_context(|| format!("cannot write --duty-cycle-out = {}", path.display()))
+}
+
+/// The units line of a duty-cycle file (as a run writes it).
+const DUTY_UNITS: &str = "# units: load_min_n, load_max_n, load_n, fx_n, fz_n in N (bearing force \
+on the rotor, x forward, z down); load_angle_deg = atan2(fz_n, fx_n) in deg; time_fraction of the \
+recorded time, 1; speed_rpm of the rotor, r/min; revolutions in the bin, 1\n";
+
+/// The columns of a duty-cycle file.
+const DUTY_COLUMNS: &str =
+    "load_min_n,load_max_n,load_n,fx_n,fz_n,load_angle_deg,time_fraction,speed_rpm,revolutions";
+
+/// Reads a duty cycle: `#` lines skipped, then a header naming at least load_n, speed_rpm (or
+/// mean_speed_rpm) and revolutions; fx_n and fz_n place the load line (straight down without).
+fn read_duty_cycle(path: &Path) -> anyhow::Result<(String, Vec<DutyBinInput>)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| user_error(format!("--duty-cycle = {}: {e}", path.display())))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim_start().starts_with('#') && !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| user_error(format!("--duty-cycle = {}: no header line", path.display())))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |want: &[&str]| names.iter().position(|n| want.contains(n));
+    let (Some(cl), Some(cn), Some(cr)) = (
+        find(&["load_n"]),
+        find(&["speed_rpm", "mean_speed_rpm"]),
+        find(&["revolutions"]),
+    ) else {
+        return Err(user_error(format!(
+            "--duty-cycle = {}: the header must name load_n, speed_rpm and revolutions (and \
+             fx_n, fz_n), as a run's duty_cycle_bearing_<id>.csv does; found: {header}",
+            path.display()
+        )));
+    };
+    let (cx, cz) = (find(&["fx_n"]), find(&["fz_n"]));
+    let mut bins = Vec::new();
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |c: usize| -> anyhow::Result<f64> {
+            let txt = cells.get(c).copied().unwrap_or("");
+            txt.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    user_error(format!(
+                        "--duty-cycle = {} line {}, column {}: `{txt}` is not a finite number",
+                        path.display(),
+                        i + 1,
+                        names[c]
+                    ))
+                })
+        };
+        bins.push(DutyBinInput {
+            load_n: get(cl)?,
+            fx_n: cx.map(get).transpose()?.unwrap_or(0.0),
+            fz_n: cz.map(get).transpose()?.unwrap_or(0.0),
+            speed_rpm: get(cn)?,
+            revolutions: get(cr)?,
+        });
+    }
+    Ok((header.to_string(), bins))
 }
 
 fn run_presets(a: PresetsArgs) -> anyhow::Result<()> {

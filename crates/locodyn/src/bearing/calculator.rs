@@ -991,7 +991,18 @@ pub struct LoadHistory<'a> {
     pub speed_rpm: &'a [f64],
 }
 
-impl LoadHistory<'_> {
+impl<'a> LoadHistory<'a> {
+    /// The rows from time `start_s` (s) on (a run's lives start at its settle time).
+    pub fn from_time(&self, start_s: f64) -> LoadHistory<'a> {
+        let first = self.time_s.partition_point(|&t| t < start_s - 1e-12);
+        LoadHistory {
+            time_s: &self.time_s[first..],
+            fx_n: &self.fx_n[first.min(self.fx_n.len())..],
+            fz_n: &self.fz_n[first.min(self.fz_n.len())..],
+            speed_rpm: &self.speed_rpm[first.min(self.speed_rpm.len())..],
+        }
+    }
+
     /// Checks the columns: equal lengths, at least two rows, finite values, loads ≤ 1e8 N,
     /// speeds ≤ 100000 r/min, strictly increasing time. The error's key is `column[row]`
     /// (row from 0).
@@ -1123,7 +1134,36 @@ pub struct HistoryLifeReport {
     pub lundberg_palmgren: MinerReport,
     /// ISO/TS 16281 L_10r (L_nmr with `viscosity_mm2s`).
     pub iso16281: MinerReport,
+    /// What each life is.
+    pub methods: MethodNotes,
 }
+
+/// What each life of a load history is, and how it relates to a run's lives.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MethodNotes {
+    /// `iso281_basic`.
+    pub iso281_basic: &'static str,
+    /// `iso281`.
+    pub iso281: &'static str,
+    /// `lundberg_palmgren`.
+    pub lundberg_palmgren: &'static str,
+    /// `iso16281`.
+    pub iso16281: &'static str,
+}
+
+/// The methods of a load-history life.
+pub const METHODS: MethodNotes = MethodNotes {
+    iso281_basic: "L10 ISO 281 basic: (C/P)^(10/3) with P the radial resultant √(Fx² + Fz²), a_1 \
+                   applied; a run's `iso281_basic` is the same (a_1 = 1 at 90 %)",
+    iso281: "Lnm ISO 281 modified: a_1·a_ISO·L10 from the radial resultant, a_ISO at each row's \
+             load and speed (a_ISO = 1 without a viscosity); a run evaluates κ at the nominal \
+             rotor speed",
+    lundberg_palmgren: "L10 Lundberg–Palmgren from roller loads of the static load distribution \
+                        of (Fx, Fz), a roller on the load line; a run uses the roller–cage \
+                        model's own roller loads, so this one differs from the run's",
+    iso16281: "L10r ISO/TS 16281 (laminae, roller profile, tilt) from the radial resultant; \
+               L_nmr with a viscosity; a run does not compute it",
+};
 
 /// The life of a load history and its duty cycle.
 #[derive(Debug, Clone)]
@@ -1163,7 +1203,7 @@ pub fn history_life(input: &LifeInput, history: &LoadHistory<'_>) -> Result<Hist
         let f = fx.hypot(fz);
         let revs = rpm.abs() / 60.0 * dt;
         let dist = v_ms.map(|v| v * dt).unwrap_or(0.0);
-        duty.add(f, rpm, dt);
+        duty.add_components(fx, fz, rpm, dt);
         for acc in [&mut lp_acc, &mut iso_acc, &mut ts_acc, &mut basic_acc] {
             acc.add_travel(dist, dt);
         }
@@ -1210,10 +1250,228 @@ pub fn history_life(input: &LifeInput, history: &LoadHistory<'_>) -> Result<Hist
         iso281: MinerReport::new(&iso_acc, with_km),
         lundberg_palmgren: MinerReport::new(&lp_acc, with_km),
         iso16281: MinerReport::new(&ts_acc, with_km),
+        methods: METHODS,
     };
     Ok(HistoryLife {
         report,
         duty_cycle: duty,
+    })
+}
+
+/// One bin of a duty cycle read back (the columns of a duty-cycle file).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DutyBinInput {
+    /// Representative radial load of the bin, N (the revolution-weighted (mean P^(10/3))^(3/10)).
+    pub load_n: f64,
+    /// Time-mean forward load component, N (its direction with `fz_n` places the load line).
+    pub fx_n: f64,
+    /// Time-mean downward load component, N.
+    pub fz_n: f64,
+    /// Mean speed in the bin, r/min.
+    pub speed_rpm: f64,
+    /// Revolutions run in the bin, rev.
+    pub revolutions: f64,
+}
+
+/// `bearing life` on a duty cycle: Miner's rule over its bins, each bin's revolutions at its
+/// representative load and mean speed (the same methods as [`history_life`]; L-P with the
+/// roller loads of that load along the bin's mean load angle). A bin's time is its revolutions
+/// over its speed. The error key of a bad bin is `column[bin]`, bins from 0.
+pub fn duty_cycle_life(input: &LifeInput, bins: &[DutyBinInput]) -> Result<HistoryLifeReport> {
+    let s = input.setup()?;
+    if bins.is_empty() {
+        return Err(Error::invalid(
+            "load_n",
+            "0 bins",
+            "a duty cycle needs at least one bin",
+        ));
+    }
+    for (i, b) in bins.iter().enumerate() {
+        for (name, v) in [
+            ("load_n", b.load_n),
+            ("fx_n", b.fx_n),
+            ("fz_n", b.fz_n),
+            ("speed_rpm", b.speed_rpm),
+            ("revolutions", b.revolutions),
+        ] {
+            if !v.is_finite() || (name != "fx_n" && name != "fz_n" && v < 0.0) {
+                return Err(Error::invalid(
+                    format!("{name}[{i}]"),
+                    v,
+                    "must be a finite number (≥ 0 except the load components)",
+                ));
+            }
+        }
+        if b.load_n > MAX_LOAD_N || b.speed_rpm > MAX_SPEED_RPM {
+            return Err(Error::invalid(
+                format!("load_n[{i}]"),
+                readable(b.load_n),
+                format!("loads up to {MAX_LOAD_N:e} N and speeds up to {MAX_SPEED_RPM} r/min"),
+            ));
+        }
+    }
+    let z = s.bearing.geometry.roller_count;
+    let mut q = vec![0.0; z];
+    let mut acc = [DamageAccumulator::new(); 4];
+    let mut kappa_clamped = 0usize;
+    let v_ms = input.vehicle_speed_kmh.map(|v| v / 3.6);
+    let iso_floor = s
+        .iso_params
+        .with_kappa(s.iso_params.lubrication.map(|_| 0.1))?;
+    let (mut num, mut den) = (0.0, 0.0);
+    for b in bins.iter().filter(|b| b.revolutions > 0.0) {
+        let (f, revs) = (b.load_n, b.revolutions);
+        let dt = if b.speed_rpm > 0.0 {
+            revs / b.speed_rpm * 60.0
+        } else {
+            0.0
+        };
+        let dist = v_ms.map(|v| v * dt).unwrap_or(0.0);
+        for a in acc.iter_mut() {
+            a.add_travel(dist, dt);
+        }
+        num += f.powf(crate::life::iso281::ROLLER_LIFE_EXPONENT) * revs;
+        den += revs;
+        if f == 0.0 {
+            for a in acc.iter_mut() {
+                a.add(revs, f64::INFINITY);
+            }
+            continue;
+        }
+        // The bin's load along its mean load angle (straight down when the mean is zero).
+        let angle = if b.fx_n == 0.0 && b.fz_n == 0.0 {
+            std::f64::consts::FRAC_PI_2
+        } else {
+            b.fz_n.atan2(b.fx_n)
+        };
+        let (fx, fz) = (f * angle.cos(), f * angle.sin());
+        s.dist.solve(fx, fz, angle, &mut q)?;
+        acc[2].add_rate(revs, s.lp.damage_per_rev(&q));
+        let iso = match s.iso_params.at_speed(b.speed_rpm) {
+            Ok(m) => m,
+            Err(_) if s.iso_params.lubrication.is_some() => {
+                kappa_clamped += 1;
+                iso_floor
+            }
+            Err(e) => return Err(e),
+        };
+        acc[1].add_rate(revs, iso.damage_per_rev(f));
+        acc[0].add(revs, iso.basic_life_mrev(f) * 1e6);
+        let ts = s.ts.solve(f)?;
+        let ts_life = match s.iso_params.lubrication {
+            Some(_) => modified_reference_life_mrev(&ts, &iso),
+            None => ts.l10r_mrev,
+        };
+        acc[3].add(revs, ts_life * 1e6);
+    }
+    let with_km = v_ms.is_some();
+    Ok(HistoryLifeReport {
+        bearing: s.bearing.label.clone(),
+        geometry: GeometryReport::new(&s.bearing.geometry),
+        load_history: None,
+        intervals: bins.iter().filter(|b| b.revolutions > 0.0).count(),
+        duration_s: acc[0].time_s(),
+        revolutions: acc[0].revolutions(),
+        distance_m: acc[0].distance_m(),
+        equivalent_load_n: if den > 0.0 {
+            (num / den).powf(1.0 / crate::life::iso281::ROLLER_LIFE_EXPONENT)
+        } else {
+            0.0
+        },
+        rows_with_kappa_below_0_1: kappa_clamped,
+        iso281_basic: MinerReport::new(&acc[0], with_km),
+        iso281: MinerReport::new(&acc[1], with_km),
+        lundberg_palmgren: MinerReport::new(&acc[2], with_km),
+        iso16281: MinerReport::new(&acc[3], with_km),
+        methods: METHODS,
+    })
+}
+
+/// The life settings of one motor bearing of a run, to re-evaluate its load history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunBearing {
+    /// `bearing life` input with the run's bearing, clearance, lubrication (ν, e_C),
+    /// reliability, λ and speed (for the mileage).
+    pub input: LifeInput,
+    /// The run's nominal rotor speed (vehicle speed / wheel radius × z_gear/z_pinion), r/min.
+    pub nominal_speed_rpm: f64,
+    /// Where the run's lives start (its settle time), s.
+    pub lives_from_s: f64,
+    /// Motor number.
+    pub motor: usize,
+    /// `de` or `nde`.
+    pub end: &'static str,
+}
+
+/// The settings of bearing `id` (`<motor>-de` or `<motor>-nde`, as in a run's bearing ids) of
+/// the locomotive of `case`.
+pub fn run_bearing(case: &crate::case::Case, id: &str) -> Result<RunBearing> {
+    use crate::case::VehicleModel;
+    if case.vehicle.model != VehicleModel::Locomotive {
+        return Err(Error::invalid(
+            "bearing",
+            id,
+            "the case's vehicle model has no motor bearings (vehicle.model = single-wheel)",
+        ));
+    }
+    let loco = &case.vehicle.locomotive;
+    let motors = loco.wheelset_count();
+    let parsed = id.split_once('-').and_then(|(m, e)| {
+        let m = m.parse::<usize>().ok()?;
+        let end = match e {
+            "de" => "de",
+            "nde" => "nde",
+            _ => return None,
+        };
+        Some((m, end))
+    });
+    let Some((motor, end)) = parsed.filter(|(m, _)| (1..=motors).contains(m)) else {
+        return Err(Error::invalid(
+            "bearing",
+            id,
+            format!("a bearing id is <motor>-de or <motor>-nde with motor 1..={motors}"),
+        ));
+    };
+    let mb = &loco.motor_bearings;
+    let spec = if end == "de" {
+        &mb.drive_end
+    } else {
+        &mb.non_drive_end
+    };
+    use crate::params::units::mm;
+    let bearing = match spec {
+        crate::case::BearingSpec::Preset(name) => BearingInput {
+            clearance_um: Some(mb.operating_clearance_m * 1e6),
+            ..BearingInput::preset(name)
+        },
+        crate::case::BearingSpec::Geometry(g) => BearingInput {
+            z: Some(g.roller_count),
+            dw_mm: Some(mm::to_user(g.roller_diameter_m)),
+            lwe_mm: Some(mm::to_user(g.effective_length_m)),
+            lw_mm: Some(mm::to_user(g.roller_length_m)),
+            dpw_mm: Some(mm::to_user(g.pitch_diameter_m)),
+            rows: g.rows,
+            clearance_um: Some(g.diametral_clearance_m * 1e6),
+            ..Default::default()
+        },
+    };
+    let speed_m_s = case.run.speed_kmh / 3.6;
+    let ratio = loco.gear.teeth_gear as f64 / loco.gear.teeth_pinion as f64;
+    let rotor_rad_s = speed_m_s / loco.wheel_radius_m * ratio;
+    Ok(RunBearing {
+        input: LifeInput {
+            bearing,
+            vehicle_speed_kmh: Some(case.run.speed_kmh),
+            viscosity_mm2s: Some(mb.viscosity_mm2_s),
+            ec: Some(mb.contamination_factor),
+            reliability_percent: mb.reliability_percent,
+            lambda: mb.lundberg_palmgren_lambda,
+            ..Default::default()
+        },
+        nominal_speed_rpm: rotor_rad_s * 60.0 / std::f64::consts::TAU,
+        lives_from_s: case.run.settle_time_s,
+        motor,
+        end,
     })
 }
 

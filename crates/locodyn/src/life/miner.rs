@@ -200,6 +200,11 @@ pub struct DutyCycleBin {
     pub mean_speed_rpm: f64,
     /// Relative revolutions run in the bin, rev.
     pub revolutions: f64,
+    /// Time-mean load components of the bin (given through [`DutyCycle::add_components`]),
+    /// N: x forward, z down (0 when empty).
+    pub fx_n: f64,
+    /// See `fx_n`.
+    pub fz_n: f64,
 }
 
 /// Load-bin histogram of a run: time, revolutions and a load mean per bin. `add` is
@@ -211,6 +216,7 @@ pub struct DutyCycle {
     revs: Vec<f64>,
     load_pow_revs: Vec<f64>,
     load_pow_time: Vec<f64>,
+    force_time: Vec<[f64; 2]>,
     above_range_s: f64,
 }
 
@@ -258,12 +264,23 @@ impl DutyCycle {
             revs: vec![0.0; n],
             load_pow_revs: vec![0.0; n],
             load_pow_time: vec![0.0; n],
+            force_time: vec![[0.0; 2]; n],
             above_range_s: 0.0,
         })
     }
 
-    /// Adds `dt_s` seconds at load `load_n` (N) and speed `speed_rpm` (r/min, sign ignored).
-    pub fn add(&mut self, load_n: f64, speed_rpm: f64, dt_s: f64) {
+    /// Adds `dt_s` seconds at the load with components `fx_n`, `fz_n` (N; binned by the
+    /// magnitude √(fx² + fz²)) and speed `speed_rpm` (r/min, sign ignored); the bins keep the
+    /// time-mean components.
+    pub fn add_components(&mut self, fx_n: f64, fz_n: f64, speed_rpm: f64, dt_s: f64) {
+        let k = self.add(fx_n.hypot(fz_n), speed_rpm, dt_s);
+        self.force_time[k][0] += fx_n * dt_s;
+        self.force_time[k][1] += fz_n * dt_s;
+    }
+
+    /// Adds `dt_s` seconds at load `load_n` (N) and speed `speed_rpm` (r/min, sign ignored);
+    /// returns the bin.
+    pub fn add(&mut self, load_n: f64, speed_rpm: f64, dt_s: f64) -> usize {
         let n = self.time_s.len();
         let last = self.edges_n[n];
         let k = if load_n >= last {
@@ -283,6 +300,7 @@ impl DutyCycle {
         self.revs[k] += revs;
         self.load_pow_revs[k] += lp * revs;
         self.load_pow_time[k] += lp * dt_s;
+        k
     }
 
     /// Time spent above the last edge (counted in the last bin), s.
@@ -315,6 +333,16 @@ impl DutyCycle {
                         0.0
                     },
                     revolutions: self.revs[k],
+                    fx_n: if t > 0.0 {
+                        self.force_time[k][0] / t
+                    } else {
+                        0.0
+                    },
+                    fz_n: if t > 0.0 {
+                        self.force_time[k][1] / t
+                    } else {
+                        0.0
+                    },
                 }
             })
             .collect()
