@@ -81,6 +81,43 @@ crate::param_table! {
 }
 
 impl GearParams {
+    /// A gear-pair error re-keyed to the case key under `prefix` (e.g.
+    /// `vehicle.locomotive.gear`), its value in the key's unit; the reason says that the pair
+    /// is the one of every motor.
+    pub fn case_error(err: crate::Error, prefix: &str) -> crate::Error {
+        let crate::Error::InvalidInput { key, value, reason } = &err else {
+            return err;
+        };
+        let (case_key, scale) = match key.as_str() {
+            "module_m" => ("module_mm", 1e3),
+            "teeth_pinion" => ("teeth_pinion", 1.0),
+            "teeth_gear" => ("teeth_gear", 1.0),
+            "pressure_angle_rad" => ("pressure_angle_deg", 180.0 / std::f64::consts::PI),
+            "addendum_coeff" => ("addendum_coefficient", 1.0),
+            "clearance_coeff" => ("clearance_coefficient", 1.0),
+            "face_width_m" => ("face_width_mm", 1e3),
+            "bore_radius_pinion_m" => ("pinion_bore_radius_mm", 1e3),
+            "bore_radius_gear_m" => ("gear_bore_radius_mm", 1e3),
+            "youngs_modulus_pa" => ("youngs_modulus_pa", 1.0),
+            "poisson_ratio" => ("poisson_ratio", 1.0),
+            "profile_shift_pinion" => ("profile_shift_pinion", 1.0),
+            "profile_shift_gear" => ("profile_shift_gear", 1.0),
+            _ => return err,
+        };
+        let shown = value
+            .parse::<f64>()
+            .map(|v| (v * scale).to_string())
+            .unwrap_or_else(|_| value.clone());
+        crate::Error::invalid(
+            format!("{prefix}.{case_key}"),
+            shown,
+            format!(
+                "the traction gear pair (the same for every motor's gear): {reason} (pair key \
+                 `{key}` = {value}, SI units)"
+            ),
+        )
+    }
+
     /// The gear pair's geometry and material (zero-backlash centre distance).
     pub fn pair(&self) -> GearPairParams {
         GearPairParams {

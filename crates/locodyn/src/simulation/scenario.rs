@@ -171,6 +171,9 @@ impl Vehicle for Box<dyn Vehicle> {
     fn static_dofs(&self) -> Vec<bool> {
         (**self).static_dofs()
     }
+    fn dof_label(&self, i: usize) -> Option<String> {
+        (**self).dof_label(i)
+    }
     fn static_wheel_load_n(&self, j: usize) -> f64 {
         (**self).static_wheel_load_n(j)
     }
@@ -864,10 +867,20 @@ fn dof_label<V: Vehicle>(system: &System<V>, i: usize) -> String {
             )
         }
     } else {
-        format!(
-            "vehicle DOF {i} (Hertz contacts, gear mesh, motor-bearing contacts and dampers, \
-             suspensions)"
-        )
+        let j = i - layout.vehicle.start;
+        system.vehicle.dof_label(j).unwrap_or_else(|| {
+            format!(
+                "vehicle DOF {j} (Hertz contacts, gear mesh, motor-bearing contacts and \
+                 dampers, suspensions)"
+            )
+        })
+    }
+}
+
+impl<V: Vehicle> System<V> {
+    /// What DOF `i` of the state vector is, for messages.
+    pub fn dof_label(&self, i: usize) -> String {
+        dof_label(self, i)
     }
 }
 

@@ -92,12 +92,22 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             return Ok(iteration);
         }
     }
+    // Name the component that is furthest from equilibrium.
+    let (worst, residual) = idx
+        .iter()
+        .map(|&i| (i, a[i].abs()))
+        .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best });
     Err(Error::Numerical {
         time_s: 0.0,
         what: format!(
-            "the static equilibrium did not converge in {} Newton iterations (numerics.static_max_iterations)",
-            numerics.static_max_iterations
+            "the static equilibrium did not converge in {} Newton iterations \
+             (numerics.static_max_iterations); the largest remaining residual, {residual:.3e} \
+             (m/s² or rad/s²), is at {}",
+            numerics.static_max_iterations,
+            model.dof_label(worst)
         ),
-        advice: "Check the masses, stiffnesses and contact constants for unphysical values".into(),
+        advice: "Check the keys named for unphysical values; a smaller time step does not help \
+                 (the static solve does not use it)"
+            .into(),
     })
 }

@@ -166,6 +166,10 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
         self.layout.track.end
     }
 
+    fn dof_label(&self, i: usize) -> String {
+        System::dof_label(self, i)
+    }
+
     fn accelerations(&mut self, t_s: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
         let (rv, rt) = (self.layout.vehicle.clone(), self.layout.track.clone());
         let modes = self.track.mode_count();

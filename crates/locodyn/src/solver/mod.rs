@@ -33,6 +33,11 @@ pub trait SecondOrderModel {
     /// DOF: m, rad; m/s, rad/s). Writes `a` (m/s², rad/s²). Pure (see the trait documentation).
     fn accelerations(&mut self, t_s: f64, x: &[f64], v: &[f64], a: &mut [f64]) -> Result<()>;
 
+    /// What DOF `i` is, for messages (the component and the keys that act on it).
+    fn dof_label(&self, i: usize) -> String {
+        format!("DOF {i}")
+    }
+
     /// Marks (x, v) at `t_s` as the accepted start state of the sub-models.
     fn start_substates(&mut self, _t_s: f64, _x: &[f64], _v: &[f64]) {}
 

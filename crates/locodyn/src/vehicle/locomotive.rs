@@ -26,6 +26,7 @@ use super::motor_bearings::{BearingLifeSettings, BearingLoad, MotorBearing, Moto
 use super::{BearingEnd, BearingSite, Vehicle, WheelForce, WheelKinematics};
 use crate::constants::GRAVITY_M_S2;
 use crate::contact::creep::{CreepModel, CreepParams};
+use crate::gear::GearParams;
 use crate::gear::geometry::GearPair;
 use crate::gear::mesh::{GearMesh, MeshExcitation, MeshState, equivalent_mass, mesh_damping};
 use crate::gear::tvms::{LoadedMeshTable, MeshStiffness, ProfileDeviation};
@@ -180,8 +181,29 @@ impl Locomotive {
                 format!("allowed: one value per wheelset ({nw}), each +1 (ahead) or -1 (behind)"),
             ));
         }
-        let pair = GearPair::new(p.gear.pair())?;
-        let stiffness = MeshStiffness::new(&pair, &p.tvms_options)?;
+        let gear_key = format!("{key}.gear");
+        let pair =
+            GearPair::new(p.gear.pair()).map_err(|e| GearParams::case_error(e, &gear_key))?;
+        // The gear wheel sits on the axle between the wheels: a tip circle beyond the wheel's
+        // rolling radius would reach below the rail head.
+        if pair.gear.tip_radius_m >= p.wheel_radius_m {
+            let per_module = pair.gear.tip_radius_m / p.gear.module_m;
+            return Err(Error::invalid(
+                format!("{gear_key}.module_mm"),
+                p.gear.module_m * 1e3,
+                format!(
+                    "the gear wheel of every motor ({} teeth) has a tip radius of {:.1} mm, not \
+                     below the wheel radius {:.1} mm ({key}.wheel_radius_m): it would strike the \
+                     rail; allowed: module < {:.2} mm for these teeth (or fewer gear teeth)",
+                    p.gear.teeth_gear,
+                    pair.gear.tip_radius_m * 1e3,
+                    p.wheel_radius_m * 1e3,
+                    p.wheel_radius_m / per_module * 1e3
+                ),
+            ));
+        }
+        let stiffness = MeshStiffness::new(&pair, &p.tvms_options)
+            .map_err(|e| GearParams::case_error(e, &gear_key))?;
         let rb1 = pair.pinion.base_radius_m;
         let rb2 = pair.gear.base_radius_m;
         let centre_distance = pair.centre_distance_m;
@@ -731,6 +753,73 @@ impl Vehicle for Locomotive {
             x[self.bodies[self.rotors[j]].z] = 0.5 * e + 5e-6;
         }
         (x, v)
+    }
+
+    fn dof_label(&self, i: usize) -> Option<String> {
+        let body_of = |i: usize| {
+            self.bodies.iter().enumerate().find_map(|(b, body)| {
+                if body.x == i {
+                    Some((b, "forward displacement"))
+                } else if body.z == i {
+                    Some((b, "vertical displacement"))
+                } else if body.r == i {
+                    Some((b, if body.pitching { "pitch" } else { "rotation" }))
+                } else {
+                    None
+                }
+            })
+        };
+        let g = &self.p.gear;
+        let gear = |k: usize| {
+            format!(
+                "gear {k}'s mesh (vehicle.locomotive.gear: face_width_mm = {}, module_mm = {}, \
+                 profile_waviness_um = {} over profile_waviness_wavelength_mm = {}; a profile \
+                 waviness makes the mesh stiffness and excitation jump along the path of \
+                 contact, and a short wavelength or a large amplitude can leave the mesh torque \
+                 without a static balance: lengthen the wavelength or lower the amplitude)",
+                g.face_width_m * 1e3,
+                g.module_m * 1e3,
+                g.profile_waviness_m * 1e6,
+                g.profile_waviness_wavelength_m * 1e3
+            )
+        };
+        if i >= self.tilt0 {
+            let m = (i - self.tilt0) / 2 + 1;
+            return Some(format!(
+                "rotor {m} tilt, loaded by {} at the overhung pinion and carried by motor {m}'s \
+                 bearings (vehicle.locomotive.motor_bearings)",
+                gear(m)
+            ));
+        }
+        let (b, motion) = body_of(i)?;
+        let pos = |list: &[usize]| list.iter().position(|&x| x == b).map(|k| k + 1);
+        Some(if b == self.car {
+            format!("car body {motion} (vehicle.locomotive secondary suspension)")
+        } else if let Some(k) = pos(&self.bogies) {
+            format!("bogie {k} {motion} (vehicle.locomotive primary and secondary suspension)")
+        } else if let Some(k) = pos(&self.wheelsets) {
+            format!(
+                "wheelset {k} {motion} (primary suspension, wheel–rail contact, {})",
+                gear(k)
+            )
+        } else if let Some(k) = pos(&self.motors) {
+            format!(
+                "motor {k} housing {motion} (vehicle.locomotive motor suspension, {})",
+                gear(k)
+            )
+        } else if let Some(k) = pos(&self.rotors) {
+            if motion == "rotation" {
+                format!("rotor {k} rotation, balanced by the torque of {}", gear(k))
+            } else {
+                format!(
+                    "rotor {k} {motion}, carried by motor {k}'s bearings \
+                     (vehicle.locomotive.motor_bearings) and {}",
+                    gear(k)
+                )
+            }
+        } else {
+            return None;
+        })
     }
 
     fn static_dofs(&self) -> Vec<bool> {

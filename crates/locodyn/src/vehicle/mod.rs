@@ -111,6 +111,12 @@ pub trait Vehicle {
     /// and other DOFs without a static stiffness).
     fn static_dofs(&self) -> Vec<bool>;
 
+    /// What vehicle DOF `i` is and which case keys act on it, for messages (e.g. `rotor 3
+    /// rotation: …`); `None` when the model does not say.
+    fn dof_label(&self, _i: usize) -> Option<String> {
+        None
+    }
+
     /// Static (weight) load of wheel `j` from the vehicle data, N.
     fn static_wheel_load_n(&self, j: usize) -> f64;
 
