@@ -771,23 +771,31 @@ impl Vehicle for Locomotive {
         };
         let g = &self.p.gear;
         let gear = |k: usize| {
+            let waviness = if g.profile_waviness_m != 0.0 {
+                format!(
+                    ", profile_waviness_um = {} over profile_waviness_wavelength_mm = {}: a \
+                     profile waviness makes the mesh stiffness and excitation jump along the \
+                     path of contact, and a short wavelength or a large amplitude can leave the \
+                     mesh torque without a static balance; lengthen the wavelength or lower the \
+                     amplitude",
+                    g.profile_waviness_m * 1e6,
+                    g.profile_waviness_wavelength_m * 1e3
+                )
+            } else {
+                String::new()
+            };
             format!(
-                "gear {k}'s mesh (vehicle.locomotive.gear: face_width_mm = {}, module_mm = {}, \
-                 profile_waviness_um = {} over profile_waviness_wavelength_mm = {}; a profile \
-                 waviness makes the mesh stiffness and excitation jump along the path of \
-                 contact, and a short wavelength or a large amplitude can leave the mesh torque \
-                 without a static balance: lengthen the wavelength or lower the amplitude)",
+                "gear {k}'s mesh (vehicle.locomotive.gear: face_width_mm = {}, module_mm = \
+                 {}{waviness})",
                 g.face_width_m * 1e3,
-                g.module_m * 1e3,
-                g.profile_waviness_m * 1e6,
-                g.profile_waviness_wavelength_m * 1e3
+                g.module_m * 1e3
             )
         };
         if i >= self.tilt0 {
             let m = (i - self.tilt0) / 2 + 1;
             return Some(format!(
-                "rotor {m} tilt, loaded by {} at the overhung pinion and carried by motor {m}'s \
-                 bearings (vehicle.locomotive.motor_bearings)",
+                "rotor {m} tilt, carried by motor {m}'s bearings \
+                 (vehicle.locomotive.motor_bearings) and loaded at the overhung pinion by {}",
                 gear(m)
             ));
         }
