@@ -3,26 +3,21 @@
 //! (`life`), and the list of bearing presets (`presets`).
 
 use crate::exit::user_error;
-use crate::params::{check_flag, default_of};
+use crate::params::{default_of, flag_error};
 use anyhow::Context;
 use clap::{Subcommand, ValueEnum};
-use locodyn::bearing::BearingGeometry;
-use locodyn::bearing::kinematics::{BearingFrequencies, KinematicFactors};
-use locodyn::bearing::load_distribution::{StaticLoadDistribution, StiffnessModel};
-use locodyn::bearing::presets::{self, BearingPreset, Clearance, ClearanceClass};
-use locodyn::bearing::rating::Ratings;
+use locodyn::bearing::calculator::{
+    self, BearingInput, DutyBinInput, GeometryReport, HistoryLifeReport, LifeInput, LoadHistory,
+    LubricationKind, MinerReport, RatingInput, RunBearing,
+};
+use locodyn::bearing::load_distribution::StiffnessModel;
+use locodyn::bearing::presets::{self, ClearanceClass};
+use locodyn::case::Case;
 use locodyn::case::{InlineBearingGeometry, MotorBearingsParams};
-use locodyn::life::iso281::{
-    Cleanliness, Contamination, Iso281Life, Iso281Params, Lubrication, life_hours,
-    reference_viscosity_mm2_s,
-};
-use locodyn::life::iso16281::{
-    Iso16281, Iso16281Options, Iso16281Result, RollerProfile, modified_reference_life_mrev,
-};
-use locodyn::life::lundberg_palmgren::{LundbergPalmgren, RotatingRing};
-use locodyn::life::miner::{DamageAccumulator, DutyCycle};
-use locodyn::params::ParamTable;
-use serde_json::{Value, json};
+use locodyn::life::iso281::{Cleanliness, life_hours};
+use locodyn::life::iso16281::RollerProfile;
+use locodyn::life::lundberg_palmgren::RotatingRing;
+use locodyn::life::miner::DutyCycle;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `locodyn bearing`.
@@ -180,20 +175,56 @@ struct LifeArgs {
     #[command(flatten)]
     geometry: GeometryArgs,
     /// Constant radial load F_r on the bearing [N, > 0] (P = F_r for α = 0).
-    #[arg(long = "radial-load-n", required_unless_present = "load_history")]
+    #[arg(
+        long = "radial-load-n",
+        required_unless_present_any = ["load_history", "duty_cycle", "from_run"],
+        conflicts_with_all = ["load_history", "duty_cycle", "from_run"]
+    )]
     radial_load_n: Option<f64>,
-    /// Constant inner-ring speed relative to the outer ring [r/min, > 0].
-    #[arg(long = "speed-rpm", required_unless_present = "load_history")]
+    /// Constant inner-ring speed relative to the outer ring [r/min, > 0]; with a load history
+    /// that has no speed column, the speed of every row.
+    #[arg(
+        long = "speed-rpm",
+        required_unless_present_any = ["load_history", "duty_cycle", "from_run"]
+    )]
     speed_rpm: Option<f64>,
-    /// Load history CSV with header `time_s,fx_n,fz_n,speed_rpm` [s, N, N, r/min]; each row's
-    /// values hold until the next row's time (Miner's rule per row interval).
-    #[arg(long = "load-history", conflicts_with_all = ["radial_load_n", "speed_rpm"])]
+    /// Load history: a CSV with header `time_s,fx_n,fz_n,speed_rpm` [s, N, N, r/min], or a
+    /// run's `timeseries.csv` / `timeseries.parquet` (select the bearing with --bearing; its
+    /// speed from the `rotor_<motor>_speed_rad_s` column, else --speed-rpm, else the run's
+    /// nominal speed with --from-run). Each row's values hold until the next row's time
+    /// (Miner's rule per row interval).
+    #[arg(long = "load-history", conflicts_with = "duty_cycle")]
     load_history: Option<PathBuf>,
+    /// Duty cycle to evaluate: a run's `duty_cycle_bearing_<id>.csv` or a file written by
+    /// --duty-cycle-out (bins of load_n, fx_n, fz_n, speed_rpm, revolutions).
+    #[arg(long = "duty-cycle")]
+    duty_cycle: Option<PathBuf>,
+    /// Bearing of a run's time history or of --from-run, as in a run's bearing ids, e.g. 1-de
+    /// or 3-nde [<motor>-de | <motor>-nde].
+    #[arg(long)]
+    bearing: Option<String>,
+    /// A run's result folder: takes the bearing (with its operating clearance), ν, e_C,
+    /// reliability, λ and the vehicle speed from its case.toml, the load history from its
+    /// timeseries.csv/.parquet (unless --load-history or --duty-cycle is given) from the run's
+    /// settle time on, and compares the lives with the run's summary.json.
+    #[arg(
+        long = "from-run",
+        conflicts_with_all = [
+            "preset", "z", "dw_mm", "lwe_mm", "lw_mm", "dpw_mm", "bore_mm", "clearance_um",
+            "clearance_class", "viscosity_mm2s", "ec", "reliability_percent", "lambda",
+            "vehicle_speed_kmh"
+        ]
+    )]
+    from_run: Option<PathBuf>,
+    /// Start of the Miner sum of a load history [s] (default: the run's settle time with
+    /// --from-run, else the first row).
+    #[arg(long = "from-s")]
+    from_s: Option<f64>,
     /// Vehicle speed for the life mileage of a load history [km/h, > 0] (optional).
-    #[arg(long = "vehicle-speed-kmh", requires = "load_history")]
+    #[arg(long = "vehicle-speed-kmh")]
     vehicle_speed_kmh: Option<f64>,
-    /// Write the load history's duty cycle (load bins, time fraction, mean speed) to this CSV.
-    #[arg(long = "duty-cycle-out", requires = "load_history")]
+    /// Write the load history's duty cycle (the format of a run's duty-cycle files) to this CSV.
+    #[arg(long = "duty-cycle-out", conflicts_with = "duty_cycle")]
     duty_cycle_out: Option<PathBuf>,
     /// Number of load bins of the duty cycle [count, 1..=10000].
     #[arg(long = "duty-cycle-bins", default_value_t = 20)]
@@ -256,189 +287,68 @@ pub fn run(args: BearingArgs) -> anyhow::Result<()> {
     }
 }
 
-/// A bearing resolved from the arguments.
-struct Bearing {
-    label: String,
-    preset: Option<&'static BearingPreset>,
-    geometry: BearingGeometry,
-}
-
-fn finite_positive(flag: &str, v: f64, unit: &str) -> anyhow::Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(user_error(format!(
-            "{flag} = {v}: must be a finite number > 0 {unit}"
-        )))
+fn bearing_input(a: &GeometryArgs) -> BearingInput {
+    BearingInput {
+        preset: a.preset.clone(),
+        z: a.z,
+        dw_mm: a.dw_mm,
+        lwe_mm: a.lwe_mm,
+        lw_mm: a.lw_mm,
+        dpw_mm: a.dpw_mm,
+        rows: a.rows,
+        contact_angle_deg: a.contact_angle_deg,
+        bore_mm: a.bore_mm,
+        clearance_um: a.clearance_um,
+        clearance_class: a.clearance_class.map(Into::into),
     }
 }
 
-fn resolve_bearing(a: &GeometryArgs) -> anyhow::Result<Bearing> {
-    let any_geometry =
-        a.z.is_some() || a.dw_mm.is_some() || a.lwe_mm.is_some() || a.dpw_mm.is_some();
-    let clearance_m = |bore: Option<f64>| -> anyhow::Result<f64> {
-        if let Some(um) = a.clearance_um {
-            if !(um.is_finite() && (0.0..=1000.0).contains(&um)) {
-                return Err(user_error(format!(
-                    "--clearance-um = {um}: diametral clearance must be in [0, 1000] µm"
-                )));
-            }
-            return Ok(um * 1e-6);
-        }
-        match a.clearance_class {
-            None => Ok(0.0),
-            Some(c) => {
-                let bore = bore.ok_or_else(|| {
-                    user_error("--clearance-class needs the bore: give --bore-mm (mm) or --preset")
-                })?;
-                Clearance::Class(c.into()).resolve_m(bore).map_err(|e| {
-                    user_error(format!("--clearance-class with bore d = {bore} mm: {e}"))
-                })
-            }
-        }
-    };
-    if let Some(name) = &a.preset {
-        if any_geometry {
-            return Err(user_error(
-                "--preset excludes the geometry flags --z, --dw-mm, --lwe-mm, --dpw-mm",
-            ));
-        }
-        let p = presets::preset(name).ok_or_else(|| {
-            user_error(format!(
-                "--preset = {name}: unknown bearing; known presets: {}",
-                presets::preset_names().join(", ")
-            ))
-        })?;
-        let c = clearance_m(Some(a.bore_mm.unwrap_or(p.bore_mm)))?;
-        let geometry = p
-            .geometry_with_clearance_m(c)
-            .map_err(|e| user_error(format!("--preset {name} with this clearance: {e}")))?;
-        return Ok(Bearing {
-            label: p.designation.to_string(),
-            preset: Some(p),
-            geometry,
-        });
+fn life_input(a: &LifeArgs) -> LifeInput {
+    LifeInput {
+        bearing: bearing_input(&a.geometry),
+        radial_load_n: a.radial_load_n,
+        speed_rpm: a.speed_rpm,
+        vehicle_speed_kmh: a.vehicle_speed_kmh,
+        duty_cycle_bins: a.duty_cycle_bins,
+        viscosity_mm2s: a.viscosity_mm2s,
+        cleanliness: a.cleanliness.into(),
+        lubrication: match a.lubrication {
+            LubricationArg::Grease => LubricationKind::Grease,
+            LubricationArg::Oil => LubricationKind::Oil,
+        },
+        ec: a.ec,
+        ep_additives: a.ep_additives,
+        reliability_percent: a.reliability_percent,
+        lambda: a.lambda,
+        stiffness: match a.stiffness {
+            StiffnessArg::Iso16281 => StiffnessModel::Iso16281,
+            StiffnessArg::Palmgren => StiffnessModel::Palmgren,
+        },
+        rotating: match a.rotating {
+            RotatingArg::Inner => RotatingRing::Inner,
+            RotatingArg::Outer => RotatingRing::Outer,
+        },
+        laminae: a.laminae,
+        profile: match a.profile {
+            ProfileArg::Logarithmic => RollerProfile::Logarithmic,
+            ProfileArg::Straight => RollerProfile::Straight,
+        },
+        tilt_mrad: a.tilt_mrad,
     }
-    let missing: Vec<&str> = [
-        ("--z", a.z.is_none()),
-        ("--dw-mm", a.dw_mm.is_none()),
-        ("--lwe-mm", a.lwe_mm.is_none()),
-        ("--dpw-mm", a.dpw_mm.is_none()),
-    ]
-    .iter()
-    .filter(|(_, m)| *m)
-    .map(|(f, _)| *f)
-    .collect();
-    if !missing.is_empty() {
-        return Err(user_error(format!(
-            "give --preset NAME or the geometry; missing {}",
-            missing.join(", ")
-        )));
-    }
-    let z = a.z.unwrap_or(0);
-    if !(3..=200).contains(&z) {
-        return Err(user_error(format!(
-            "--z = {z}: number of rollers must be 3..=200"
-        )));
-    }
-    if !(1..=8).contains(&a.rows) {
-        return Err(user_error(format!(
-            "--rows = {}: number of roller rows must be 1..=8",
-            a.rows
-        )));
-    }
-    let dw = finite_positive("--dw-mm", a.dw_mm.unwrap_or(0.0), "mm")?;
-    let lwe = finite_positive("--lwe-mm", a.lwe_mm.unwrap_or(0.0), "mm")?;
-    let dpw = finite_positive("--dpw-mm", a.dpw_mm.unwrap_or(0.0), "mm")?;
-    let lw = a.lw_mm.unwrap_or(lwe);
-    if !(lw.is_finite() && lw >= lwe) {
-        return Err(user_error(format!(
-            "--lw-mm = {lw}: overall roller length must be ≥ --lwe-mm = {lwe} mm"
-        )));
-    }
-    if dpw <= dw {
-        return Err(user_error(format!(
-            "--dpw-mm = {dpw}: pitch diameter must exceed --dw-mm = {dw} mm"
-        )));
-    }
-    let alpha = a.contact_angle_deg;
-    if !(alpha.is_finite() && (0.0..45.0).contains(&alpha)) {
-        return Err(user_error(format!(
-            "--contact-angle-deg = {alpha}: must be in [0, 45) degrees"
-        )));
-    }
-    if let Some(b) = a.bore_mm {
-        finite_positive("--bore-mm", b, "mm")?;
-    }
-    let c = clearance_m(a.bore_mm)?;
-    let geometry = BearingGeometry::from_mm(z, a.rows, dw, lw, lwe, dpw, alpha, c * 1e3)
-        .map_err(|e| user_error(format!("geometry flags: {e}")))?;
-    Ok(Bearing {
-        label: format!("Z={z} Dw={dw} mm Lwe={lwe} mm Dpw={dpw} mm i={}", a.rows),
-        preset: None,
-        geometry,
-    })
-}
-
-fn ratings_of(b: &Bearing) -> anyhow::Result<Ratings> {
-    Ratings::from_geometry(&b.geometry).map_err(|e| {
-        user_error(format!(
-            "ISO 281 rating of {}: {e} (check --dw-mm/--dpw-mm: γ = Dw/Dpw must be 0.01..0.30)",
-            b.label
-        ))
-    })
 }
 
 fn run_rating(a: RatingArgs) -> anyhow::Result<()> {
-    let b = resolve_bearing(&a.geometry)?;
-    let r = ratings_of(&b)?;
-    let k = KinematicFactors::from_geometry(&b.geometry);
-    let freq = match a.speed_rpm {
-        Some(n) => {
-            if !n.is_finite() || n <= 0.0 || n > 100_000.0 {
-                return Err(user_error(format!(
-                    "--speed-rpm = {n}: must be in (0, 100000] r/min"
-                )));
-            }
-            Some(BearingFrequencies::new(&b.geometry, n / 60.0, 0.0))
-        }
-        None => None,
+    let input = RatingInput {
+        bearing: bearing_input(&a.geometry),
+        speed_rpm: a.speed_rpm,
     };
-    let cat = b.preset.map(|p| {
-        (
-            p.catalogue_dynamic_n,
-            p.catalogue_static_n,
-            p.catalogue_fatigue_limit_n,
-        )
-    });
+    let r = calculator::rating(&input).map_err(flag_error::<RatingInput>)?;
     if a.json {
-        let mut v = json!({
-            "bearing": b.label,
-            "geometry": geometry_json(&b.geometry),
-            "gamma": r.gamma,
-            "fc": r.fc,
-            "dynamic_rating_n": r.dynamic_n,
-            "static_rating_n": r.static_n,
-            "fatigue_limit_n": r.fatigue_limit_n,
-            "factors_per_shaft_frequency": {
-                "ftf": k.ftf, "bpfo": k.bpfo, "bpfi": k.bpfi, "bsf": k.bsf, "two_bsf": k.two_bsf
-            },
-        });
-        if let Some(p) = b.preset {
-            v["preset"] = preset_json(p);
-        }
-        if let Some(f) = freq {
-            v["frequencies_hz"] = json!({
-                "speed_rpm": a.speed_rpm, "shaft": a.speed_rpm.unwrap_or(0.0) / 60.0,
-                "ftf": f.cage_hz, "bpfo": f.bpfo_hz, "bpfi": f.bpfi_hz, "bsf": f.bsf_hz,
-                "two_bsf": 2.0 * f.bsf_hz
-            });
-        }
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(());
     }
-    outln!("Bearing: {}", b.label);
-    print_geometry(&b.geometry);
+    outln!("Bearing: {}", r.bearing);
+    print_geometry(&r.geometry);
     outln!("Ratings (from the geometry)");
     outln!("  γ = Dw·cos α/Dpw             {:.6}", r.gamma);
     outln!("  f_c (ISO 281 table)          {:.3}", r.fc);
@@ -450,353 +360,148 @@ fn run_rating(a: RatingArgs) -> anyhow::Result<()> {
         ),
         None => String::new(),
     };
-    let (cc, c0c, cuc) = cat.unwrap_or((None, None, None));
+    let p = r.preset.as_ref();
     outln!(
         "  C_r  (ISO 281, b_m = 1.1)    {:8.2} kN{}",
-        r.dynamic_n / 1e3,
-        dev(r.dynamic_n, cc)
+        r.dynamic_rating_n / 1e3,
+        dev(
+            r.dynamic_rating_n,
+            p.and_then(|p| p.catalogue_dynamic_rating_n)
+        )
     );
     outln!(
         "  C_0r (ISO 76)                {:8.2} kN{}",
-        r.static_n / 1e3,
-        dev(r.static_n, c0c)
+        r.static_rating_n / 1e3,
+        dev(
+            r.static_rating_n,
+            p.and_then(|p| p.catalogue_static_rating_n)
+        )
     );
     outln!(
         "  C_u  (ISO 281 Annex B)       {:8.2} kN{}",
         r.fatigue_limit_n / 1e3,
-        dev(r.fatigue_limit_n, cuc)
+        dev(
+            r.fatigue_limit_n,
+            p.and_then(|p| p.catalogue_fatigue_limit_n)
+        )
     );
+    let k = &r.factors_per_shaft_frequency;
     outln!("Kinematic factors (× shaft frequency, outer ring fixed, pure rolling)");
     outln!("  FTF (cage)                   {:.4}", k.ftf);
     outln!("  BPFO (outer race pass)       {:.4}", k.bpfo);
     outln!("  BPFI (inner race pass)       {:.4}", k.bpfi);
     outln!("  BSF (roller spin)            {:.4}", k.bsf);
     outln!("  2·BSF (roller defect)        {:.4}", k.two_bsf);
-    if let (Some(f), Some(n)) = (freq, a.speed_rpm) {
-        outln!("Frequencies at {n} r/min (shaft {:.3} Hz)", n / 60.0);
+    if let Some(f) = &r.frequencies_hz {
+        outln!(
+            "Frequencies at {} r/min (shaft {:.3} Hz)",
+            f.speed_rpm,
+            f.shaft
+        );
         outln!(
             "  FTF {:.3} Hz  BPFO {:.3} Hz  BPFI {:.3} Hz  BSF {:.3} Hz  2·BSF {:.3} Hz",
-            f.cage_hz,
-            f.bpfo_hz,
-            f.bpfi_hz,
-            f.bsf_hz,
-            2.0 * f.bsf_hz
+            f.ftf,
+            f.bpfo,
+            f.bpfi,
+            f.bsf,
+            f.two_bsf
         );
     }
-    if let Some(p) = b.preset {
+    if let Some(p) = p {
         outln!("Source: {}", p.source);
     }
     Ok(())
 }
 
-fn geometry_json(g: &BearingGeometry) -> Value {
-    json!({
-        "roller_count": g.roller_count,
-        "rows": g.rows,
-        "roller_diameter_mm": r4(g.roller_diameter_mm()),
-        "roller_length_mm": r4(g.roller_length_m * 1e3),
-        "effective_length_mm": r4(g.effective_length_mm()),
-        "pitch_diameter_mm": r4(g.pitch_diameter_mm()),
-        "contact_angle_deg": r4(g.contact_angle_rad.to_degrees()),
-        "diametral_clearance_um": r4(g.diametral_clearance_m * 1e6),
-    })
-}
-
-fn preset_json(p: &BearingPreset) -> Value {
-    json!({
-        "name": p.name,
-        "designation": p.designation,
-        "bore_mm": p.bore_mm,
-        "outside_diameter_mm": p.outside_diameter_mm,
-        "width_mm": p.width_mm,
-        "catalogue_dynamic_rating_n": p.catalogue_dynamic_n,
-        "catalogue_static_rating_n": p.catalogue_static_n,
-        "catalogue_fatigue_limit_n": p.catalogue_fatigue_limit_n,
-        "speed_limit_grease_rpm": p.speed_limit_grease_rpm,
-        "estimate": p.estimate,
-        "source": p.source,
-    })
-}
-
-/// A value rounded to 4 decimals for display (mm from m loses the last bits).
-fn r4(v: f64) -> f64 {
-    (v * 1e4).round() / 1e4
-}
-
-fn print_geometry(g: &BearingGeometry) {
+fn print_geometry(g: &GeometryReport) {
     outln!(
         "  Z = {}, i = {}, Dw = {} mm, Lw = {} mm, Lwe = {} mm, Dpw = {} mm, α = {}°, clearance = {} µm",
         g.roller_count,
         g.rows,
-        r4(g.roller_diameter_mm()),
-        r4(g.roller_length_m * 1e3),
-        r4(g.effective_length_mm()),
-        r4(g.pitch_diameter_mm()),
-        r4(g.contact_angle_rad.to_degrees()),
-        r4(g.diametral_clearance_m * 1e6)
+        g.roller_diameter_mm,
+        g.roller_length_mm,
+        g.effective_length_mm,
+        g.pitch_diameter_mm,
+        g.contact_angle_deg,
+        g.diametral_clearance_um
     );
-}
-
-/// Everything of `bearing life` that does not depend on the load.
-struct LifeSetup {
-    bearing: Bearing,
-    ratings: Ratings,
-    iso_params: Iso281Params,
-    lp: LundbergPalmgren,
-    dist: StaticLoadDistribution,
-    ts: Iso16281,
-}
-
-/// Range check of a flag that is a key of `vehicle.locomotive.motor_bearings`.
-fn bearing_flag(flag: &str, v: f64, key: &str) -> anyhow::Result<()> {
-    check_flag(
-        flag,
-        v,
-        v,
-        MotorBearingsParams::doc(key),
-        &format!("vehicle.locomotive.motor_bearings.{key}"),
-    )
-}
-
-fn life_setup(a: &LifeArgs) -> anyhow::Result<LifeSetup> {
-    let bearing = resolve_bearing(&a.geometry)?;
-    let ratings = ratings_of(&bearing)?;
-    let g = &bearing.geometry;
-    // Flags that are motor-bearing case keys share their definitions.
-    bearing_flag(
-        "--reliability-percent",
-        a.reliability_percent,
-        "reliability_percent",
-    )?;
-    bearing_flag("--lambda", a.lambda, "lundberg_palmgren_lambda")?;
-    if !(1..=1000).contains(&a.laminae) {
-        return Err(user_error(format!(
-            "--laminae = {}: must be 1..=1000 laminae per roller",
-            a.laminae
-        )));
-    }
-    if !(a.tilt_mrad.is_finite() && a.tilt_mrad.abs() <= 10.0) {
-        return Err(user_error(format!(
-            "--tilt-mrad = {}: misalignment must be in [-10, 10] mrad",
-            a.tilt_mrad
-        )));
-    }
-    let lubrication = match a.viscosity_mm2s {
-        None => None,
-        Some(nu) => {
-            bearing_flag("--viscosity-mm2s", nu, "viscosity_mm2_s")?;
-            let contamination = match a.ec {
-                Some(ec) => {
-                    bearing_flag("--ec", ec, "contamination_factor")?;
-                    Contamination::Value(ec)
-                }
-                None => {
-                    let level: Cleanliness = a.cleanliness.into();
-                    match a.lubrication {
-                        LubricationArg::Grease if level != Cleanliness::Extreme => {
-                            Contamination::Grease(level.grease_condition())
-                        }
-                        _ => Contamination::Guide(level),
-                    }
-                }
-            };
-            Some(Lubrication {
-                viscosity_mm2_s: nu,
-                contamination,
-                ep_additives: a.ep_additives,
-            })
-        }
-    };
-    if a.ec.is_some() && a.viscosity_mm2s.is_none() {
-        return Err(user_error(
-            "--ec needs --viscosity-mm2s (a_ISO needs the viscosity ratio κ)",
-        ));
-    }
-    let iso_params = Iso281Params {
-        dynamic_rating_n: ratings.dynamic_n,
-        fatigue_limit_n: ratings.fatigue_limit_n,
-        pitch_diameter_mm: g.pitch_diameter_mm(),
-        reliability_percent: a.reliability_percent,
-        lubrication,
-    };
-    let rotating = match a.rotating {
-        RotatingArg::Inner => RotatingRing::Inner,
-        RotatingArg::Outer => RotatingRing::Outer,
-    };
-    let lp = LundbergPalmgren::new(g, a.lambda, rotating)?;
-    let stiffness = match a.stiffness {
-        StiffnessArg::Iso16281 => StiffnessModel::Iso16281,
-        StiffnessArg::Palmgren => StiffnessModel::Palmgren,
-    };
-    let dist = StaticLoadDistribution::from_model(g, stiffness)?;
-    let opts = Iso16281Options {
-        laminae: a.laminae,
-        profile: match a.profile {
-            ProfileArg::Logarithmic => RollerProfile::Logarithmic,
-            ProfileArg::Straight => RollerProfile::Straight,
-        },
-        tilt_rad: a.tilt_mrad * 1e-3,
-        rotating,
-        ..Default::default()
-    };
-    let ts = Iso16281::new(g, ratings.dynamic_n, &opts)?;
-    Ok(LifeSetup {
-        bearing,
-        ratings,
-        iso_params,
-        lp,
-        dist,
-        ts,
-    })
-}
-
-/// ISO 281 model at a speed, with κ < 0.1 (outside the method) reported as an error naming the
-/// flags to change.
-fn iso_at_speed(s: &LifeSetup, speed_rpm: f64) -> anyhow::Result<Iso281Life> {
-    s.iso_params.at_speed(speed_rpm).map_err(|e| {
-        user_error(format!(
-            "ISO 281 a_ISO at {speed_rpm} r/min: {e}; raise --viscosity-mm2s or omit it for the \
-             basic life"
-        ))
-    })
 }
 
 fn run_life(a: LifeArgs) -> anyhow::Result<()> {
-    let s = life_setup(&a)?;
-    if let Some(path) = &a.load_history {
-        return run_history(&a, &s, path);
+    let input = life_input(&a);
+    if a.load_history.is_some() || a.duty_cycle.is_some() || a.from_run.is_some() {
+        return run_history(&a, &input);
     }
-    let f = a.radial_load_n.unwrap_or(0.0);
-    if !(f.is_finite() && f > 0.0 && f <= 1e8) {
-        return Err(user_error(format!(
-            "--radial-load-n = {f}: must be in (0, 1e8] N"
-        )));
-    }
-    let n = a.speed_rpm.unwrap_or(0.0);
-    if !(n.is_finite() && n > 0.0 && n <= 100_000.0) {
-        return Err(user_error(format!(
-            "--speed-rpm = {n}: must be in (0, 100000] r/min"
-        )));
-    }
-    let g = &s.bearing.geometry;
-    let iso = iso_at_speed(&s, n)?;
-    let l10 = iso.basic_life_mrev(f);
-    let lnm = iso.modified_life_mrev(f);
-    let nu1 = reference_viscosity_mm2_s(n, g.pitch_diameter_mm())?;
-    let (eq, q) = s.dist.solve_radial(f)?;
-    let (qei, qeo) = s.lp.equivalent_loads_n(&q);
-    let (li, lo) = s.lp.ring_lives_mrev(&q);
-    let lp_l10 = s.lp.life_mrev(&q);
-    let ts = s.ts.solve(f)?;
-    let lnmr = s
-        .iso_params
-        .lubrication
-        .map(|_| modified_reference_life_mrev(&ts, &iso));
-    let has_lub = s.iso_params.lubrication.is_some();
-
+    let r = calculator::life(&input).map_err(flag_error::<LifeInput>)?;
     if a.json {
-        let mut v = json!({
-            "bearing": s.bearing.label,
-            "geometry": geometry_json(g),
-            "radial_load_n": f,
-            "speed_rpm": n,
-            "dynamic_rating_n": s.ratings.dynamic_n,
-            "static_rating_n": s.ratings.static_n,
-            "fatigue_limit_n": s.ratings.fatigue_limit_n,
-            "iso281": {
-                "equivalent_load_n": f,
-                "l10_mrev": l10,
-                "l10h_h": life_hours(l10, n),
-                "a1": iso.a1(),
-                "reference_viscosity_mm2s": nu1,
-                "kappa": iso.kappa(),
-                "ec": if has_lub { Some(iso.contamination_factor()) } else { None },
-                "a_iso": if has_lub { Some(iso.a_iso(f)) } else { None },
-                "lnm_mrev": lnm,
-                "lnm_h": life_hours(lnm, n),
-            },
-            "lundberg_palmgren": {
-                "lambda": a.lambda,
-                "inner_capacity_n": s.lp.inner_capacity_n(),
-                "outer_capacity_n": s.lp.outer_capacity_n(),
-                "displacement_um": eq.displacement_m() * 1e6,
-                "max_roller_load_n": eq.max_roller_load_n,
-                "qmax_z_over_fr": eq.max_roller_load_n * g.roller_count as f64 / f,
-                "loaded_rollers": eq.loaded_rollers,
-                "roller_loads_n": q,
-                "equivalent_load_inner_n": qei,
-                "equivalent_load_outer_n": qeo,
-                "inner_life_mrev": li,
-                "outer_life_mrev": lo,
-                "l10_mrev": lp_l10,
-                "l10h_h": life_hours(lp_l10, n),
-            },
-            "iso16281": ts_json(&ts, lnmr, n, a.laminae),
-        });
-        if let Some(p) = s.bearing.preset {
-            v["preset"] = json!(p.name);
-        }
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(());
     }
-    outln!("Bearing: {}", s.bearing.label);
-    print_geometry(g);
+    let (f, n) = (r.radial_load_n, r.speed_rpm);
+    outln!("Bearing: {}", r.bearing);
+    print_geometry(&r.geometry);
     outln!(
         "  C_r = {:.2} kN, C_0r = {:.2} kN, C_u = {:.2} kN (ISO 281/76 from the geometry)",
-        s.ratings.dynamic_n / 1e3,
-        s.ratings.static_n / 1e3,
-        s.ratings.fatigue_limit_n / 1e3
+        r.dynamic_rating_n / 1e3,
+        r.static_rating_n / 1e3,
+        r.fatigue_limit_n / 1e3
     );
     outln!("Load: F_r = {f} N at {n} r/min");
+    let iso = &r.iso281;
     outln!("ISO 281");
     outln!(
         "  L_10   {:>14.4} Mrev   L_10h {:>14.1} h",
-        l10,
-        life_hours(l10, n)
+        iso.l10_mrev,
+        iso.l10h_h
     );
     outln!(
         "  a_1 = {} (reliability {} %)",
-        iso.a1(),
+        iso.a1,
         a.reliability_percent
     );
-    if has_lub {
-        outln!(
-            "  ν_1 = {:.3} mm²/s, κ = {:.4}, e_C = {:.4}, a_ISO = {:.4}",
-            nu1,
-            iso.kappa().unwrap_or(f64::NAN),
-            iso.contamination_factor(),
-            iso.a_iso(f)
-        );
-    } else {
-        outln!("  a_ISO = 1 (give --viscosity-mm2s for a_ISO; ν_1 = {nu1:.3} mm²/s)");
+    match (iso.kappa, iso.ec, iso.a_iso) {
+        (Some(kappa), Some(ec), Some(a_iso)) => outln!(
+            "  ν_1 = {:.3} mm²/s, κ = {kappa:.4}, e_C = {ec:.4}, a_ISO = {a_iso:.4}",
+            iso.reference_viscosity_mm2s
+        ),
+        _ => outln!(
+            "  a_ISO = 1 (give --viscosity-mm2s for a_ISO; ν_1 = {:.3} mm²/s)",
+            iso.reference_viscosity_mm2s
+        ),
     }
     outln!(
         "  L_nm   {:>14.4} Mrev   L_nmh {:>14.1} h",
-        lnm,
-        life_hours(lnm, n)
+        iso.lnm_mrev,
+        iso.lnm_h
     );
-    outln!("Lundberg–Palmgren (λ = {})", a.lambda);
+    let lp = &r.lundberg_palmgren;
+    outln!("Lundberg–Palmgren (λ = {})", lp.lambda);
     outln!(
         "  Q_ci = {:.0} N, Q_co = {:.0} N; δ_r = {:.2} µm, Q_max = {:.1} N (Q_max·Z/F_r = {:.3}), {} rollers loaded",
-        s.lp.inner_capacity_n(),
-        s.lp.outer_capacity_n(),
-        eq.displacement_m() * 1e6,
-        eq.max_roller_load_n,
-        eq.max_roller_load_n * g.roller_count as f64 / f,
-        eq.loaded_rollers
+        lp.inner_capacity_n,
+        lp.outer_capacity_n,
+        lp.displacement_um,
+        lp.max_roller_load_n,
+        lp.qmax_z_over_fr,
+        lp.loaded_rollers
     );
     outln!(
-        "  Q_e inner = {qei:.1} N, Q_e outer = {qeo:.1} N; L_i = {li:.4} Mrev, L_o = {lo:.4} Mrev"
+        "  Q_e inner = {:.1} N, Q_e outer = {:.1} N; L_i = {:.4} Mrev, L_o = {:.4} Mrev",
+        lp.equivalent_load_inner_n,
+        lp.equivalent_load_outer_n,
+        lp.inner_life_mrev,
+        lp.outer_life_mrev
     );
     outln!(
         "  L_10   {:>14.4} Mrev   L_10h {:>14.1} h",
-        lp_l10,
-        life_hours(lp_l10, n)
+        lp.l10_mrev,
+        lp.l10h_h
     );
-    outln!("ISO/TS 16281 ({} laminae)", a.laminae);
+    let ts = &r.iso16281;
+    outln!("ISO/TS 16281 ({} laminae)", ts.laminae);
     outln!(
         "  δ_r = {:.2} µm, max lamina load {:.1} N, moment {:.3} N·m, P_ref = {:.1} N",
-        ts.displacement_m * 1e6,
+        ts.displacement_um,
         ts.max_lamina_load_n,
         ts.moment_nm,
         ts.p_ref_n
@@ -804,9 +509,9 @@ fn run_life(a: LifeArgs) -> anyhow::Result<()> {
     outln!(
         "  L_10r  {:>14.4} Mrev   L_10rh {:>13.1} h",
         ts.l10r_mrev,
-        life_hours(ts.l10r_mrev, n)
+        ts.l10rh_h
     );
-    if let Some(l) = lnmr {
+    if let Some(l) = ts.lnmr_mrev {
         outln!(
             "  L_nmr  {:>14.4} Mrev   L_nmrh {:>13.1} h",
             l,
@@ -816,56 +521,169 @@ fn run_life(a: LifeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn ts_json(ts: &Iso16281Result, lnmr: Option<f64>, n: f64, laminae: usize) -> Value {
-    json!({
-        "laminae": laminae,
-        "displacement_um": ts.displacement_m * 1e6,
-        "moment_nm": ts.moment_nm,
-        "max_lamina_load_n": ts.max_lamina_load_n,
-        "max_roller_load_n": ts.max_roller_load_n,
-        "loaded_rollers": ts.loaded_rollers,
-        "p_ref_n": ts.p_ref_n,
-        "l10r_mrev": ts.l10r_mrev,
-        "l10rh_h": life_hours(ts.l10r_mrev, n),
-        "lnmr_mrev": lnmr,
+/// A load history's columns (time s, F_x N, F_z N, speed r/min) and where they came from.
+#[derive(Debug, Default)]
+struct HistoryColumns {
+    time_s: Vec<f64>,
+    fx_n: Vec<f64>,
+    fz_n: Vec<f64>,
+    speed_rpm: Vec<f64>,
+    /// File line of the first data row (CSV), for messages; 0 for Parquet.
+    first_line: usize,
+    /// Where the speed came from, in words.
+    speed_source: String,
+}
+
+impl HistoryColumns {
+    fn as_history(&self) -> LoadHistory<'_> {
+        LoadHistory {
+            time_s: &self.time_s,
+            fx_n: &self.fx_n,
+            fz_n: &self.fz_n,
+            speed_rpm: &self.speed_rpm,
+        }
+    }
+}
+
+/// Which columns of a load history file hold the bearing's loads and speed.
+struct HistoryLayout {
+    fx: String,
+    fz: String,
+    /// A speed column and its factor to r/min.
+    speed: Option<(String, f64)>,
+}
+
+/// The columns to read: a plain load history (`fx_n`, `fz_n`, `speed_rpm`) or a run's time
+/// history (`bearing_<m>_<end>_fx_n`, `…_fz_n`, `rotor_<m>_speed_rad_s`).
+fn history_layout(
+    path: &Path,
+    headers: &[String],
+    bearing: Option<&str>,
+) -> anyhow::Result<HistoryLayout> {
+    let has = |n: &str| headers.iter().any(|h| h == n);
+    if !has("time_s") {
+        return Err(user_error(format!(
+            "--load-history = {}: header must name the columns time_s, fx_n, fz_n, speed_rpm \
+             (s, N, N, r/min), or be a run's time history; `time_s` is missing (found: {})",
+            path.display(),
+            headers.join(",")
+        )));
+    }
+    if has("fx_n") && has("fz_n") {
+        return Ok(HistoryLayout {
+            fx: "fx_n".into(),
+            fz: "fz_n".into(),
+            speed: has("speed_rpm").then(|| ("speed_rpm".to_string(), 1.0)),
+        });
+    }
+    // A run's time history: bearings by their load channels.
+    let bearings: Vec<String> = headers
+        .iter()
+        .filter_map(|h| h.strip_prefix("bearing_")?.strip_suffix("_fx_n"))
+        .filter(|b| has(&format!("bearing_{b}_fz_n")))
+        .map(|b| b.replacen('_', "-", 1))
+        .collect();
+    let id = match (bearing, bearings.as_slice()) {
+        (Some(id), _) => id.to_string(),
+        (None, [only]) => only.clone(),
+        (None, []) => {
+            return Err(user_error(format!(
+                "--load-history = {}: neither fx_n/fz_n columns nor bearing load channels \
+                 (bearing_<motor>_<de|nde>_fx_n, _fz_n); a run records them with \
+                 --set 'output.channels=[\"key\", \"bearing_*_f?_n\", \"rotor_*_speed_rad_s\"]'",
+                path.display()
+            )));
+        }
+        (None, many) => {
+            return Err(user_error(format!(
+                "--load-history = {} holds bearings {}: choose one with --bearing",
+                path.display(),
+                many.join(", ")
+            )));
+        }
+    };
+    let stem = format!("bearing_{}", id.replacen('-', "_", 1));
+    let (fx, fz) = (format!("{stem}_fx_n"), format!("{stem}_fz_n"));
+    if !(has(&fx) && has(&fz)) {
+        return Err(user_error(format!(
+            "--bearing = {id}: the time history {} has no {fx}, {fz} (it holds bearings: {}); \
+             the default output.channels = [\"key\"] records bearing 1-de only; run with \
+             --set 'output.channels=[\"key\", \"{stem}_*\", \"rotor_*_speed_rad_s\"]'",
+            path.display(),
+            if bearings.is_empty() {
+                "none".into()
+            } else {
+                bearings.join(", ")
+            }
+        )));
+    }
+    let motor = id.split('-').next().unwrap_or("");
+    let rotor = format!("rotor_{motor}_speed_rad_s");
+    Ok(HistoryLayout {
+        fx,
+        fz,
+        speed: has(&rotor).then(|| (rotor, 60.0 / std::f64::consts::TAU)),
     })
 }
 
-/// One row of a load history.
-#[derive(Debug, Clone, Copy)]
-struct HistoryRow {
-    time_s: f64,
-    fx_n: f64,
-    fz_n: f64,
-    speed_rpm: f64,
+/// Reads a load history (CSV or Parquet, by the file name); without a speed column every row
+/// runs at `speed_rpm` (what the caller gives, else an error naming the ways to give one).
+fn read_history(
+    path: &Path,
+    bearing: Option<&str>,
+    speed_rpm: Option<(f64, &str)>,
+) -> anyhow::Result<HistoryColumns> {
+    let parquet = path.extension().is_some_and(|e| e == "parquet");
+    let (headers, columns, first_line) = if parquet {
+        read_parquet_columns(path)?
+    } else {
+        read_csv_columns(path)?
+    };
+    let layout = history_layout(path, &headers, bearing)?;
+    let col = |name: &str| -> Vec<f64> {
+        let i = headers.iter().position(|h| h == name).unwrap_or(0);
+        columns[i].clone()
+    };
+    let time_s = col("time_s");
+    let (speed, speed_source) = match (&layout.speed, speed_rpm) {
+        (Some((name, factor)), _) => (
+            col(name).iter().map(|v| v * factor).collect(),
+            format!("column {name}"),
+        ),
+        (None, Some((n, source))) => (vec![n; time_s.len()], source.to_string()),
+        (None, None) => {
+            return Err(user_error(format!(
+                "--load-history = {}: no speed column (speed_rpm, or rotor_<motor>_speed_rad_s \
+                 of a run); give --speed-rpm, or --from-run DIR for the run's nominal speed, or \
+                 record it with --set 'output.channels=[\"key\", \"rotor_*_speed_rad_s\"]'",
+                path.display()
+            )));
+        }
+    };
+    Ok(HistoryColumns {
+        fx_n: col(&layout.fx),
+        fz_n: col(&layout.fz),
+        speed_rpm: speed,
+        time_s,
+        first_line,
+        speed_source,
+    })
 }
 
-fn read_history(path: &Path) -> anyhow::Result<Vec<HistoryRow>> {
+/// Every column of a CSV with a header line (finite numbers), the header and the file line of
+/// the first data row.
+fn read_csv_columns(path: &Path) -> anyhow::Result<(Vec<String>, Vec<Vec<f64>>, usize)> {
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
         .map_err(|e| user_error(format!("--load-history = {}: {e}", path.display())))?;
-    let headers = rdr
+    let headers: Vec<String> = rdr
         .headers()
         .map_err(|e| user_error(format!("--load-history = {}: {e}", path.display())))?
-        .clone();
-    let col = |name: &str| -> anyhow::Result<usize> {
-        headers.iter().position(|h| h == name).ok_or_else(|| {
-            user_error(format!(
-                "--load-history = {}: header must name the columns time_s, fx_n, fz_n, speed_rpm \
-                 (s, N, N, r/min); `{name}` is missing (found: {})",
-                path.display(),
-                headers.iter().collect::<Vec<_>>().join(",")
-            ))
-        })
-    };
-    let (ct, cx, cz, cn) = (
-        col("time_s")?,
-        col("fx_n")?,
-        col("fz_n")?,
-        col("speed_rpm")?,
-    );
-    let mut rows = Vec::new();
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut columns = vec![Vec::new(); headers.len()];
     for (i, rec) in rdr.records().enumerate() {
         let line = i + 2;
         let rec = rec.map_err(|e| {
@@ -874,286 +692,501 @@ fn read_history(path: &Path) -> anyhow::Result<Vec<HistoryRow>> {
                 path.display()
             ))
         })?;
-        let get = |c: usize, name: &str, unit: &str| -> anyhow::Result<f64> {
+        for (c, col) in columns.iter_mut().enumerate() {
             let txt = rec.get(c).unwrap_or("");
-            txt.parse::<f64>()
+            let v = txt
+                .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
                     user_error(format!(
-                        "--load-history = {} line {line}, column {name}: `{txt}` is not a finite \
-                         number ({unit})",
-                        path.display()
+                        "--load-history = {} line {line}, column {}: `{txt}` is not a finite \
+                         number",
+                        path.display(),
+                        headers[c]
                     ))
-                })
-        };
-        let row = HistoryRow {
-            time_s: get(ct, "time_s", "s")?,
-            fx_n: get(cx, "fx_n", "N")?,
-            fz_n: get(cz, "fz_n", "N")?,
-            speed_rpm: get(cn, "speed_rpm", "r/min")?,
-        };
-        if row.fx_n.hypot(row.fz_n) > 1e8 {
-            return Err(user_error(format!(
-                "--load-history = {} line {line}: load {} N exceeds 1e8 N",
-                path.display(),
-                row.fx_n.hypot(row.fz_n)
-            )));
+                })?;
+            col.push(v);
         }
-        if row.speed_rpm.abs() > 100_000.0 {
-            return Err(user_error(format!(
-                "--load-history = {} line {line}, column speed_rpm: {} r/min is outside \
-                 [-100000, 100000] r/min",
-                path.display(),
-                row.speed_rpm
-            )));
-        }
-        if let Some(prev) = rows.last().map(|r: &HistoryRow| r.time_s)
-            && row.time_s <= prev
-        {
-            return Err(user_error(format!(
-                "--load-history = {} line {line}, column time_s: {} s does not increase \
-                 (previous {prev} s); time must be strictly increasing",
-                path.display(),
-                row.time_s
-            )));
-        }
-        rows.push(row);
     }
-    if rows.len() < 2 {
-        return Err(user_error(format!(
-            "--load-history = {}: need at least 2 data rows (one interval), found {}",
-            path.display(),
-            rows.len()
-        )));
-    }
-    Ok(rows)
+    Ok((headers, columns, 2))
 }
 
-/// Miner sums of a load history for every method.
-struct HistoryDamage {
-    lp: DamageAccumulator,
-    iso: DamageAccumulator,
-    ts: DamageAccumulator,
-    basic: DamageAccumulator,
-    kappa_clamped: usize,
-    duty: DutyCycle,
-}
-
-fn history_damage(
-    a: &LifeArgs,
-    s: &LifeSetup,
-    rows: &[HistoryRow],
-) -> anyhow::Result<HistoryDamage> {
-    if let Some(v) = a.vehicle_speed_kmh
-        && !(v.is_finite() && v > 0.0 && v <= 1000.0)
-    {
-        return Err(user_error(format!(
-            "--vehicle-speed-kmh = {v}: must be in (0, 1000] km/h"
-        )));
-    }
-    if !(1..=10_000).contains(&a.duty_cycle_bins) {
-        return Err(user_error(format!(
-            "--duty-cycle-bins = {}: must be 1..=10000",
-            a.duty_cycle_bins
-        )));
-    }
-    let g = &s.bearing.geometry;
-    let z = g.roller_count;
-    let mut q = vec![0.0; z];
-    let mut lp_acc = DamageAccumulator::new();
-    let mut iso_acc = DamageAccumulator::new();
-    let mut ts_acc = DamageAccumulator::new();
-    let mut basic_acc = DamageAccumulator::new();
-    let mut kappa_clamped = 0usize;
-    let max_load = rows
+/// Every Float64 column of a Parquet file (a run's `timeseries.parquet`).
+fn read_parquet_columns(path: &Path) -> anyhow::Result<(Vec<String>, Vec<Vec<f64>>, usize)> {
+    use arrow_array::{Array, Float64Array};
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let bad = |e: &dyn std::fmt::Display| {
+        user_error(format!(
+            "--load-history = {}: not a readable Parquet file: {e}",
+            path.display()
+        ))
+    };
+    let file = std::fs::File::open(path)
+        .map_err(|e| user_error(format!("--load-history = {}: {e}", path.display())))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| bad(&e))?;
+    let headers: Vec<String> = builder
+        .schema()
+        .fields()
         .iter()
-        .map(|r| r.fx_n.hypot(r.fz_n))
-        .fold(0.0, f64::max);
-    let mut duty = DutyCycle::uniform(max_load.max(1.0), a.duty_cycle_bins)?;
-    let v_ms = a.vehicle_speed_kmh.map(|v| v / 3.6);
-    // The κ = 0.1 floor for rows slower than the method allows (a_ISO = 0.1 there, its minimum).
-    let iso_floor = s
-        .iso_params
-        .with_kappa(s.iso_params.lubrication.map(|_| 0.1))?;
-    for w in rows.windows(2) {
-        let (r, dt) = (w[0], w[1].time_s - w[0].time_s);
-        let f = r.fx_n.hypot(r.fz_n);
-        let revs = r.speed_rpm.abs() / 60.0 * dt;
-        let dist = v_ms.map(|v| v * dt).unwrap_or(0.0);
-        duty.add(f, r.speed_rpm, dt);
-        for acc in [&mut lp_acc, &mut iso_acc, &mut ts_acc, &mut basic_acc] {
-            acc.add_travel(dist, dt);
+        .map(|f| f.name().clone())
+        .collect();
+    let mut columns = vec![Vec::new(); headers.len()];
+    for batch in builder.build().map_err(|e| bad(&e))? {
+        let batch = batch.map_err(|e| bad(&e))?;
+        for (c, col) in columns.iter_mut().enumerate() {
+            let a = batch
+                .column(c)
+                .as_any()
+                .downcast_ref::<Float64Array>()
+                .ok_or_else(|| {
+                    user_error(format!(
+                        "--load-history = {}: column {} is not Float64",
+                        path.display(),
+                        headers[c]
+                    ))
+                })?;
+            col.extend((0..a.len()).map(|i| a.value(i)));
         }
-        if revs == 0.0 || f == 0.0 {
-            for acc in [&mut lp_acc, &mut iso_acc, &mut ts_acc, &mut basic_acc] {
-                acc.add(revs, f64::INFINITY);
-            }
-            continue;
-        }
-        // L-P: roller loads with a roller on the load line (docs/bearing.md §5.4 convention).
-        let cage = r.fz_n.atan2(r.fx_n);
-        s.dist.solve(r.fx_n, r.fz_n, cage, &mut q)?;
-        lp_acc.add_rate(revs, s.lp.damage_per_rev(&q));
-        // ISO 281 with a_ISO at this row's load and speed.
-        let iso = match s.iso_params.at_speed(r.speed_rpm.abs()) {
-            Ok(m) => m,
-            Err(_) if s.iso_params.lubrication.is_some() => {
-                kappa_clamped += 1;
-                iso_floor
-            }
-            Err(e) => return Err(e.into()),
-        };
-        iso_acc.add_rate(revs, iso.damage_per_rev(f));
-        basic_acc.add(revs, iso.basic_life_mrev(f) * 1e6);
-        let ts = s.ts.solve(f)?;
-        let ts_life = match s.iso_params.lubrication {
-            Some(_) => modified_reference_life_mrev(&ts, &iso),
-            None => ts.l10r_mrev,
-        };
-        ts_acc.add(revs, ts_life * 1e6);
     }
-    Ok(HistoryDamage {
-        lp: lp_acc,
-        iso: iso_acc,
-        ts: ts_acc,
-        basic: basic_acc,
-        kappa_clamped,
-        duty,
+    Ok((headers, columns, 0))
+}
+
+/// A load-history error: a `column[row]` key names the file's line (or row) and column; other
+/// input errors name their flag.
+fn history_error(err: locodyn::Error, path: &Path, first_line: usize) -> anyhow::Error {
+    if let locodyn::Error::InvalidInput { key, value, reason } = &err
+        && let Some((column, row)) = key.strip_suffix(']').and_then(|k| k.split_once('['))
+        && let Ok(row) = row.parse::<usize>()
+    {
+        let place = if first_line > 0 {
+            format!("line {}", row + first_line)
+        } else {
+            format!("row {}", row + 1)
+        };
+        return user_error(format!(
+            "{} {place}, column {column} = {value}: {reason}",
+            path.display()
+        ));
+    }
+    if let locodyn::Error::InvalidInput { key, reason, .. } = &err
+        && ["time_s", "fx_n", "fz_n", "speed_rpm", "load_n"].contains(&key.as_str())
+    {
+        return user_error(format!("{}: {reason}", path.display()));
+    }
+    flag_error::<LifeInput>(err)
+}
+
+/// What `--from-run DIR` brings: the run's settings of the bearing and its lives.
+struct FromRun {
+    dir: PathBuf,
+    case: Case,
+    bearing: RunBearing,
+    id: String,
+    /// The run's summary.json entry of the bearing.
+    summary: Option<serde_json::Value>,
+}
+
+fn from_run(dir: &Path, bearing: Option<&str>) -> anyhow::Result<FromRun> {
+    let case_path = dir.join("case.toml");
+    let text = std::fs::read_to_string(&case_path).map_err(|e| {
+        user_error(format!(
+            "--from-run = {}: cannot read {} ({e}); give a run's result folder",
+            dir.display(),
+            case_path.display()
+        ))
+    })?;
+    let case = Case::from_toml_str(&text, &[])
+        .map_err(|e| user_error(format!("--from-run = {}: case.toml: {e}", dir.display())))?;
+    let id = bearing.unwrap_or("1-de").to_string();
+    let rb = calculator::run_bearing(&case, &id).map_err(|e| match e {
+        locodyn::Error::InvalidInput { value, reason, .. } => {
+            user_error(format!("invalid --bearing = {value}: {reason}"))
+        }
+        other => anyhow::Error::new(other),
+    })?;
+    let summary = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|s| {
+            s["bearings"]
+                .as_array()?
+                .iter()
+                .find(|b| b["id"] == id.as_str())
+                .cloned()
+        });
+    Ok(FromRun {
+        dir: dir.to_path_buf(),
+        case,
+        bearing: rb,
+        id,
+        summary,
     })
 }
 
-fn run_history(a: &LifeArgs, s: &LifeSetup, path: &Path) -> anyhow::Result<()> {
-    let rows = read_history(path)?;
-    let HistoryDamage {
-        lp: lp_acc,
-        iso: iso_acc,
-        ts: ts_acc,
-        basic: basic_acc,
-        kappa_clamped,
-        duty,
-    } = history_damage(a, s, &rows)?;
-    let g = &s.bearing.geometry;
-    let v_ms = a.vehicle_speed_kmh.map(|v| v / 3.6);
-    if let Some(out) = &a.duty_cycle_out {
-        write_duty_cycle(out, &duty)?;
-    }
-    let acc_json = |acc: &DamageAccumulator| {
-        json!({
-            "damage": acc.damage(),
-            "mean_damage_ratio": acc.mean_damage_ratio(),
-            "max_damage_ratio": acc.max_damage_ratio(),
-            "life_revolutions": finite_or_null(acc.life_revolutions()),
-            "life_h": finite_or_null(acc.life_hours()),
-            "life_km": if v_ms.is_some() { finite_or_null(acc.life_km()) } else { Value::Null },
+/// The run's time history in `dir`: timeseries.csv or timeseries.parquet.
+fn run_history_file(dir: &Path) -> anyhow::Result<PathBuf> {
+    ["timeseries.csv", "timeseries.parquet"]
+        .iter()
+        .map(|f| dir.join(f))
+        .find(|p| p.exists())
+        .ok_or_else(|| {
+            user_error(format!(
+                "--from-run = {}: no timeseries.csv or timeseries.parquet (the run had \
+                 output.time_history = \"none\"?); give --load-history or --duty-cycle",
+                dir.display()
+            ))
         })
+}
+
+fn run_history(a: &LifeArgs, input: &LifeInput) -> anyhow::Result<()> {
+    let run = match &a.from_run {
+        Some(dir) => Some(from_run(dir, a.bearing.as_deref())?),
+        None => None,
     };
-    let duration = rows[rows.len() - 1].time_s - rows[0].time_s;
+    let mut input = input.clone();
+    if let Some(r) = &run {
+        input = LifeInput {
+            stiffness: input.stiffness,
+            rotating: input.rotating,
+            laminae: input.laminae,
+            profile: input.profile,
+            tilt_mrad: input.tilt_mrad,
+            duty_cycle_bins: input.duty_cycle_bins,
+            ..r.bearing.input.clone()
+        };
+    }
+    // Validate the flags before reading a file.
+    input.setup().map_err(flag_error::<LifeInput>)?;
+    if let Some(path) = &a.duty_cycle {
+        let bins = read_duty_cycle(path)?;
+        let mut r =
+            calculator::duty_cycle_life(&input, &bins.1).map_err(|e| history_error(e, path, 0))?;
+        r.load_history = Some(path.display().to_string());
+        return report_history(a, r, run.as_ref(), "the duty cycle's bins", None);
+    }
+    let path = match (&a.load_history, &run) {
+        (Some(p), _) => p.clone(),
+        (None, Some(r)) => run_history_file(&r.dir)?,
+        (None, None) => unreachable!("clap requires a load history, duty cycle or run"),
+    };
+    let nominal = run.as_ref().map(|r| r.bearing.nominal_speed_rpm);
+    let speed = match (a.speed_rpm, nominal) {
+        (Some(n), _) => Some((n, "--speed-rpm")),
+        (None, Some(n)) => Some((n, "the run's nominal rotor speed")),
+        (None, None) => None,
+    };
+    let bearing = a.bearing.as_deref().or(run.as_ref().map(|r| r.id.as_str()));
+    let rows = read_history(&path, bearing, speed)?;
+    let from_s = a
+        .from_s
+        .or(run.as_ref().map(|r| r.bearing.lives_from_s))
+        .unwrap_or(f64::NEG_INFINITY);
+    let history = rows.as_history().from_time(from_s);
+    let first_line = if rows.first_line > 0 {
+        rows.first_line + (rows.time_s.len() - history.time_s.len())
+    } else {
+        0
+    };
+    let out = calculator::history_life(&input, &history)
+        .map_err(|e| history_error(e, &path, first_line))?;
+    let mut r = out.report;
+    r.load_history = Some(path.display().to_string());
+    if let Some(p) = &a.duty_cycle_out {
+        let header = duty_cycle_header(&r, run.as_ref(), &path, &history);
+        write_duty_cycle(p, &header, &out.duty_cycle)?;
+    }
+    report_history(a, r, run.as_ref(), &rows.speed_source, Some(&history))
+}
+
+/// Prints (or prints as JSON) the lives of a load history or duty cycle; with a run, beside
+/// the run's own lives.
+fn report_history(
+    a: &LifeArgs,
+    r: HistoryLifeReport,
+    run: Option<&FromRun>,
+    speed_source: &str,
+    history: Option<&LoadHistory<'_>>,
+) -> anyhow::Result<()> {
+    let with_km = r.iso281.life_km.is_some();
+    let comparison = run.map(|run| compare_with_run(&r, run));
     if a.json {
-        let v = json!({
-            "bearing": s.bearing.label,
-            "geometry": geometry_json(g),
-            "load_history": path.display().to_string(),
-            "intervals": rows.len() - 1,
-            "duration_s": duration,
-            "revolutions": lp_acc.revolutions(),
-            "distance_m": lp_acc.distance_m(),
-            "equivalent_load_n": duty.equivalent_load_n(),
-            "rows_with_kappa_below_0_1": kappa_clamped,
-            "iso281_basic": acc_json(&basic_acc),
-            "iso281": acc_json(&iso_acc),
-            "lundberg_palmgren": acc_json(&lp_acc),
-            "iso16281": acc_json(&ts_acc),
-        });
+        let mut v = serde_json::to_value(&r)?;
+        v["speed_from"] = serde_json::json!(speed_source);
+        if let Some(h) = history {
+            v["from_s"] = serde_json::json!(h.time_s.first());
+        }
+        if let Some(c) = comparison {
+            v["run"] = c;
+        }
         outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    outln!("Bearing: {}", s.bearing.label);
-    print_geometry(g);
+    print_history(&r, with_km, speed_source, history);
+    if let (Some(run), Some(c)) = (run, comparison) {
+        print_comparison(run, &c);
+    }
+    if let Some(p) = &a.duty_cycle_out {
+        outln!("Duty cycle written to {}", p.display());
+    }
+    Ok(())
+}
+
+/// The run's lives of the bearing (summary.json) beside these, life mileage in km.
+fn compare_with_run(r: &HistoryLifeReport, run: &FromRun) -> serde_json::Value {
+    let mut methods = serde_json::Map::new();
+    for (key, mine) in [
+        ("iso281_basic", &r.iso281_basic),
+        ("iso281", &r.iso281),
+        ("lundberg_palmgren", &r.lundberg_palmgren),
+    ] {
+        let theirs = run
+            .summary
+            .as_ref()
+            .and_then(|s| s[key]["life_km"].as_f64());
+        let ratio = match (mine.life_km, theirs) {
+            (Some(m), Some(t)) if t > 0.0 => Some(m / t),
+            _ => None,
+        };
+        methods.insert(
+            key.into(),
+            serde_json::json!({ "run_life_km": theirs, "life_km": mine.life_km, "ratio": ratio }),
+        );
+    }
+    serde_json::json!({
+        "dir": run.dir.display().to_string(),
+        "case": run.case.name,
+        "bearing": run.id,
+        "lives_from_s": run.bearing.lives_from_s,
+        "lives": methods,
+    })
+}
+
+fn print_comparison(run: &FromRun, c: &serde_json::Value) {
     outln!(
-        "Load history {}: {} intervals over {duration} s, {:.1} revolutions, ISO equivalent load {:.1} N",
-        path.display(),
-        rows.len() - 1,
-        lp_acc.revolutions(),
-        duty.equivalent_load_n()
+        "Compared with the run {} (case `{}`, bearing {}, lives from t = {} s; summary.json):",
+        run.dir.display(),
+        run.case.name,
+        run.id,
+        run.bearing.lives_from_s
     );
-    if kappa_clamped > 0 {
+    outln!(
+        "  {:<44} {:>14} {:>14} {:>10}",
+        "life",
+        "run km",
+        "here km",
+        "here/run"
+    );
+    for (key, name) in [
+        ("iso281_basic", "L10 ISO 281 basic (C/P)^(10/3)"),
+        ("iso281", "Lnm ISO 281 modified (a1·aISO·L10)"),
+        ("lundberg_palmgren", "L10 Lundberg–Palmgren"),
+    ] {
+        let m = &c["lives"][key];
+        let f = |v: &serde_json::Value, prec: usize| {
+            v.as_f64()
+                .map_or("-".to_string(), |x| format!("{x:.prec$e}"))
+        };
         outln!(
-            "  note: {kappa_clamped} intervals ran so slowly that κ < 0.1 (outside ISO 281); \
-             a_ISO = 0.1 (its floor) was used there"
+            "  {:<44} {:>14} {:>14} {:>10}",
+            name,
+            f(&m["run_life_km"], 4),
+            f(&m["life_km"], 4),
+            m["ratio"]
+                .as_f64()
+                .map_or("-".to_string(), |x| format!("{x:.5}"))
         );
     }
     outln!(
-        "  {:<22} {:>12} {:>12} {:>16} {:>14} {:>12}",
-        "method",
+        "  Why they can differ: the run sums every time step with the load at its end, a \
+         recorded history every sample with the load at its start (a decimated history \
+         samples the load, a duty cycle bins it); the run's Lundberg–Palmgren life uses the \
+         roller–cage model's own roller loads, this one the static distribution of (Fx, Fz); \
+         the run's a_ISO uses κ at the nominal rotor speed."
+    );
+}
+
+fn print_history(
+    r: &HistoryLifeReport,
+    with_km: bool,
+    speed_source: &str,
+    history: Option<&LoadHistory<'_>>,
+) {
+    outln!("Bearing: {}", r.bearing);
+    print_geometry(&r.geometry);
+    let from = history
+        .and_then(|h| h.time_s.first())
+        .map(|t| format!(" from t = {t} s"))
+        .unwrap_or_default();
+    outln!(
+        "Load history {}{from}: {} intervals over {} s, {:.1} revolutions (speed: {speed_source}), ISO equivalent load {:.1} N",
+        r.load_history.as_deref().unwrap_or("-"),
+        r.intervals,
+        r.duration_s,
+        r.revolutions,
+        r.equivalent_load_n
+    );
+    if r.rows_with_kappa_below_0_1 > 0 {
+        outln!(
+            "  note: {} intervals ran so slowly that κ < 0.1 (outside ISO 281); \
+             a_ISO = 0.1 (its floor) was used there",
+            r.rows_with_kappa_below_0_1
+        );
+    }
+    outln!(
+        "  {:<44} {:>12} {:>12} {:>16} {:>14} {:>12}",
+        "life",
         "damage D",
         "mean ε",
         "life rev",
         "life h",
         "life km"
     );
-    for (name, acc) in [
-        ("ISO 281 L_10 (basic)", &basic_acc),
-        ("ISO 281 L_nm", &iso_acc),
-        ("Lundberg–Palmgren", &lp_acc),
-        ("ISO/TS 16281", &ts_acc),
-    ] {
-        let km = if v_ms.is_some() {
-            format!("{:.4e}", acc.life_km())
-        } else {
-            "-".into()
+    let rows: [(&str, &MinerReport); 4] = [
+        ("L10 ISO 281 basic (C/P)^(10/3)", &r.iso281_basic),
+        ("Lnm ISO 281 modified (a1·aISO·L10)", &r.iso281),
+        (
+            "L10 Lundberg–Palmgren (static roller loads)",
+            &r.lundberg_palmgren,
+        ),
+        ("L10r ISO/TS 16281 (laminae)", &r.iso16281),
+    ];
+    for (name, m) in rows {
+        let km = match (with_km, m.life_km) {
+            (true, Some(km)) => format!("{km:.4e}"),
+            _ => "-".into(),
         };
         outln!(
-            "  {:<22} {:>12.4e} {:>12.4e} {:>16.4e} {:>14.4e} {:>12}",
+            "  {:<44} {:>12.4e} {:>12.4e} {:>16.4e} {:>14.4e} {:>12}",
             name,
-            acc.damage(),
-            acc.mean_damage_ratio(),
-            acc.life_revolutions(),
-            acc.life_hours(),
+            m.damage,
+            m.mean_damage_ratio,
+            m.life_revolutions,
+            m.life_h,
             km
         );
     }
-    if let Some(out) = &a.duty_cycle_out {
-        outln!("Duty cycle written to {}", out.display());
-    }
-    Ok(())
 }
 
-fn finite_or_null(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
+/// The `#` lines of a duty-cycle file written from a load history (the format of a run's).
+fn duty_cycle_header(
+    r: &HistoryLifeReport,
+    run: Option<&FromRun>,
+    path: &Path,
+    h: &LoadHistory<'_>,
+) -> String {
+    let (t0, t1) = (
+        h.time_s.first().copied().unwrap_or(0.0),
+        h.time_s.last().copied().unwrap_or(0.0),
+    );
+    let who = match run {
+        Some(run) => format!(
+            "motor bearing {} ({}), case `{}`, {} km/h",
+            run.id, r.bearing, run.case.name, run.case.run.speed_kmh
+        ),
+        None => format!("bearing {}", r.bearing),
+    };
+    format!(
+        "# locodyn {} duty cycle of {who}, from the load history {} from t = {t0} s to {t1} s\n",
+        locodyn::VERSION,
+        path.display()
+    )
 }
 
-fn write_duty_cycle(path: &Path, duty: &DutyCycle) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("cannot write --duty-cycle-out = {}", path.display()))?;
-    w.write_record([
-        "load_min_n",
-        "load_max_n",
-        "load_n",
-        "time_fraction",
-        "mean_speed_rpm",
-        "revolutions",
-    ])?;
+/// Writes a duty cycle in the format of a run's duty-cycle files (`# ` header, then one row
+/// per bin).
+fn write_duty_cycle(path: &Path, header: &str, duty: &DutyCycle) -> anyhow::Result<()> {
+    let mut text = header.to_string();
+    text.push_str(DUTY_UNITS);
+    text.push_str(DUTY_COLUMNS);
+    text.push('\n');
     for b in duty.bins() {
-        w.write_record([
-            b.load_min_n.to_string(),
-            b.load_max_n.to_string(),
-            b.load_n.to_string(),
-            b.time_fraction.to_string(),
-            b.mean_speed_rpm.to_string(),
-            b.revolutions.to_string(),
-        ])
-        .with_context(|| format!("writing --duty-cycle-out = {}", path.display()))?;
+        text.push_str(&format!(
+            "{:.7e},{:.7e},{:.7e},{:.7e},{:.7e},{:.4},{:.7e},{:.7e},{:.7e}\n",
+            b.load_min_n,
+            b.load_max_n,
+            b.load_n,
+            b.fx_n,
+            b.fz_n,
+            b.fz_n.atan2(b.fx_n).to_degrees(),
+            b.time_fraction,
+            b.mean_speed_rpm,
+            b.revolutions
+        ));
     }
-    w.flush()
-        .with_context(|| format!("writing --duty-cycle-out = {}", path.display()))?;
-    Ok(())
+    std::fs::write(path, text)
+        .with_context(|| format!("cannot write --duty-cycle-out = {}", path.display()))
+}
+
+/// The units line of a duty-cycle file (as a run writes it).
+const DUTY_UNITS: &str = "# units: load_min_n, load_max_n, load_n, fx_n, fz_n in N (bearing force \
+on the rotor, x forward, z down); load_angle_deg = atan2(fz_n, fx_n) in deg; time_fraction of the \
+recorded time, 1; speed_rpm of the rotor, r/min; revolutions in the bin, 1\n";
+
+/// The columns of a duty-cycle file.
+const DUTY_COLUMNS: &str =
+    "load_min_n,load_max_n,load_n,fx_n,fz_n,load_angle_deg,time_fraction,speed_rpm,revolutions";
+
+/// Reads a duty cycle: `#` lines skipped, then a header naming at least load_n, speed_rpm (or
+/// mean_speed_rpm) and revolutions; fx_n and fz_n place the load line (straight down without).
+fn read_duty_cycle(path: &Path) -> anyhow::Result<(String, Vec<DutyBinInput>)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| user_error(format!("--duty-cycle = {}: {e}", path.display())))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim_start().starts_with('#') && !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| user_error(format!("--duty-cycle = {}: no header line", path.display())))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |want: &[&str]| names.iter().position(|n| want.contains(n));
+    let (Some(cl), Some(cn), Some(cr)) = (
+        find(&["load_n"]),
+        find(&["speed_rpm", "mean_speed_rpm"]),
+        find(&["revolutions"]),
+    ) else {
+        return Err(user_error(format!(
+            "--duty-cycle = {}: the header must name load_n, speed_rpm and revolutions (and \
+             fx_n, fz_n), as a run's duty_cycle_bearing_<id>.csv does; found: {header}",
+            path.display()
+        )));
+    };
+    let (cx, cz) = (find(&["fx_n"]), find(&["fz_n"]));
+    let mut bins = Vec::new();
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |c: usize| -> anyhow::Result<f64> {
+            let txt = cells.get(c).copied().unwrap_or("");
+            txt.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    user_error(format!(
+                        "--duty-cycle = {} line {}, column {}: `{txt}` is not a finite number",
+                        path.display(),
+                        i + 1,
+                        names[c]
+                    ))
+                })
+        };
+        bins.push(DutyBinInput {
+            load_n: get(cl)?,
+            fx_n: cx.map(get).transpose()?.unwrap_or(0.0),
+            fz_n: cz.map(get).transpose()?.unwrap_or(0.0),
+            speed_rpm: get(cn)?,
+            revolutions: get(cr)?,
+        });
+    }
+    Ok((header.to_string(), bins))
 }
 
 fn run_presets(a: PresetsArgs) -> anyhow::Result<()> {
     if a.json {
-        let v: Vec<Value> = presets::PRESETS.iter().map(preset_json).collect();
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        outln!(
+            "{}",
+            serde_json::to_string_pretty(&calculator::preset_list())?
+        );
         return Ok(());
     }
     for p in presets::PRESETS {
@@ -1200,55 +1233,9 @@ mod tests {
     }
 
     #[test]
-    fn preset_and_geometry_flags_resolve_to_the_same_bearing() {
-        let a = life_args(&[
-            "life",
-            "--preset",
-            "NU214EG15",
-            "--radial-load-n",
-            "1",
-            "--speed-rpm",
-            "1",
-        ]);
-        let b = life_args(&[
-            "life",
-            "--z",
-            "17",
-            "--dw-mm",
-            "15",
-            "--lwe-mm",
-            "14.4",
-            "--lw-mm",
-            "16",
-            "--dpw-mm",
-            "98.5",
-            "--radial-load-n",
-            "1",
-            "--speed-rpm",
-            "1",
-        ]);
-        let ga = resolve_bearing(&a.geometry).unwrap().geometry;
-        let gb = resolve_bearing(&b.geometry).unwrap().geometry;
-        assert_eq!(ga, gb);
-        let c3 = life_args(&[
-            "life",
-            "--preset",
-            "NU214EG15",
-            "--clearance-class",
-            "c3",
-            "--radial-load-n",
-            "1",
-            "--speed-rpm",
-            "1",
-        ]);
-        let g3 = resolve_bearing(&c3.geometry).unwrap().geometry;
-        assert!((g3.diametral_clearance_m - 82.5e-6).abs() < 1e-12);
-    }
-
-    #[test]
     fn bad_input_is_a_user_error_naming_the_flag() {
-        let bad = [
-            vec![
+        let bad: [&[&str]; 5] = [
+            &[
                 "life",
                 "--preset",
                 "NU999",
@@ -1257,7 +1244,7 @@ mod tests {
                 "--speed-rpm",
                 "1",
             ],
-            vec![
+            &[
                 "life",
                 "--z",
                 "17",
@@ -1268,7 +1255,7 @@ mod tests {
                 "--speed-rpm",
                 "1",
             ],
-            vec![
+            &[
                 "life",
                 "--preset",
                 "NU214EG15",
@@ -1279,49 +1266,46 @@ mod tests {
                 "--speed-rpm",
                 "1",
             ],
+            &[
+                "life",
+                "--preset",
+                "NU214EG15",
+                "--radial-load-n",
+                "-5",
+                "--speed-rpm",
+                "100",
+            ],
+            &[
+                "life",
+                "--preset",
+                "NU214EG15",
+                "--radial-load-n",
+                "5000",
+                "--speed-rpm",
+                "100",
+                "--reliability-percent",
+                "80",
+            ],
         ];
-        for args in bad {
-            let a = life_args(&args);
-            let e = resolve_bearing(&a.geometry).err().expect("must fail");
-            assert_eq!(crate::exit::code_for(&e), 2);
-            assert!(e.to_string().contains("--"), "{e}");
-        }
-        let a = life_args(&[
-            "life",
+        let want = [
             "--preset",
-            "NU214EG15",
+            "--lwe-mm",
+            "--clearance-um",
             "--radial-load-n",
-            "-5",
-            "--speed-rpm",
-            "100",
-        ]);
-        let e = run_life(a).unwrap_err();
-        assert_eq!(crate::exit::code_for(&e), 2);
-        assert!(e.to_string().contains("--radial-load-n") && e.to_string().contains(" N"));
-        let a = life_args(&[
-            "life",
-            "--preset",
-            "NU214EG15",
-            "--radial-load-n",
-            "5000",
-            "--speed-rpm",
-            "100",
             "--reliability-percent",
-            "80",
-        ]);
-        let e = run_life(a).unwrap_err();
-        assert!(e.to_string().contains("--reliability-percent"));
+        ];
+        for (args, flag) in bad.iter().zip(want) {
+            let e = run_life(life_args(args)).unwrap_err();
+            assert_eq!(crate::exit::code_for(&e), 2);
+            let msg = e.to_string();
+            assert!(msg.contains(&format!("invalid {flag} = ")), "{msg}");
+        }
     }
 
     #[test]
-    fn load_history_miner_equals_constant_load_life() {
+    fn load_history_errors_name_file_line_and_column() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("h.csv");
-        let mut text = String::from("time_s,fx_n,fz_n,speed_rpm\n");
-        for i in 0..=100 {
-            text.push_str(&format!("{},0,10000,1500\n", i as f64 * 0.01));
-        }
-        std::fs::write(&path, text).unwrap();
         let a = life_args(&[
             "life",
             "--preset",
@@ -1329,36 +1313,36 @@ mod tests {
             "--load-history",
             path.to_str().unwrap(),
         ]);
-        let s = life_setup(&a).unwrap();
-        let rows = read_history(&path).unwrap();
-        assert_eq!(rows.len(), 101);
-        let d = history_damage(&a, &s, &rows).unwrap();
-        // 100 intervals of 0.01 s at 1500 r/min under 10 kN: Miner life = closed-form life.
-        let (_, q) = s.dist.solve_radial(10e3).unwrap();
-        let lp = s.lp.life_mrev(&q) * 1e6;
-        assert!((d.lp.life_revolutions() / lp - 1.0).abs() < 1e-9);
-        let iso = s
-            .iso_params
-            .at_speed(1500.0)
-            .unwrap()
-            .modified_life_mrev(10e3)
-            * 1e6;
-        assert!((d.iso.life_revolutions() / iso - 1.0).abs() < 1e-9);
-        let ts = s.ts.solve(10e3).unwrap().l10r_mrev * 1e6;
-        assert!((d.ts.life_revolutions() / ts - 1.0).abs() < 1e-9);
-        assert!((d.lp.revolutions() - 25.0).abs() < 1e-9);
-        run_history(&a, &s, &path).unwrap();
-        // Bad header and non-increasing time are user errors naming the file.
+        let mut text = String::from("time_s,fx_n,fz_n,speed_rpm\n");
+        for i in 0..=100 {
+            text.push_str(&format!("{},0,10000,1500\n", i as f64 * 0.01));
+        }
+        std::fs::write(&path, text).unwrap();
+        run_life(life_args(&[
+            "life",
+            "--preset",
+            "NU214EG15",
+            "--load-history",
+            path.to_str().unwrap(),
+        ]))
+        .unwrap();
         std::fs::write(&path, "t,fx_n,fz_n,speed_rpm\n0,1,1,1\n1,1,1,1\n").unwrap();
-        let e = read_history(&path).unwrap_err();
+        let e = run_life(life_args(&[
+            "life",
+            "--preset",
+            "NU214EG15",
+            "--load-history",
+            path.to_str().unwrap(),
+        ]))
+        .unwrap_err();
         assert_eq!(crate::exit::code_for(&e), 2);
         assert!(e.to_string().contains("time_s"));
         std::fs::write(&path, "time_s,fx_n,fz_n,speed_rpm\n0,1,1,1\n0,1,1,1\n").unwrap();
+        let e = run_life(a).unwrap_err();
+        let msg = e.to_string();
         assert!(
-            read_history(&path)
-                .unwrap_err()
-                .to_string()
-                .contains("increase")
+            msg.contains("line 3, column time_s = 0") && msg.contains("increas"),
+            "{msg}"
         );
     }
 }
