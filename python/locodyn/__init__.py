@@ -38,6 +38,9 @@ __all__ = [
     "Result",
     "run",
     "study",
+    "bearing",
+    "gear",
+    "track",
     "__version__",
 ]
 
@@ -334,3 +337,5 @@ def study(
     )
     return pd.read_csv(io.StringIO(text))
 
+
+from . import bearing, gear, track  # noqa: E402  (the calculators, after the names above)

@@ -593,6 +593,112 @@ fn study(
     .map_err(|e| to_py(py, &e))
 }
 
+/// Reads a calculator input from JSON (its fields are the keyword arguments of the Python
+/// function); unknown or mistyped fields are a `CaseError` naming them.
+fn input<T: serde::de::DeserializeOwned>(py: Python<'_>, what: &str, json: &str) -> PyResult<T> {
+    let de = &mut serde_json::Deserializer::from_str(json);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner().to_string();
+        let key = (path != ".").then_some(path);
+        case_error(
+            py,
+            format!(
+                "{what}: {}{inner}",
+                key.as_ref().map(|k| format!("`{k}`: ")).unwrap_or_default()
+            ),
+            key.or_else(|| quoted_key(&inner)),
+            None,
+            None,
+        )
+    })
+}
+
+fn report<T: serde::Serialize>(r: &T) -> PyResult<String> {
+    serde_json::to_string(r).map_err(json_err)
+}
+
+/// `bearing rating` (JSON input as the keyword arguments) → the report `--json` prints.
+#[pyfunction]
+fn bearing_rating(py: Python<'_>, input_json: &str) -> PyResult<String> {
+    use locodyn::bearing::calculator as c;
+    let i: c::RatingInput = input(py, "bearing.rating", input_json)?;
+    report(&c::rating(&i).map_err(|e| lib_err(py, e))?)
+}
+
+/// `bearing life` at a constant load → the report `--json` prints.
+#[pyfunction]
+fn bearing_life(py: Python<'_>, input_json: &str) -> PyResult<String> {
+    use locodyn::bearing::calculator as c;
+    let i: c::LifeInput = input(py, "bearing.life", input_json)?;
+    report(&c::life(&i).map_err(|e| lib_err(py, e))?)
+}
+
+/// `bearing life --load-history` on columns (f64 bytes: time s, Fx N, Fz N, speed r/min)
+/// → the report `--json` prints.
+#[pyfunction]
+fn bearing_history_life(
+    py: Python<'_>,
+    input_json: &str,
+    time_s: &[u8],
+    fx_n: &[u8],
+    fz_n: &[u8],
+    speed_rpm: &[u8],
+) -> PyResult<String> {
+    use locodyn::bearing::calculator as c;
+    let i: c::LifeInput = input(py, "bearing.life", input_json)?;
+    let (t, x, z, n) = (
+        from_bytes(time_s),
+        from_bytes(fx_n),
+        from_bytes(fz_n),
+        from_bytes(speed_rpm),
+    );
+    let history = c::LoadHistory {
+        time_s: &t,
+        fx_n: &x,
+        fz_n: &z,
+        speed_rpm: &n,
+    };
+    let out = py
+        .detach(|| c::history_life(&i, &history))
+        .map_err(|e| lib_err(py, e))?;
+    let mut v = serde_json::to_value(&out.report).map_err(json_err)?;
+    v["from_s"] = serde_json::json!(t.first());
+    report(&v)
+}
+
+/// `bearing presets` → the list `--json` prints.
+#[pyfunction]
+fn bearing_presets() -> PyResult<String> {
+    report(&locodyn::bearing::calculator::preset_list())
+}
+
+/// `gear tvms` → (the summary `--json` prints, the table of tvms.csv as JSON columns).
+#[pyfunction]
+fn gear_tvms(py: Python<'_>, input_json: &str) -> PyResult<(String, String)> {
+    use locodyn::gear::calculator as c;
+    let i: c::TvmsInput = input(py, "gear.tvms", input_json)?;
+    let out = py.detach(|| c::tvms(&i)).map_err(|e| lib_err(py, e))?;
+    Ok((report(&out.report)?, report(&out.table)?))
+}
+
+/// `track irregularity` → (the summary `--json` prints, the elevation sample and the PSD
+/// table as JSON).
+#[pyfunction]
+fn track_irregularity(py: Python<'_>, input_json: &str) -> PyResult<(String, String)> {
+    use locodyn::track::calculator as c;
+    let i: c::IrregularityInput = input(py, "track.irregularity", input_json)?;
+    let out = py
+        .detach(|| c::irregularity(&i))
+        .map_err(|e| lib_err(py, e))?;
+    let data = serde_json::json!({
+        "spacing_m": i.spacing_m,
+        "elevation_m": out.elevation_m,
+        "psd": out.psd,
+    });
+    Ok((report(&out.report)?, report(&data)?))
+}
+
 /// Seconds of wall time since an arbitrary start, for timing the boundary from Python.
 #[pyfunction]
 fn monotonic_s() -> f64 {
@@ -611,5 +717,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
     m.add_function(wrap_pyfunction!(monotonic_s, m)?)?;
+    m.add_function(wrap_pyfunction!(bearing_rating, m)?)?;
+    m.add_function(wrap_pyfunction!(bearing_life, m)?)?;
+    m.add_function(wrap_pyfunction!(bearing_history_life, m)?)?;
+    m.add_function(wrap_pyfunction!(bearing_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(gear_tvms, m)?)?;
+    m.add_function(wrap_pyfunction!(track_irregularity, m)?)?;
     Ok(())
 }

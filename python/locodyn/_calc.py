@@ -1,0 +1,54 @@
+"""Shared plumbing of the calculators: keyword arguments to the library's input JSON."""
+
+import json
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+
+def clean(values: Dict[str, Any]) -> Dict[str, Any]:
+    """Drops the arguments left at None (the library's default then applies) and turns numpy
+    scalars into Python numbers."""
+    out = {}
+    for k, v in values.items():
+        if v is None:
+            continue
+        if isinstance(v, np.generic):
+            v = v.item()
+        out[k] = v
+    return out
+
+
+def bearing_input(preset: Optional[str], geometry: Optional[Dict[str, Any]], **extra: Any) -> Dict[str, Any]:
+    """The `bearing` table of a calculator input: a preset or an internal geometry (keys z,
+    dw_mm, lwe_mm, lw_mm, dpw_mm, rows, contact_angle_deg, bore_mm), with the clearance."""
+    b: Dict[str, Any] = {}
+    if preset is not None:
+        b["preset"] = preset
+    if geometry is not None:
+        b.update(geometry)
+    b.update(extra)
+    return clean(b)
+
+
+def dumps(values: Dict[str, Any]) -> str:
+    return json.dumps(values, allow_nan=False)
+
+
+def f64_bytes(values: Any) -> bytes:
+    return np.ascontiguousarray(values, dtype=np.float64).tobytes()
+
+
+def arrays(table: Dict[str, Any]) -> Dict[str, Any]:
+    """Lists of numbers in a table become numpy arrays (nested tables too)."""
+    out = {}
+    for k, v in table.items():
+        if isinstance(v, dict):
+            out[k] = arrays(v)
+        elif isinstance(v, list) and v and isinstance(v[0], list):
+            out[k] = np.asarray(v, dtype=np.float64).T  # one column per pair
+        elif isinstance(v, list):
+            out[k] = np.asarray(v)
+        else:
+            out[k] = v
+    return out

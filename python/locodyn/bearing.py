@@ -1,0 +1,97 @@
+"""Bearing calculators: the numbers of ``locodyn bearing rating|life|presets --json``.
+
+Loads in N, speeds in r/min, lengths in mm, lives in millions of revolutions, hours and km
+(as the report fields name them). A bearing is a preset (``bearing.presets()``) or its internal
+geometry: ``geometry={"z": 14, "dw_mm": 16, "lwe_mm": 16, "dpw_mm": 100}`` (optional
+``lw_mm``, ``rows``, ``contact_angle_deg``, ``bore_mm``).
+"""
+
+import json
+from typing import Any, Dict, List, Optional
+
+from . import _native
+from ._calc import bearing_input, clean, dumps, f64_bytes
+
+__all__ = ["presets", "rating", "life"]
+
+
+def presets() -> List[Dict[str, Any]]:
+    """Every bearing preset with its catalogue data, source and geometry (as
+    ``locodyn bearing presets --json``)."""
+    return json.loads(_native.bearing_presets())
+
+
+def rating(
+    preset: Optional[str] = None,
+    geometry: Optional[Dict[str, Any]] = None,
+    speed_rpm: Optional[float] = None,
+    clearance_um: Optional[float] = None,
+    clearance_class: Optional[str] = None,
+) -> Dict[str, Any]:
+    """ISO 281 / ISO 76 ratings (C_r, C_0r, the basic reference life factors) of a bearing and,
+    with ``speed_rpm`` (inner ring, r/min), its characteristic frequencies in Hz (as
+    ``locodyn bearing rating --json``)."""
+    b = bearing_input(preset, geometry, clearance_um=clearance_um, clearance_class=clearance_class)
+    return json.loads(_native.bearing_rating(dumps(clean({"bearing": b, "speed_rpm": speed_rpm}))))
+
+
+_LIFE_OPTIONS = (
+    "vehicle_speed_kmh",
+    "duty_cycle_bins",
+    "viscosity_mm2s",
+    "cleanliness",
+    "lubrication",
+    "ec",
+    "ep_additives",
+    "reliability_percent",
+    "lambda_",
+    "stiffness",
+    "rotating",
+    "laminae",
+    "profile",
+    "tilt_mrad",
+)
+
+
+def life(
+    preset: Optional[str] = None,
+    geometry: Optional[Dict[str, Any]] = None,
+    radial_load_n: Optional[float] = None,
+    speed_rpm: Optional[float] = None,
+    load_history: Any = None,
+    clearance_um: Optional[float] = None,
+    clearance_class: Optional[str] = None,
+    **options: Any,
+) -> Dict[str, Any]:
+    """Fatigue lives of a bearing by ISO 281 (basic and modified), Lundberg-Palmgren and
+    ISO/TS 16281, at a constant ``radial_load_n`` (N) and ``speed_rpm`` (r/min), or over a
+    ``load_history``: a pandas DataFrame or a mapping with the columns ``time_s`` (s),
+    ``fx_n``, ``fz_n`` (N) and ``speed_rpm`` (r/min), each row holding until the next (Miner's
+    rule). The result is what ``locodyn bearing life ... --json`` prints.
+
+    ``options`` (all optional, as the CLI's flags): ``viscosity_mm2s`` (enables a_ISO and
+    L_nm), ``cleanliness`` ("high", "normal", "slight", "typical", "severe", ...),
+    ``lubrication`` ("grease", "oil-filtered", ...), ``ec``, ``ep_additives``,
+    ``reliability_percent``, ``lambda_`` (Lundberg-Palmgren capacity factor), ``stiffness``
+    ("iso16281", "hertz"), ``rotating`` ("inner", "outer"), ``laminae``, ``profile``,
+    ``tilt_mrad``, ``vehicle_speed_kmh`` (life mileage of a history), ``duty_cycle_bins``.
+    """
+    unknown = set(options) - set(_LIFE_OPTIONS)
+    if unknown:
+        raise TypeError(f"life() got unexpected keyword argument(s) {sorted(unknown)}; allowed: {list(_LIFE_OPTIONS)}")
+    if "lambda_" in options:
+        options["lambda"] = options.pop("lambda_")
+    b = bearing_input(preset, geometry, clearance_um=clearance_um, clearance_class=clearance_class)
+    if load_history is None:
+        doc = clean({"bearing": b, "radial_load_n": radial_load_n, "speed_rpm": speed_rpm, **options})
+        return json.loads(_native.bearing_life(dumps(doc)))
+    if radial_load_n is not None or speed_rpm is not None:
+        raise TypeError("life(): give either radial_load_n and speed_rpm or a load_history, not both")
+    missing = [c for c in ("time_s", "fx_n", "fz_n", "speed_rpm") if c not in load_history]
+    if missing:
+        raise _native.CaseError(
+            f"load_history: columns {missing} are missing; needed: time_s (s), fx_n (N), fz_n (N), speed_rpm (r/min)"
+        )
+    cols = [f64_bytes(load_history[c]) for c in ("time_s", "fx_n", "fz_n", "speed_rpm")]
+    doc = clean({"bearing": b, **options})
+    return json.loads(_native.bearing_history_life(dumps(doc), *cols))
