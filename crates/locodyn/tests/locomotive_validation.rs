@@ -42,7 +42,7 @@ fn mean(out: &RunOutput, name: &str) -> f64 {
 }
 
 /// The sum of the static wheel–rail forces equals the locomotive's weight (two wheels per
-/// wheelset) within 0.1 % (docs/validation.md "Whole system"; Newton's first law).
+/// wheelset) to rounding, 1e-14 relative (docs/validation.md "Whole system"; Newton's first law).
 #[test]
 fn static_wheel_loads_carry_the_weight() {
     let case = Case::default();
@@ -50,9 +50,12 @@ fn static_wheel_loads_carry_the_weight() {
     let total: f64 = 2.0 * sim.static_wheel_forces_n.iter().sum::<f64>();
     let p = locodyn::simulation::locomotive_params(&case);
     let weight = p.total_mass_kg() * GRAVITY_M_S2;
+    // Measured 1.1e-15 (five units in the last place of the sum's rounding); 1e-14 allows the
+    // rounding of any summation order, while a missing force term would be ≥ 1e-3.
     assert!(
-        (total / weight - 1.0).abs() < 1e-3,
-        "{total} N vs weight {weight} N"
+        (total / weight - 1.0).abs() < 1e-14,
+        "{total} N vs weight {weight} N: {:e}",
+        total / weight - 1.0
     );
     assert!(
         (p.total_mass_kg() - 150_000.0).abs() < 1.0,
@@ -190,7 +193,10 @@ fn healthy_versus_flat_at_80kmh() {
     }
 }
 
-/// The mesh-force RMS converges in the vehicle time step and in the rail modes.
+/// The mesh-force RMS converges in the vehicle time step and in the rail modes, and the table
+/// of docs/convergence.md ("Locomotive, 30 mm flat on wheelset 1, 80 km/h") is this run's to
+/// its printed 0.1 N. Measured: 5e-5 → 2.5e-5 s moves it by 0.042 %, 2.5e-5 → 1.25e-5 s by
+/// 0.004 % (the error falls about tenfold per halving); rail modes to λ = 0.545 m by 0.001 %.
 #[test]
 fn mesh_force_rms_converges() {
     let base = short(Case::default(), 1.5);
@@ -211,15 +217,68 @@ fn mesh_force_rms_converges() {
     eprintln!(
         "mesh RMS: dt 5e-5 {r0:.1}, 2.5e-5 {r_dt:.1}, 1.25e-5 {r_fdt:.1}; modes λmin 0.545 m {r_modes:.1}"
     );
-    assert!((r_dt / r0 - 1.0).abs() < 0.01, "time step: {r0} vs {r_dt}");
     assert!(
-        (r_dt - r_fdt).abs() < (r0 - r_fdt).abs(),
-        "the error falls with the step"
+        (r0 / r_fdt - 1.0).abs() < 5e-4,
+        "default step: {r0} vs {r_fdt}"
     );
     assert!(
-        (r_modes / r_dt - 1.0).abs() < 0.01,
+        (r_dt / r_fdt - 1.0).abs() < 1e-4,
+        "halved step: {r_dt} vs {r_fdt}"
+    );
+    assert!(
+        (r_dt - r_fdt).abs() < 0.25 * (r0 - r_fdt).abs(),
+        "the error falls at least fourfold per halving (second order)"
+    );
+    assert!(
+        (r_modes / r_dt - 1.0).abs() < 1e-4,
         "rail modes: {r_dt} vs {r_modes}"
     );
+    let docs = include_str!("../../../docs/convergence.md");
+    let table = md_table_after(docs, "## Locomotive, 30 mm flat on wheelset 1, 80 km/h");
+    let printed: Vec<String> = [r0, r_dt, r_fdt, r_modes]
+        .iter()
+        .map(|r| thousands(&format!("{r:.1}")))
+        .collect();
+    let committed: Vec<String> = table.iter().map(|row| row[1].clone()).collect();
+    assert_eq!(
+        committed, printed,
+        "docs/convergence.md mesh force RMS table vs this run (regenerate: \
+         cargo test -p locodyn --test locomotive_validation mesh_force_rms -- --nocapture)"
+    );
+}
+
+/// The body rows of the first markdown table after `heading` in `doc`, cells trimmed.
+fn md_table_after(doc: &str, heading: &str) -> Vec<Vec<String>> {
+    let start = doc.find(heading).expect("heading in the document");
+    doc[start..]
+        .lines()
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .skip(2)
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// `26007.8` as the docs print it, `26 007.8` (a thin space between thousands).
+fn thousands(s: &str) -> String {
+    let (int, frac) = s.split_once('.').unwrap_or((s, ""));
+    let mut out = String::new();
+    for (i, c) in int.chars().enumerate() {
+        if i > 0 && (int.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    if frac.is_empty() {
+        out
+    } else {
+        format!("{out}.{frac}")
+    }
 }
 
 /// Another axle layout is a case edit, not new code: the Bo′Bo′ example case builds, carries

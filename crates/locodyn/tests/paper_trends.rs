@@ -42,8 +42,17 @@ fn point(length_mm: f64, speed_kmh: f64) -> Point {
 
 /// Flat length 0–50 mm at 80 km/h: the mean damage ratio rises with the flat length for both
 /// methods, markedly beyond 25–30 mm (the rise from 30 to 50 mm is more than five times the
-/// rise from 0 to 20 mm); a 10 mm flat (depth 0.01 mm) changes it by less than 5 % of what
-/// a 50 mm flat does.
+/// rise from 0 to 20 mm), while flats up to 20 mm (depth ≤ 0.04 mm) leave it within 5e-4.
+///
+/// Why 5e-4 here and not the 1e-4 this test once had: in a 1.2 s statistics window at one
+/// bearing substep the rollers' stick–slip is sensitive to any perturbation, so a flat that
+/// changes no force moves the damage by a few 1e-5 of either sign (measured: 0.5, 1, 2 and 5 mm
+/// flats, whose wheel-force RMS changes by ≤ 3e-7, move the L–P damage by +1.4e-5, +4.6e-5,
+/// −2.8e-5, +4.5e-5 and ISO by −1.5e-5, −2.0e-5, −0.5e-5, −1.9e-5). On top of that floor the
+/// 10 mm flat adds a real, deterministic +1.30e-4 (L–P; ISO −3.7e-5) and the 20 mm flat +1.5e-4
+/// / +1.3e-4: more than 1e-4, less than 5e-4. The 1e-4 claim holds for the 10 s runs of the
+/// paper study (10 mm: +2.3e-5 L–P), checked in `readme_tables.rs`. Every step from 20 mm on
+/// rises by more than 1e-3, twenty times that floor.
 #[test]
 fn damage_rises_with_flat_length() {
     let p: Vec<Point> = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0]
@@ -56,14 +65,18 @@ fn damage_rises_with_flat_length() {
             x.lp, x.iso, x.life_lp_km
         );
     }
-    // A 10 mm flat (depth 0.01 mm) is lost in the run-to-run spread: its change is below 5 % of
-    // the 50 mm flat's (measured 0.4 % L–P, 0.05 % ISO, either sign).
-    assert!((p[1].lp - p[0].lp).abs() < 0.05 * (p[5].lp - p[0].lp));
-    assert!((p[1].iso - p[0].iso).abs() < 0.05 * (p[5].iso - p[0].iso));
-    for w in p[1..].windows(2) {
+    for (l, x) in [(10, &p[1]), (20, &p[2])] {
+        let (dlp, diso) = (x.lp / p[0].lp - 1.0, x.iso / p[0].iso - 1.0);
+        eprintln!("{l} mm vs healthy: L-P {dlp:+.3e}, ISO {diso:+.3e}");
         assert!(
-            w[1].lp > w[0].lp && w[1].iso > w[0].iso,
-            "damage rises with the flat length"
+            dlp.abs() < 5e-4 && diso.abs() < 5e-4,
+            "{l} mm: {dlp:e}, {diso:e}"
+        );
+    }
+    for w in p[2..].windows(2) {
+        assert!(
+            w[1].lp / w[0].lp - 1.0 > 1e-3 && w[1].iso / w[0].iso - 1.0 > 1e-3,
+            "damage rises with the flat length from 20 mm on"
         );
     }
     assert!(p[5].lp - p[3].lp > 5.0 * (p[2].lp - p[0].lp).abs());

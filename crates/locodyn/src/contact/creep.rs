@@ -162,6 +162,110 @@ mod tests {
         assert_eq!(m.force_n(0.0, v, 2.0 * v), 0.0);
     }
 
+    /// Kalker's C11 (Kalker 1967; the table reproduced in Kalker, "Three-dimensional elastic
+    /// bodies in rolling contact", 1990, and in Knothe & Stichel, "Rail vehicle dynamics",
+    /// 2017): rows of the semi-axis ratio g (a/b up to 1, then b/a), columns ν = 0, 0.25, 0.5.
+    const KALKER_C11_A_OVER_B: [(f64, [f64; 3]); 10] = [
+        (0.1, [2.51, 3.31, 4.85]),
+        (0.2, [2.59, 3.37, 4.81]),
+        (0.3, [2.68, 3.44, 4.80]),
+        (0.4, [2.78, 3.53, 4.82]),
+        (0.5, [2.88, 3.62, 4.83]),
+        (0.6, [2.98, 3.72, 4.91]),
+        (0.7, [3.09, 3.81, 4.97]),
+        (0.8, [3.19, 3.91, 5.05]),
+        (0.9, [3.29, 4.01, 5.12]),
+        (1.0, [3.40, 4.12, 5.20]),
+    ];
+    const KALKER_C11_B_OVER_A: [(f64, [f64; 3]); 10] = [
+        (0.1, [10.7, 11.7, 12.9]),
+        (0.2, [6.96, 7.78, 8.82]),
+        (0.3, [5.57, 6.34, 7.34]),
+        (0.4, [4.84, 5.57, 6.57]),
+        (0.5, [4.37, 5.10, 6.11]),
+        (0.6, [4.06, 4.78, 5.80]),
+        (0.7, [3.82, 4.54, 5.58]),
+        (0.8, [3.65, 4.36, 5.42]),
+        (0.9, [3.51, 4.22, 5.30]),
+        (1.0, [3.40, 4.12, 5.20]),
+    ];
+
+    /// C11 interpolated linearly in Kalker's table: in ν between its columns, in g between its rows.
+    fn kalker_c11(a_over_b: f64, nu: f64) -> f64 {
+        let (table, g) = if a_over_b <= 1.0 {
+            (&KALKER_C11_A_OVER_B, a_over_b)
+        } else {
+            (&KALKER_C11_B_OVER_A, 1.0 / a_over_b)
+        };
+        let in_nu = |c: &[f64; 3]| {
+            if nu <= 0.25 {
+                c[0] + nu / 0.25 * (c[1] - c[0])
+            } else {
+                c[1] + (nu - 0.25) / 0.25 * (c[2] - c[1])
+            }
+        };
+        let i = table.iter().rposition(|r| r.0 <= g).unwrap().min(8);
+        let (g0, c0) = table[i];
+        let (g1, c1) = table[i + 1];
+        in_nu(&c0) + (g - g0) / (g1 - g0) * (in_nu(&c1) - in_nu(&c0))
+    }
+
+    /// Kalker's f11 = G·a·b·C11 evaluated independently: the Hertz ellipse in Greenwood's
+    /// approximation (docs/dynamics.md §6.2: c = √(ab) = (3N·R_e/(4E*))^(1/3), a/b = (B/A)^(2/3),
+    /// A = 1/(2R_wheel), B = 1/(2R_crown), R_e = 1/(2√(AB))), C11 from Kalker's table.
+    fn kalker_f11(p: &CreepParams, normal_n: f64) -> (f64, f64) {
+        let (a_curv, b_curv) = (0.5 / p.wheel_radius_m, 0.5 / p.rail_crown_radius_m);
+        let r_e = 0.5 / (a_curv * b_curv).sqrt();
+        let e_star = p.youngs_modulus_pa / (2.0 * (1.0 - p.poisson_ratio.powi(2)));
+        let c = (3.0 * normal_n * r_e / (4.0 * e_star)).cbrt();
+        let a_over_b = (b_curv / a_curv).powf(2.0 / 3.0);
+        let g_modulus = p.youngs_modulus_pa / (2.0 * (1.0 + p.poisson_ratio));
+        let c11 = kalker_c11(a_over_b, p.poisson_ratio);
+        (g_modulus * c * c * c11, a_over_b)
+    }
+
+    /// The small-creepage slope against Kalker's tabulated f11 where the C11 fit covers the
+    /// ellipse (a/b ≤ 1: a rail crown flatter than the wheel): within 2 %, the fit's own
+    /// deviation from the table there (the table's three digits give 0.3 %).
+    #[test]
+    fn slope_is_kalkers_tabulated_f11_for_a_over_b_up_to_one() {
+        let n = 122.6e3;
+        for crown in [0.7, 1.0, 2.0, 10.0] {
+            let p = CreepParams {
+                rail_crown_radius_m: crown,
+                ..CreepParams::default()
+            };
+            let m = CreepModel::new(p);
+            let (v, tiny) = (22.0, 1e-7);
+            let slope = m.force_n(n, v, v * (1.0 + tiny)) / tiny;
+            let (f11, a_over_b) = kalker_f11(&p, n);
+            assert!(a_over_b <= 1.0);
+            assert!(
+                (slope / f11 - 1.0).abs() < 0.02,
+                "crown {crown} m, a/b {a_over_b:.3}: slope {slope:e} vs Kalker {f11:e}"
+            );
+        }
+    }
+
+    /// The default contact (wheel 0.625 m on a 0.3 m rail crown: a/b = 1.63, ν = 0.28): Kalker's
+    /// table gives C11 = 4.87, the fit in `CreepModel::new` 5.17 (+6.1 %): the fit is used
+    /// beyond a/b = 1, where it was not made. Kept as a failing check of a known defect until
+    /// C11 comes from the table (which moves every released figure slightly).
+    #[test]
+    #[ignore = "known defect: C11 fit 6.1 % above Kalker's table at the default a/b = 1.63"]
+    fn slope_is_kalkers_tabulated_f11_at_the_default_contact() {
+        let n = 122.6e3;
+        let p = CreepParams::default();
+        let m = CreepModel::new(p);
+        let (v, tiny) = (22.0, 1e-7);
+        let slope = m.force_n(n, v, v * (1.0 + tiny)) / tiny;
+        let (f11, a_over_b) = kalker_f11(&p, n);
+        assert!(
+            (slope / f11 - 1.0).abs() < 0.01,
+            "a/b {a_over_b:.3}: slope {slope:e} vs Kalker {f11:e}"
+        );
+    }
+
     /// Polach (2005): small-creep slope equals Kalker's with k_A = k_S = 1 is not the dry set,
     /// so check the published behaviour instead: a maximum near the adhesion limit and falling
     /// friction at large slip (dry 0.55 → 0.4·0.55), and wet below dry.

@@ -204,13 +204,33 @@ mod tests {
             "flats",
         )
         .unwrap();
-        let half = (l / (2.0 * R)).asin();
-        let xl = |aw: f64| 0.5 * l - R * (half - aw).sin();
-        assert!(xl(0.0).abs() < 1e-15);
-        assert!((xl(2.0 * half) - l).abs() < 1e-15);
-        assert!(w.radius_reduction_m(0.3).abs() < 1e-18);
-        assert!((w.radius_reduction_m(0.3 + half) - d).abs() < 1e-12);
-        assert!((w.radius_reduction_m(0.3 + half + 2.0 * PI) - d).abs() < 1e-12);
+        // The paper's formula, Z_f = (D/2)(1 − cos 2πx_L/L) with x_L = L/2 − R·sin(φ0 − α_w),
+        // φ0 = asin(L/2R), inverted by hand: Z_f = 0 at the leading edge (α_w = 0, x_L = 0) and
+        // the trailing edge (α_w = 2φ0, x_L = L), D at the centre (α_w = φ0, x_L = L/2), and D/2
+        // where x_L = L/4 or 3L/4, i.e. α_w = φ0 ∓ asin(L/4R).
+        let phi0 = (l / (2.0 * R)).asin();
+        let quarter = (l / (4.0 * R)).asin();
+        let z = |aw: f64| w.radius_reduction_m(0.3 + aw);
+        assert!(z(0.0).abs() < 1e-18, "leading edge {}", z(0.0));
+        assert!(
+            z(2.0 * phi0).abs() < 1e-18,
+            "trailing edge {}",
+            z(2.0 * phi0)
+        );
+        assert!(
+            (z(phi0) - d).abs() < 1e-15 * d.max(1.0),
+            "centre {}",
+            z(phi0)
+        );
+        for aw in [phi0 - quarter, phi0 + quarter] {
+            assert!(
+                (z(aw) / (0.5 * d) - 1.0).abs() < 1e-9,
+                "x_L = L/4, 3L/4: {}",
+                z(aw)
+            );
+        }
+        assert!((z(phi0 + 2.0 * PI) - d).abs() < 1e-12);
+        let half = phi0;
         assert_eq!(w.radius_reduction_m(0.3 + 2.0 * half + 1e-6), 0.0);
         assert_eq!(w.radius_reduction_m(0.29), 0.0);
     }

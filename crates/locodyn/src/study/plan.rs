@@ -595,3 +595,43 @@ impl Shard {
         index % self.n == self.k - 1
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// SplitMix64 (Steele, Lea & Flood 2014; Vigna's reference splitmix64.c): seeded with
+    /// 1234567 the generator's first five outputs are the published 6457827717110365317,
+    /// 3203168211198807973, 9817491932198370423, 4593380528125082431, 16408922859458223821.
+    /// `splitmix64(s)` is the first output from state `s`; the k-th is `splitmix64(s + (k−1)·γ)`.
+    #[test]
+    fn splitmix64_is_the_published_generator() {
+        const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+        let published = [
+            6_457_827_717_110_365_317_u64,
+            3_203_168_211_198_807_973,
+            9_817_491_932_198_370_423,
+            4_593_380_528_125_082_431,
+            16_408_922_859_458_223_821,
+        ];
+        for (k, want) in published.iter().enumerate() {
+            let state = 1_234_567_u64.wrapping_add(GAMMA.wrapping_mul(k as u64));
+            assert_eq!(splitmix64(state), *want, "output {}", k + 1);
+        }
+    }
+
+    /// The study seed derivation from the published vector alone: derive_seed(s, i) =
+    /// SplitMix64(SplitMix64(s) ⊕ i) below 2⁶³. With s = 1234567 the inner value is the first
+    /// published output, so i = output₁ ⊕ (1234567 + γ) makes the outer call the second published
+    /// output (3203168211198807973, already below 2⁶³), and i = output₁ ⊕ (1234567 + 2γ) the
+    /// third with its top bit cleared (9817491932198370423 − 2⁶³ = 594119895343594615).
+    #[test]
+    fn derive_seed_known_answers() {
+        const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+        let first = 6_457_827_717_110_365_317_u64;
+        let i2 = first ^ 1_234_567_u64.wrapping_add(GAMMA);
+        assert_eq!(derive_seed(1_234_567, i2), 3_203_168_211_198_807_973);
+        let i3 = first ^ 1_234_567_u64.wrapping_add(GAMMA.wrapping_mul(2));
+        assert_eq!(derive_seed(1_234_567, i3), 594_119_895_343_594_615);
+    }
+}

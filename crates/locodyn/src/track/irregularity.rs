@@ -1243,9 +1243,12 @@ mod tests {
         assert!((err2 / n as f64).sqrt() < 0.01 * rms);
     }
 
-    /// docs/validation.md "Irregularity": the sample variance equals ∫S dΩ over the band within a few
-    /// per cent (here 3 %) for long samples, for each spectrum family and several seeds, also
-    /// when the length is not a whole number of grid steps.
+    /// docs/validation.md "Irregularity": the sample variance equals ∫S dΩ over the band for long
+    /// samples, for each spectrum family and several seeds, also when the length is not a whole
+    /// number of grid steps. A 3 km sample holds one period of its lines, so the variance is
+    /// exact up to the sample's end point, which repeats the start (one point of about
+    /// N = 30 000 counted twice: a relative deviation of order 1/N); measured 0.7e-5 to 2.5e-5,
+    /// checked below 5e-5.
     #[test]
     fn sample_variance_equals_band_integral() {
         for spectrum in [
@@ -1262,7 +1265,7 @@ mod tests {
                 let var = z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64;
                 let target = p.info().unwrap().target_variance_m2;
                 let rel = (var - target).abs() / target;
-                assert!(rel < 0.03, "{spectrum} seed {seed}: {var:e} vs {target:e}");
+                assert!(rel < 5e-5, "{spectrum} seed {seed}: {var:e} vs {target:e}");
             }
         }
     }
