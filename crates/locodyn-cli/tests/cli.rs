@@ -17,63 +17,96 @@ fn locodyn(args: &[&str], cwd: &Path) -> (i32, String, String) {
     )
 }
 
-/// Each broken case must exit with status 2, name the offending key in the message, never
-/// panic, and leave no output folder (complete or partial) behind.
+/// Each broken case must exit with status 2, never panic, leave no output folder (complete or
+/// partial) behind, and say what is wrong: the key, the value as written, the allowed range and
+/// its unit (for a parse error, the place; for an unknown key, the keys allowed there). A run
+/// stopped by its contact guard in the same folder (exit 3, after its staging folder was made)
+/// shows that the check for partial folders can see one.
 #[test]
 fn bad_input_corpus() {
-    let corpus: &[(&str, &str, &str)] = &[
-        ("syntax_error", "[run\nspeed_kmh = 80\n", "case file"),
+    let corpus: &[(&str, &str, &[&str])] = &[
+        (
+            "syntax_error",
+            "[run\nspeed_kmh = 80\n",
+            &["case file", "line 1, column 5"],
+        ),
         (
             "unknown_key",
             "[track]\npad_stifness_n_m = 6.5e7\n",
-            "pad_stifness_n_m",
+            &[
+                "track.pad_stifness_n_m",
+                "expected one of",
+                "pad_stiffness_n_m",
+            ],
         ),
         (
             "negative_mass",
             "[vehicle.single_wheel]\nunsprung_mass_kg = -1200.0\n",
-            "vehicle.single_wheel.unsprung_mass_kg",
+            &[
+                "`vehicle.single_wheel.unsprung_mass_kg` = -1200",
+                "> 0 and ≤ 100000 kg",
+            ],
         ),
         (
             "zero_sleeper_spacing",
             "[track]\nsleeper_spacing_m = 0.0\n",
-            "track.sleeper_spacing_m",
+            &["`track.sleeper_spacing_m` = 0", "> 0.3 and ≤ 1 m"],
         ),
-        ("nan_speed", "[run]\nspeed_kmh = nan\n", "run.speed_kmh"),
+        (
+            "nan_speed",
+            "[run]\nspeed_kmh = nan\n",
+            &["`run.speed_kmh` = NaN", "> 0 and ≤ 400 km/h"],
+        ),
         (
             "flat_longer_than_circumference",
             "[[defects]]\nwheel = 1\nlength_mm = 5000.0\n",
-            "defects[0].length_mm",
+            &["`defects[0].length_mm` = 5000", "≥ 0 and ≤ 200 mm"],
         ),
-        ("zero_speed", "[run]\nspeed_kmh = 0.0\n", "run.speed_kmh"),
+        (
+            "zero_speed",
+            "[run]\nspeed_kmh = 0.0\n",
+            &["`run.speed_kmh` = 0", "> 0 and ≤ 400 km/h"],
+        ),
         (
             "wrong_type",
             "[run]\nduration_s = \"long\"\n",
-            "run.duration_s",
+            &["run.duration_s", "string \"long\"", "expected f64"],
         ),
         (
             "missing_profile_file",
             "[irregularity]\nkind = \"measured\"\nfile = \"no-such-profile.csv\"\n",
-            "irregularity.file",
+            &[
+                "`irregularity.file` = \"",
+                "no-such-profile.csv\": cannot read",
+                "os error 2",
+            ],
         ),
         (
             "empty_profile_file",
             "[irregularity]\nkind = \"measured\"\nfile = \"empty.csv\"\n",
-            "irregularity.file",
+            &[
+                "`irregularity.file` = \"",
+                "empty.csv\": 0 points",
+                "at least 2 (position m, elevation m)",
+            ],
         ),
         (
             "defect_on_missing_wheel",
             "[[defects]]\nwheel = 7\nlength_mm = 30.0\n",
-            "defects[0].wheel",
+            &["`defects[0].wheel` = 7", "1 to 6"],
         ),
         (
             "odd_sleeper_count",
             "[track]\nsleeper_count = 127\n",
-            "track.sleeper_count",
+            &[
+                "`track.sleeper_count` = 127",
+                "an even count from 8 to 8192 sleeper bays",
+            ],
         ),
     ];
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("empty.csv"), "").unwrap();
-    for (name, text, key) in corpus {
+    for (name, text, needles) in corpus {
         let file = dir.path().join(format!("{name}.toml"));
         std::fs::write(&file, text).unwrap();
         let out = dir.path().join(format!("out-{name}"));
@@ -87,13 +120,34 @@ fn bad_input_corpus() {
             dir.path(),
         );
         assert_eq!(code, 2, "{name}: exit status {code}, stderr: {stderr}");
-        assert!(
-            stderr.contains(key),
-            "{name}: message must name `{key}`: {stderr}"
-        );
+        for n in *needles {
+            assert!(
+                stderr.contains(n),
+                "{name}: message must name `{n}`: {stderr}"
+            );
+        }
         assert!(!stderr.contains("panicked"), "{name}: panic: {stderr}");
         assert!(!out.exists(), "{name}: output folder left behind");
     }
+    let guard = dir.path().join("out-guard");
+    let (code, _, stderr) = locodyn(
+        &[
+            "run",
+            "--out",
+            guard.to_str().unwrap(),
+            "--set",
+            "numerics.max_contact_compression_m=1.5e-4",
+            "--set",
+            "run.duration_s=0.3",
+            "--set",
+            "run.settle_time_s=0.05",
+            "--set",
+            "vehicle.locomotive.motor_bearings.model=linear",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 3, "the guard case fails during its run: {stderr}");
+    assert!(!guard.exists());
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .filter_map(|e| e.ok())
@@ -106,7 +160,9 @@ fn bad_input_corpus() {
     // A bad --set is a bad case too.
     let (code, _, stderr) = locodyn(&["run", "--set", "run.time_step_s=-1"], dir.path());
     assert_eq!(code, 2);
-    assert!(stderr.contains("run.time_step_s"), "{stderr}");
+    for n in ["`run.time_step_s` = -1", "> 0.0000001 and ≤ 0.001 s"] {
+        assert!(stderr.contains(n), "{stderr}");
+    }
 }
 
 /// A short run writes every promised file; summary.json has the fields of its schema (docs/architecture.md).
@@ -555,7 +611,24 @@ fn exit_statuses_three_and_four() {
     );
     assert_eq!(code, 3, "{stderr}");
     assert!(stderr.contains("numerical failure at t ="), "{stderr}");
-    assert!(stderr.contains("wheel "), "names the component: {stderr}");
+    // When: a time inside the run; where: wheel 1 (the flat's), with the compression and the
+    // limit in mm; what to change: the keys named.
+    let t: f64 = stderr
+        .split("at t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .expect("the time of the failure");
+    assert!(t > 0.0 && t < 0.3, "{t} s");
+    for n in [
+        "wheel 1 compresses the rail by",
+        "(limit 0.1 mm)",
+        "defects[].length_mm",
+        "run.speed_kmh",
+        "numerics.max_contact_compression_m",
+    ] {
+        assert!(stderr.contains(n), "names {n}: {stderr}");
+    }
     assert!(!out.exists() && hidden_leftovers(dir.path(), "blown").is_empty());
     if Path::new("/dev/full").exists() {
         let history = dir.path().join("history.csv");
