@@ -23,7 +23,10 @@ fn stat(out: &RunOutput, name: &str) -> locodyn::simulation::ChannelStats {
 /// Under the steady gear and weight loads the cage runs near ω_i(1 − γ)/2 (docs/bearing.md §4.4,
 /// NU 2214 EG15: FTF 0.4239), the drive end carries more than the non-drive end (the pinion is
 /// overhung beyond it: lever rule), and the mean damage ratio rises with a 30 mm flat for both
-/// methods (docs/model.md §8: +0.08e-13 L–P, +0.15e-13 ISO in the paper).
+/// methods (docs/model.md §8: +0.08e-13 L–P, +0.15e-13 ISO in the paper). Here only the sign:
+/// in 1.2 s of statistics the roller stick–slip moves the damage by a few 1e-5 (see
+/// `paper_trends.rs`); the size of the increase against the paper's is checked on the 10 s runs
+/// of the paper study (`readme_tables.rs`, within a factor 1.5).
 #[test]
 fn cage_speed_lever_rule_and_flat_damage() {
     let flat = run(&short(Case::default()));

@@ -192,6 +192,65 @@ fn flat_contact_loss_threshold_rises_with_track_compliance() {
     assert_eq!(min, 0.0, "a 120 mm flat loses contact at 3 V_c");
 }
 
+/// The rigid-track limit of the same threshold, from the production flat profile: on a rigid
+/// track with a rigid contact the wheel centre follows the profile, so the contact force is
+/// Q = P0 − m_u·d²Z_f/dt² with Z_f(α = V·t/R) from `WheelProfile` (z down; the drop into the
+/// flat needs a downward acceleration). Bisection on V for min Q = 0 over the flat gives the
+/// speed of first contact loss, which must be V_c = √(8·R·P0/m_u)/π = 25.9 km/h for every
+/// length (docs/validation.md "Contact-loss threshold"): within 0.5 % for 20, 40, 60 and 120 mm
+/// (x_L's arcsine mapping makes the profile slightly non-haversine in time; a wrong depth law
+/// D = L²/(16R) or a wrong profile would move it by the ratio of depths).
+#[test]
+fn rigid_track_contact_loss_speed_from_the_flat_profile() {
+    use locodyn::contact::defect::rounded_flat_depth_m;
+    use locodyn::contact::{WheelDefect, WheelProfile};
+    let (m_u, p0, r): (f64, f64, f64) = (1200.0, 12500.0 * 9.80665, 0.625);
+    let v_c = (8.0 * r * p0 / m_u).sqrt() / std::f64::consts::PI;
+    for length_mm in [20.0, 40.0, 60.0, 120.0] {
+        let l = length_mm * 1e-3;
+        let profile = WheelProfile::new(
+            r,
+            vec![WheelDefect::RoundedFlat {
+                length_m: l,
+                depth_m: rounded_flat_depth_m(l, r),
+                start_angle_rad: 0.0,
+            }],
+            "flat",
+        )
+        .unwrap();
+        let span = 2.0 * (l / (2.0 * r)).asin();
+        // Smallest contact force over the flat at speed v (central differences in time).
+        let min_force = |v: f64| {
+            let omega = v / r;
+            let dt = span / omega / 4000.0;
+            let z = |t: f64| profile.radius_reduction_m(omega * t);
+            (1..4000)
+                .map(|i| {
+                    let t = i as f64 * dt;
+                    let acc = (z(t + dt) - 2.0 * z(t) + z(t - dt)) / (dt * dt);
+                    p0 - m_u * acc
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (mut lo, mut hi) = (0.5 * v_c, 2.0 * v_c);
+        assert!(min_force(lo) > 0.0 && min_force(hi) < 0.0);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if min_force(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        assert!(
+            (lo / v_c - 1.0).abs() < 5e-3,
+            "L = {length_mm} mm: contact lost from {} km/h, V_c = {} km/h",
+            lo * 3.6,
+            v_c * 3.6
+        );
+    }
+}
+
 /// The flat's impact repeats once per wheel revolution, at f_w = v/(2πR) (docs/validation.md).
 #[test]
 fn flat_impact_repeats_once_per_revolution() {

@@ -450,7 +450,12 @@ pub fn healthy_versus_flat_table(cases: &[PaperCase]) -> Table {
 pub fn beside_the_paper_table(cases: &[PaperCase]) -> Table {
     let lp = |l: f64, v: f64| de1(find(cases, l, v)).lundberg_palmgren.clone();
     let iso = |l: f64, v: f64| de1(find(cases, l, v)).iso281.clone();
-    let rise = |a: f64, b: f64| format!("{:+.2}", 100.0 * (b / a - 1.0));
+    // Two significant digits: +0.26, +4.6.
+    let rise = |a: f64, b: f64| {
+        let p = 100.0 * (b / a - 1.0);
+        let d = if p.abs() < 1.0 { 2 } else { 1 };
+        format!("{p:+.d$}")
+    };
     let d0 = lp(0.0, 80.0).mean_damage_ratio;
     let d30 = lp(30.0, 80.0).mean_damage_ratio;
     let d50 = lp(50.0, 80.0).mean_damage_ratio;
@@ -523,7 +528,7 @@ pub fn paper_fragments(cases: &[PaperCase]) -> Vec<Fragment> {
     let mut out = vec![Fragment {
         file: "README.md",
         fragment: format!(
-            "drive-end bearings last {:.2}× longer (L–P {}–{} km against {}–{} km)",
+            "drive-end bearings last {:.2}× longer (mean L–P life; {}–{} km against {}–{} km)",
             mean(&ahead) / mean(&behind),
             k(lo(&ahead)),
             k(hi(&ahead)),
@@ -531,6 +536,53 @@ pub fn paper_fragments(cases: &[PaperCase]) -> Vec<Fragment> {
             k(hi(&behind))
         ),
     }];
+    // The forces behind the healthy-versus-flat discussion.
+    let h = find(cases, 0.0, 80.0);
+    let mean = |s: &Summary, name: &str| {
+        s.channels
+            .iter()
+            .find(|c| c.name == name)
+            .unwrap_or_else(|| panic!("no channel {name}"))
+            .mean
+    };
+    let resultant = |end: &str| {
+        mean(f, &format!("bearing_1_{end}_fx_n")).hypot(mean(f, &format!("bearing_1_{end}_fz_n")))
+    };
+    out.push(Fragment {
+        file: "README.md",
+        fragment: format!(
+            "dominated by its static part ({:.0} kN)",
+            f.wheels[0].force_n.static_n / 1e3
+        ),
+    });
+    out.push(Fragment {
+        file: "README.md",
+        fragment: format!(
+            "while the peak rises from {:.0} kN to {:.0} kN",
+            channel(h, "wheel_1_rail_force_n").1 / 1e3,
+            channel(f, "wheel_1_rail_force_n").1 / 1e3
+        ),
+    });
+    out.push(Fragment {
+        file: "README.md",
+        fragment: format!(
+            "carries {:.0} kN, the non-drive end (NU 214 EG15) {:.1} kN in the opposite direction",
+            resultant("de") / 1e3,
+            resultant("nde") / 1e3
+        ),
+    });
+    let (hz, fz) = (
+        channel(h, "bearing_1_de_fz_n"),
+        channel(f, "bearing_1_de_fz_n"),
+    );
+    out.push(Fragment {
+        file: "README.md",
+        fragment: format!(
+            "at 30 mm the peak of the drive-end bearing's vertical force rises by {:.0} %, its RMS by {:.2} %",
+            100.0 * (fz.1 / hz.1 - 1.0),
+            100.0 * (fz.0 / hz.0 - 1.0)
+        ),
+    });
     // Worked example: the motor 1 life lines and the headline forces.
     let hours = |km: f64| km / f.speed_kmh;
     for b in f.bearings.iter().filter(|b| b.id.starts_with("1-")) {
