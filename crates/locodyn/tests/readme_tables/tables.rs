@@ -448,8 +448,8 @@ pub fn healthy_versus_flat_table(cases: &[PaperCase]) -> Table {
 
 /// README "Beside the paper": our side of each finding.
 pub fn beside_the_paper_table(cases: &[PaperCase]) -> Table {
-    let lp = |l: f64, v: f64| de1(find(cases, l, v)).lundberg_palmgren.clone();
-    let iso = |l: f64, v: f64| de1(find(cases, l, v)).iso281.clone();
+    let lp = |l: f64, v: f64| de1(find(cases, l, v)).lundberg_palmgren;
+    let iso = |l: f64, v: f64| de1(find(cases, l, v)).iso281;
     // Two significant digits: +0.26, +4.6.
     let rise = |a: f64, b: f64| {
         let p = 100.0 * (b / a - 1.0);
