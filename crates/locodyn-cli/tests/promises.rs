@@ -519,3 +519,68 @@ fn slurm_step_shards_and_a_shared_folder_merge() {
         );
     }
 }
+
+/// The static-equilibrium guard: a Newton limit too small to converge stops the command with
+/// exit 3 before the run, at t = 0, naming the solve and its key, and nothing is written.
+#[test]
+fn static_solve_guard_stops_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, stdout, stderr) = locodyn(
+        &[
+            "run",
+            "--out",
+            "static",
+            "--set",
+            "numerics.static_max_iterations=1",
+            "--set",
+            "run.duration_s=0.3",
+            "--set",
+            "run.settle_time_s=0.1",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 3, "{stderr}");
+    for n in [
+        "numerical failure at t = 0.000000 s",
+        "static equilibrium did not converge in 1 Newton iterations",
+        "numerics.static_max_iterations",
+    ] {
+        assert!(stderr.contains(n), "names {n}: {stderr}");
+    }
+    assert!(stdout.is_empty() && !dir.path().join("static").exists());
+    let left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(left.is_empty(), "nothing written: {left:?}");
+}
+
+/// `run.speed_kmh` allows any speed above 0, but the locomotive's static equilibrium does not
+/// converge below about 31.5 km/h (measured: exit 3 at 30, 25, 20, 15, 10, 5, 1 km/h with linear
+/// and roller bearings, healthy or flat, smooth or rough rail, also with 1000 Newton
+/// iterations; exit 0 from 31.5 km/h). Kept as a failing check of a known defect: either the
+/// solve or the key's range must change.
+#[test]
+#[ignore = "known defect: the locomotive's static solve fails below about 31.5 km/h"]
+fn the_locomotive_runs_at_20_kmh() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _, stderr) = locodyn(
+        &[
+            "run",
+            "-q",
+            "--out",
+            "slow",
+            "--set",
+            "run.speed_kmh=20",
+            "--set",
+            "run.duration_s=0.2",
+            "--set",
+            "run.settle_time_s=0.1",
+            "--set",
+            "vehicle.locomotive.motor_bearings.model=linear",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{stderr}");
+}
