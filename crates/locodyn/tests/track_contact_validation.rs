@@ -251,6 +251,38 @@ fn rigid_track_contact_loss_speed_from_the_flat_profile() {
     }
 }
 
+/// The non-finite guard of the time loop: a state made non-finite where no contact sees it
+/// first (the sprung mass's velocity set to NaN after the static solve; the contact guard
+/// checks the wheel's compression, which is still finite at the first step) stops the run at
+/// that step with a numerical failure naming the first non-finite channel, the time, and what
+/// to change.
+#[test]
+fn non_finite_guard_names_the_channel_the_time_and_the_change() {
+    let mut c = single_wheel_case();
+    c.run.duration_s = 0.1;
+    c.run.settle_time_s = 0.0;
+    let mut sim = Simulation::from_case(&c, &ExternalInputs::default()).unwrap();
+    sim.state.v[1] = f64::NAN;
+    match sim.run(&mut |_| {}) {
+        Err(locodyn::Error::Numerical {
+            time_s,
+            what,
+            advice,
+        }) => {
+            assert!(
+                time_s > 0.0 && time_s <= 2.0 * c.numerics.time_step_s,
+                "stopped at the first steps: {time_s} s"
+            );
+            assert!(
+                what.contains("non-finite") && what.contains("(first in `"),
+                "names the channel: {what}"
+            );
+            assert!(advice.contains("numerics.time_step_s"), "{advice}");
+        }
+        other => panic!("expected the non-finite guard, got {:?}", other.map(|_| ())),
+    }
+}
+
 /// The flat's impact repeats once per wheel revolution, at f_w = v/(2πR) (docs/validation.md).
 #[test]
 fn flat_impact_repeats_once_per_revolution() {
