@@ -858,6 +858,13 @@ fn run_history(a: &LifeArgs, input: &LifeInput) -> anyhow::Result<()> {
     }
     // Validate the flags before reading a file.
     input.setup().map_err(flag_error::<LifeInput>)?;
+    if let Some(t) = a.from_s
+        && !t.is_finite()
+    {
+        return Err(user_error(format!(
+            "invalid --from-s = {t}: must be a finite time, s"
+        )));
+    }
     if let Some(path) = &a.duty_cycle {
         let bins = read_duty_cycle(path)?;
         let mut r =
