@@ -37,23 +37,6 @@ pyo3::create_exception!(
      s), what (what was detected, naming the component), advice (what to change)."
 );
 
-/// The documented path of a key as `--set` writes it: `defects.0.length_mm` is documented as
-/// `defects[].length_mm`.
-fn documented_path(key: &str) -> String {
-    let mut out = String::new();
-    for part in key.split('.') {
-        if part.parse::<usize>().is_ok() {
-            out.push_str("[]");
-        } else {
-            if !out.is_empty() {
-                out.push('.');
-            }
-            out.push_str(part);
-        }
-    }
-    out
-}
-
 /// The first `` `quoted` `` word of a message: the key a parse error names.
 fn quoted_key(message: &str) -> Option<String> {
     let start = message.find('`')? + 1;
@@ -70,7 +53,7 @@ fn case_error(
 ) -> PyErr {
     let unit = key
         .as_deref()
-        .and_then(|k| locodyn::case::param_doc(&documented_path(k)))
+        .and_then(|k| locodyn::case::param_doc(&locodyn::study::case_keys::doc_key(k)))
         .map(|p| p.unit.to_string());
     let err = CaseError::new_err(message);
     let v = err.value(py);

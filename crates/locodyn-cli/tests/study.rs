@@ -8,31 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn locodyn(args: &[&str], cwd: &Path) -> (i32, String, String) {
-    locodyn_env(args, cwd, &[])
-}
-
-fn locodyn_env(args: &[&str], cwd: &Path, env: &[(&str, &str)]) -> (i32, String, String) {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_locodyn"));
-    cmd.args(args).current_dir(cwd);
-    for k in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_COUNT",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_STEP",
-    ] {
-        cmd.env_remove(k);
-    }
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    let out = cmd.output().expect("run locodyn");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::{locodyn, locodyn_env};
 
 /// A small study: flat length × speed, `n_lengths` × 2 cases of `duration` s. With `fast`, the
 /// motor bearings are linear springs (ten times faster than the roller model; the tables still

@@ -60,8 +60,8 @@ pub fn write_run_report(
         html.push_str("<h2>The paper's findings</h2><p>The paper's values (Guo et al., Energies 14 (2021) 5810; docs/paper.md) compare a flat with the healthy wheel and across flat lengths and speeds; <code>locodyn study paper</code> computes ours beside them.</p><table><tr><th>finding</th><th>the paper</th><th>where</th></tr>");
         for v in locodyn::study::paper::PAPER_VALUES {
             html.push_str(&format!(
-                "<tr><td style=\"text-align:left\">{:?}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td></tr>",
-                v.finding,
+                "<tr><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td></tr>",
+                escape(v.finding.label()),
                 escape(v.value),
                 escape(v.source)
             ));

@@ -37,6 +37,28 @@ pub enum Finding {
     SpeedSeries,
 }
 
+impl Finding {
+    /// What the finding is, in words (the report's first column).
+    pub fn label(self) -> &'static str {
+        match self {
+            Finding::WheelForceRmsRise30 => "wheel–rail force RMS, 30 mm flat minus healthy",
+            Finding::MeshForceRmsRise30 => "gear mesh force RMS, 30 mm flat minus healthy",
+            Finding::DamageRatioRise30Lp => {
+                "bearing damage ratio (Lundberg–Palmgren), 30 mm minus healthy"
+            }
+            Finding::DamageRatioRise30Iso => "bearing damage ratio (ISO 281), 30 mm minus healthy",
+            Finding::LifeRatio50 => "bearing life at a 50 mm flat / without a flat",
+            Finding::DamageVsLength => "bearing damage ratio against flat length",
+            Finding::WheelForceVsLength => "wheel–rail force RMS against flat length",
+            Finding::LengthSeries => "the flat-length series",
+            Finding::WheelForceVsSpeed => "wheel–rail force RMS against speed, 30 mm flat",
+            Finding::MeshForceVsSpeed => "gear mesh force RMS against speed, 30 mm flat",
+            Finding::LifeVsSpeed => "bearing life against speed, 30 mm flat",
+            Finding::SpeedSeries => "the speed series",
+        }
+    }
+}
+
 /// One reference value of the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PaperValue {
