@@ -5,6 +5,11 @@
 #   sbatch cases/study-slurm.sh                      # the `paper` study on 4 tasks
 #   STUDY=cases/study-example.toml sbatch --array=0-7 cases/study-slurm.sh
 #   LOCODYN=/path/to/locodyn sbatch cases/study-slurm.sh
+#   STUDY=speed sbatch --array=0-1 cases/study-slurm.sh --set run.duration_s=2
+#
+# Arguments after the script's name go to `locodyn study` (e.g. --set, --seeds, --full); give
+# the same ones when you resubmit. STUDY (a preset or a study file) and OUT (default
+# results/<study name>) are relative to the job's working folder (where sbatch ran, or --chdir).
 #
 # locodyn reads the shard from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT (and _MIN, _STEP),
 # so no --shard flag is needed; keep the --array range contiguous. --resume makes a resubmitted
@@ -13,8 +18,9 @@
 #
 # The binary: $LOCODYN if set, else `locodyn` on PATH, else target/release/locodyn of the
 # repository this script lives in (build it with `cargo build --release -p locodyn-cli`).
-# Progress: without a terminal locodyn writes a progress line (percent, elapsed, ETA) to stderr
-# every few seconds, which lands in the task's log below.
+# Progress: without a terminal locodyn writes one line per finished case ([done/total], wall
+# time, real-time factor) to stderr, which lands in the task's log below.
+# The merge job's log is locodyn-merge-<job id>.log; it takes the array's partition and account.
 #SBATCH --job-name=locodyn-study
 #SBATCH --array=0-3
 #SBATCH --cpus-per-task=1
@@ -47,15 +53,29 @@ if [ -z "${LOCODYN:-}" ] || ! [ -x "$(command -v "$LOCODYN" 2>/dev/null || echo 
         "(cargo build --release -p locodyn-cli) and submit from there, or set LOCODYN=/path/to/locodyn" >&2
     exit 2
 fi
-echo "task ${SLURM_ARRAY_TASK_ID:-?} of job ${SLURM_ARRAY_JOB_ID:-?}: $LOCODYN study $STUDY -> $OUT" >&2
+if [ -z "${SLURM_ARRAY_TASK_ID:-}" ] || [ -z "${SLURM_ARRAY_JOB_ID:-}" ]; then
+    echo "not a Slurm array task: submit with sbatch (the script asks for --array=0-3;" \
+        "an --array range on the command line replaces it)" >&2
+    exit 2
+fi
+echo "task $SLURM_ARRAY_TASK_ID of job $SLURM_ARRAY_JOB_ID: $LOCODYN study $STUDY -> $OUT" >&2
 
 # The last task queues the merge before it runs its own shard, so the merge is queued whatever
-# this task's exit status; afterany runs it once every task of the array has ended.
-if [ "$SLURM_ARRAY_TASK_ID" = "$SLURM_ARRAY_TASK_MAX" ]; then
-    sbatch --dependency="afterany:$SLURM_ARRAY_JOB_ID" --job-name=locodyn-merge \
-        --output="locodyn-merge-%j.log" \
-        --wrap="'$LOCODYN' merge $OUT/shard-* --out $OUT/all"
+# this task's exit status; afterany runs it once every task of the array has ended. A requeued
+# task (SLURM_RESTART_COUNT > 0) has queued it already. A failed sbatch (a site that does not
+# allow submitting from compute nodes) is reported and the shard still runs.
+if [ "$SLURM_ARRAY_TASK_ID" = "${SLURM_ARRAY_TASK_MAX:-}" ] && [ "${SLURM_RESTART_COUNT:-0}" = 0 ]; then
+    printf -v merge_cmd '%q merge %q/shard-* --out %q' "$LOCODYN" "$OUT" "$OUT/all"
+    merge_opts=(--dependency="afterany:$SLURM_ARRAY_JOB_ID" --job-name=locodyn-merge
+        --output=locodyn-merge-%j.log --ntasks=1 --cpus-per-task=1 --mem=2G --time=00:30:00)
+    [ -n "${SLURM_JOB_PARTITION:-}" ] && merge_opts+=(--partition="$SLURM_JOB_PARTITION")
+    [ -n "${SLURM_JOB_ACCOUNT:-}" ] && merge_opts+=(--account="$SLURM_JOB_ACCOUNT")
+    if merge_id=$(sbatch --parsable "${merge_opts[@]}" --wrap="$merge_cmd"); then
+        echo "merge queued as job $merge_id (after the array): $merge_cmd" >&2
+    else
+        echo "warning: could not queue the merge; once the array has ended run: $merge_cmd" >&2
+    fi
 fi
 
 "$LOCODYN" study "$STUDY" --out "$OUT/shard-$SLURM_ARRAY_TASK_ID" \
-    --jobs "${SLURM_CPUS_PER_TASK:-1}" --resume
+    --jobs "${SLURM_CPUS_PER_TASK:-1}" --resume "$@"

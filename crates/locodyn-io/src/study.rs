@@ -136,6 +136,16 @@ pub fn finished_summary(dir: &Path, info: &CaseInfo) -> Option<Summary> {
     (case_hash(&case) == info.case_hash).then_some(summary)
 }
 
+/// Whether a case folder holds a failed run of the case the manifest asks for: an error.txt
+/// and a case.toml with the manifest's hash.
+fn failed_case(dir: &Path, info: &CaseInfo) -> bool {
+    dir.join("error.txt").is_file()
+        && std::fs::read_to_string(dir.join("case.toml"))
+            .ok()
+            .and_then(|text| Case::from_toml_str(&text, &[]).ok())
+            .is_some_and(|case| case_hash(&case) == info.case_hash)
+}
+
 /// Removes what a killed run may leave of a case: hidden staging folders `.<name>.*`.
 fn clean_stale(cases_dir: &Path, name: &str) {
     let prefix = format!(".{name}.");
@@ -1140,7 +1150,8 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
 }
 
 /// Joins the output folders of the shards of one study into `out`: finished case folders are
-/// copied into `out/cases/` (atomically, one by one), then the tables, plots and report of the
+/// copied into `out/cases/` (atomically, one by one; a failed case's folder where no shard
+/// finished it), then the tables, plots and report of the
 /// whole study are written. Returns the rows.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>> {
     let first = dirs
@@ -1165,23 +1176,35 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>> {
         .with_context(|| format!("creating {}", out.join("cases").display()))?;
     crate::folder::write_marker(out)?;
     let out_canon = std::fs::canonicalize(out)?;
+    let others: Vec<&PathBuf> = dirs
+        .iter()
+        .filter(|d| std::fs::canonicalize(d).ok().as_ref() != Some(&out_canon))
+        .collect();
     for info in &manifest.cases {
         let target = case_dir(out, info);
         if finished_summary(&target, info).is_some() {
             continue;
         }
-        for d in dirs {
-            if std::fs::canonicalize(d).ok().as_ref() == Some(&out_canon) {
-                continue;
+        // A finished copy first; else a failed one (error.txt), so that the merged table says
+        // `failed` as the unsharded run does, and the error stays beside it.
+        let find = |usable: &dyn Fn(&Path) -> bool| {
+            others
+                .iter()
+                .map(|d| case_dir(d, info))
+                .find(|src| usable(src))
+        };
+        let source = find(&|src| finished_summary(src, info).is_some()).or_else(|| {
+            if failed_case(&target, info) {
+                None
+            } else {
+                find(&|src| failed_case(src, info))
             }
-            let src = case_dir(d, info);
-            if finished_summary(&src, info).is_some() {
-                clean_stale(&out.join("cases"), &info.name);
-                let staged = StagedDir::new(&target)?;
-                copy_dir(&src, &staged.path(""))?;
-                staged.commit()?;
-                break;
-            }
+        });
+        if let Some(src) = source {
+            clean_stale(&out.join("cases"), &info.name);
+            let staged = StagedDir::new(&target)?;
+            copy_dir(&src, &staged.path(""))?;
+            staged.commit()?;
         }
     }
     write_atomic(
