@@ -121,6 +121,54 @@ fn a_study_with_one_failing_case_finishes_the_others() {
     assert_eq!(statuses, ["ok", "failed", "ok"]);
 }
 
+/// The same study run in two shards and merged: the failed case is `failed` in the merged
+/// table as in the unsharded run (not `missing`), its error.txt is copied beside the finished
+/// cases, and study.csv, study.json and points.csv equal the unsharded run's byte for byte
+/// (docs/studies.md). A Slurm array whose one task exits 3 is this case.
+#[test]
+fn merged_shards_keep_a_failed_case() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("one-fails.toml"),
+        "name = \"one-fails\"\n\
+         set = [\"run.duration_s=0.3\", \"run.settle_time_s=0.05\", \
+                \"vehicle.locomotive.motor_bearings.model=linear\"]\n\
+         [grid]\n\"numerics.max_contact_compression_m\" = [2e-3, 1.5e-4, 1e-3]\n",
+    )
+    .unwrap();
+    let study = |extra: &[&str], out: &str| {
+        let mut args = vec!["study", "one-fails.toml", "--out", out, "-q", "-j", "1"];
+        args.extend_from_slice(extra);
+        locodyn(&args, dir.path())
+    };
+    let (code, _, stderr) = study(&[], "whole");
+    assert_eq!(code, 3, "{stderr}");
+    // Case 1 (the failing one) is in shard 2/2.
+    let (code, _, stderr) = study(&["--shard", "1/2"], "shard-1");
+    assert_eq!(code, 0, "{stderr}");
+    let (code, _, stderr) = study(&["--shard", "2/2"], "shard-2");
+    assert_eq!(code, 3, "{stderr}");
+    let (code, _, stderr) = locodyn(
+        &["merge", "shard-1", "shard-2", "--out", "merged", "-q"],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let merged = dir.path().join("merged");
+    let rows = csv_rows(&merged.join("study.csv"));
+    let status = column(&rows, "status");
+    let statuses: Vec<&str> = rows[1..].iter().map(|r| r[status].as_str()).collect();
+    assert_eq!(statuses, ["ok", "failed", "ok"]);
+    assert!(merged.join("cases/one-fails_0001/error.txt").is_file());
+    for f in ["study.csv", "study.json", "points.csv"] {
+        let a = std::fs::read(dir.path().join("whole").join(f)).unwrap();
+        let b = std::fs::read(merged.join(f)).unwrap();
+        assert!(
+            a == b,
+            "{f} of the merged shards differs from the unsharded run"
+        );
+    }
+}
+
 /// summary.json's `mesh_frequency_hz`, `gears` and `bearings` (docs/architecture.md) and the
 /// duty-cycle files of a short reference run (12 roller bearings, 6 gears): f_w = v/(2πR) with
 /// R = 0.625 m and f_m = 120·f_w (the 120-tooth gear wheel); every gear's mean mesh force times
