@@ -622,7 +622,7 @@ fn exit_statuses_three_and_four() {
     assert!(t > 0.0 && t < 0.3, "{t} s");
     for n in [
         "wheel 1 compresses the rail by",
-        "(limit 0.1 mm)",
+        "(limit 0.150 mm)",
         "defects[].length_mm",
         "run.speed_kmh",
         "numerics.max_contact_compression_m",

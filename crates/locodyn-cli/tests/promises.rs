@@ -78,7 +78,7 @@ fn a_study_with_one_failing_case_finishes_the_others() {
     assert!(t > 0.0 && t < 0.3, "the time is within the run: {t} s");
     for needle in [
         "wheel 1",
-        "limit 0.1 mm",
+        "limit 0.150 mm",
         "numerics.max_contact_compression_m",
     ] {
         assert!(error.contains(needle), "error.txt names {needle}: {error}");

@@ -194,7 +194,7 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
                 return Err(Error::Numerical {
                     time_s: t_s,
                     what: format!(
-                        "wheel {} compresses the rail by {:.3} mm (limit {:.1} mm)",
+                        "wheel {} compresses the rail by {:.3} mm (limit {:.3} mm)",
                         j + 1,
                         compression * 1e3,
                         self.max_compression_m * 1e3
