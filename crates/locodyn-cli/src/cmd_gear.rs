@@ -145,6 +145,9 @@ fn tvms_input(a: &TvmsArgs) -> TvmsInput {
 fn tvms(a: TvmsArgs) -> Result<()> {
     let out = calculator::tvms(&tvms_input(&a)).map_err(flag_error::<TvmsInput>)?;
     let (r, t) = (&out.report, &out.table);
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
     let mut summary = serde_json::to_value(r)?;
     summary["out_dir"] = serde_json::json!(a.out.display().to_string());
 

@@ -39,7 +39,7 @@ pub struct RunArgs {
 /// Runs `locodyn run`.
 pub fn run(args: RunArgs) -> Result<()> {
     let (case, base) = load_case(args.case.as_deref(), &args.set)?;
-    for note in case.deprecations() {
+    for note in case.deprecations().into_iter().chain(case.warnings()) {
         eprintln!("warning: {note}");
     }
     let inputs = external_inputs(&case, &base)?;

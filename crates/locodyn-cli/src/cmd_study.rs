@@ -445,17 +445,8 @@ pub fn run(args: StudyArgs) -> Result<()> {
     let mut plan = locodyn::study::expand(&spec, &args.set, args.seeds)?;
     // Deprecated keys of the base case (every case shares them).
     if let Some(case) = plan.cases.first() {
-        for note in case.deprecations() {
+        for note in case.deprecations().into_iter().chain(case.warnings()) {
             eprintln!("warning: study `{}`: {note}", spec.name);
-        }
-        if case.vehicle.model == locodyn::case::VehicleModel::Locomotive
-            && let Ok(pair) =
-                locodyn::gear::geometry::GearPair::new(case.vehicle.locomotive.gear.pair())
-            && !args.quiet
-        {
-            for w in locodyn::gear::tvms::sainsot_range_warnings(&pair) {
-                eprintln!("note: {w}");
-            }
         }
     }
     plan.full_output |= args.full;

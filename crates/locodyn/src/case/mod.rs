@@ -313,6 +313,19 @@ impl Case {
         self.notes.0.clone()
     }
 
+    /// Warnings about the model the case builds, for the command line to print on stderr: the
+    /// Sainsot fillet-foundation fit extrapolated outside the range it was fitted on (one
+    /// gear pair; every motor of the locomotive shares it). Empty for the single-wheel model
+    /// and for a gear the pair geometry rejects (the run reports that as an error).
+    pub fn warnings(&self) -> Vec<String> {
+        if self.vehicle.model != VehicleModel::Locomotive {
+            return Vec::new();
+        }
+        crate::gear::geometry::GearPair::new(self.vehicle.locomotive.gear.pair())
+            .map(|pair| crate::gear::tvms::sainsot_range_warnings(&pair))
+            .unwrap_or_default()
+    }
+
     /// The fully resolved case as TOML (every default filled in).
     pub fn to_toml_string(&self) -> String {
         // Serialising plain data structs cannot fail.

@@ -456,6 +456,9 @@ pub struct TvmsReport {
     pub quadrature_points: usize,
     /// The loaded mesh (null without `pinion_torque_nm`).
     pub loaded: Option<LoadedReport>,
+    /// Warnings about the model (the Sainsot fillet-foundation fit used outside the range its
+    /// coefficients were fitted on), one line each; empty when there are none.
+    pub warnings: Vec<String>,
 }
 
 /// The loaded columns of the table.
@@ -666,6 +669,7 @@ pub fn tvms(a: &TvmsInput) -> Result<TvmsOutput> {
                     mean_loaded_stiffness_n_m: k.iter().sum::<f64>() / k.len() as f64,
                 }
             }),
+        warnings: super::tvms::sainsot_range_warnings(&pair),
     };
     Ok(TvmsOutput {
         report,
