@@ -45,13 +45,67 @@ fn life(r: &Row, id: &str) -> f64 {
         .unwrap()
 }
 
-/// The standard error of the mean over N seeds falls as 1/√N, and it is the true scatter of
-/// means: 32 seeds split into 8 groups of 4 give 8 group means whose standard deviation is the
-/// standard error of a 4-seed mean, s/√4. With 7 degrees of freedom the ratio of the two lies
-/// in [0.42, 1.66] with 99 % probability for normal scatter (χ²₇ quantiles 0.989 and 20.28,
-/// any statistics table); seeds that were not independent track samples would fail it.
+/// Deterministic standard normal samples (xorshift64* and the Box–Muller transform).
+struct Normal(u64);
+
+impl Normal {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        // Top 53 bits, in (0, 1].
+        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+    }
+    fn sample(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+}
+
+/// The estimator on samples of known scatter: for independent lives of standard deviation σ,
+/// sem² = s²/N has expectation σ²/N exactly (s² is unbiased), so the mean of sem² over R
+/// replicate sets falls by 4 from N = 5 to 4N = 20 seeds. For normal samples Var(s²) =
+/// 2σ⁴/(N − 1) (any statistics text, the χ² distribution), so the mean over R sets has a
+/// relative standard deviation √(2/((N − 1)R)); the bounds are 4.5 of those (two-sided
+/// probability below 1e-5). An estimator with s/N, or with n instead of n − 1 in s, fails.
 #[test]
-fn standard_error_falls_as_one_over_root_n() {
+fn standard_error_estimator_falls_as_one_over_root_n() {
+    let (sigma, mean, reps) = (1.0e5, 1.0e6, 4000usize);
+    let mut rng = Normal(0x9E37_79B9_7F4A_7C15);
+    let mut mean_sem2 = |n: usize| {
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            let lives: Vec<Option<f64>> =
+                (0..n).map(|_| Some(mean + sigma * rng.sample())).collect();
+            acc += life_stats(&lives).unwrap().sem_km.unwrap().powi(2);
+        }
+        acc / reps as f64
+    };
+    let rel_sd = |n: usize| (2.0 / ((n - 1) as f64 * reps as f64)).sqrt();
+    let (n, m) = (5usize, 20usize);
+    let (se2_n, se2_m) = (mean_sem2(n), mean_sem2(m));
+    for (k, se2) in [(n, se2_n), (m, se2_m)] {
+        let dev = se2 / (sigma * sigma / k as f64) - 1.0;
+        println!(
+            "N = {k}: mean sem² / (σ²/N) − 1 = {dev:.4} (bound {:.4})",
+            4.5 * rel_sd(k)
+        );
+        assert!(dev.abs() < 4.5 * rel_sd(k), "N = {k}: {dev}");
+    }
+    let ratio = se2_n / se2_m;
+    let tol = 4.5 * (rel_sd(n).powi(2) + rel_sd(m).powi(2)).sqrt();
+    println!("sem²(5)/sem²(20) = {ratio:.4} (1/√N: 4 ± {:.3})", 4.0 * tol);
+    assert!((ratio / 4.0 - 1.0).abs() < tol, "{ratio}");
+}
+
+/// On the model: the standard error of an N-seed mean is s/√N only if the seeds are
+/// independent track samples. 32 seeds in G = 4 groups of N = 8: the one-way analysis of
+/// variance ratio F = N·var(group means)/(pooled within-group variance) follows F(3, 28)
+/// when the group means scatter as s/√N; its 0.5 % and 99.5 % quantiles are 0.0235 and 5.32
+/// (regularised incomplete beta, checked against the F table of any statistics text).
+/// Means that did not average (seeds repeating one track) give F ≈ N = 8 and fail.
+#[test]
+fn seed_means_scatter_as_one_over_root_n() {
     let text = format!(
         "name = \"seeds\"\nseeds = 32\nseed = 11\nset = [{}, \"irregularity.kind=spectrum\"]\n[grid]\n\"defects.0.length_mm\" = [30]\n",
         set_line()
@@ -61,21 +115,22 @@ fn standard_error_falls_as_one_over_root_n() {
     let stats = |v: &[f64]| life_stats(&v.iter().map(|x| Some(*x)).collect::<Vec<_>>()).unwrap();
     let all = stats(&lives);
     assert!(all.cv.unwrap() > 1e-4, "the seeds change the life: {all:?}");
-    // Standard error of 4-seed means predicted from all 32 seeds.
-    let s = all.sem_km.unwrap() * 32f64.sqrt();
-    let predicted = s / 2.0;
-    let means: Vec<f64> = lives.chunks(4).map(|c| stats(c).mean_km).collect();
-    let observed = stats(&means).sem_km.unwrap() * 8f64.sqrt();
-    let ratio = observed / predicted;
-    println!("s = {s} km, SE(4) predicted {predicted} km, observed {observed} km, ratio {ratio}");
-    assert!((0.42..=1.66).contains(&ratio), "ratio {ratio}");
-    // And the estimated SE itself: 8 and 32 seeds (nested, paired seeds are the same tracks).
-    let se8 = stats(&lives[..8]).sem_km.unwrap();
-    let se32 = all.sem_km.unwrap();
-    let r = se8 / se32;
-    println!("SE(8) {se8} km, SE(32) {se32} km, ratio {r} (1/√N: 2)");
-    // s₈/σ within [0.38, 1.59] at 99 % (χ²₇), s₃₂/σ within [0.70, 1.29] (χ²₃₁ 15.66, 52.19).
-    assert!((2.0 * 0.38 / 1.29..=2.0 * 1.59 / 0.70).contains(&r), "{r}");
+    let n = 8usize;
+    let groups: Vec<_> = lives.chunks(n).map(stats).collect();
+    let within = groups
+        .iter()
+        .map(|g| (g.sem_km.unwrap() * (n as f64).sqrt()).powi(2))
+        .sum::<f64>()
+        / groups.len() as f64;
+    let means: Vec<f64> = groups.iter().map(|g| g.mean_km).collect();
+    let between = n as f64 * (stats(&means).sem_km.unwrap() * (groups.len() as f64).sqrt()).powi(2);
+    let f = between / within;
+    println!(
+        "cv {:.3e}, SE(32) {:.4e} km, F(3, 28) = {f:.3} (99 % band 0.0235–5.32)",
+        all.cv.unwrap(),
+        all.sem_km.unwrap()
+    );
+    assert!((0.0235..=5.32).contains(&f), "F = {f}");
 }
 
 /// A one-bin duty profile is the single run; a two-bin time-share profile is the Miner
