@@ -37,6 +37,19 @@ pub struct Series<'a> {
     pub y: &'a [f64],
 }
 
+/// A shaded band between two ordinate curves along the abscissae of one series (e.g. the
+/// P10–P90 range over seeds around a mean), in that series' colour.
+pub struct Band<'a> {
+    /// Legend label.
+    pub label: &'a str,
+    /// Index of the series whose abscissae and colour the band takes.
+    pub series: usize,
+    /// Lower edge, one value per abscissa.
+    pub lo: &'a [f64],
+    /// Upper edge, one value per abscissa.
+    pub hi: &'a [f64],
+}
+
 /// Axis scaling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scale {
@@ -83,17 +96,25 @@ const COLOURS: [RGBColor; 6] = [
 
 /// Writes `<stem>.svg` and `<stem>.png` with the given series.
 pub fn line_plot(stem: &Path, spec: &PlotSpec, series: &[Series]) -> Result<()> {
+    band_plot(stem, spec, series, &[])
+}
+
+/// Writes `<stem>.svg` and `<stem>.png` with the given series and shaded bands (drawn under
+/// the lines).
+pub fn band_plot(stem: &Path, spec: &PlotSpec, series: &[Series], bands: &[Band]) -> Result<()> {
     register_font();
     let svg = stem.with_extension("svg");
     let png = stem.with_extension("png");
     {
         let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, spec, series, false).with_context(|| format!("drawing {}", svg.display()))?;
+        draw(&root, spec, series, bands, false)
+            .with_context(|| format!("drawing {}", svg.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     {
         let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, spec, series, true).with_context(|| format!("drawing {}", png.display()))?;
+        draw(&root, spec, series, bands, true)
+            .with_context(|| format!("drawing {}", png.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     Ok(())
@@ -223,6 +244,7 @@ fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     spec: &PlotSpec,
     series: &[Series],
+    bands: &[Band],
     segments: bool,
 ) -> Result<()>
 where
@@ -248,7 +270,12 @@ where
     let (ye, yu) = if spec.y_scale == Scale::Linear && !yu.is_empty() {
         scaled_unit(
             yu,
-            max_abs(&mut series.iter().flat_map(|s| s.y.iter().copied())),
+            max_abs(
+                &mut series
+                    .iter()
+                    .flat_map(|s| s.y.iter().copied())
+                    .chain(bands.iter().flat_map(|b| b.lo.iter().chain(b.hi).copied())),
+            ),
         )
     } else {
         (0, yu.to_string())
@@ -273,18 +300,35 @@ where
             )
         })
         .collect();
+    // Each band as (colour index, outline): the upper edge forward, the lower edge back.
+    let outlines: Vec<(usize, Vec<(f64, f64)>)> = bands
+        .iter()
+        .filter_map(|b| {
+            let x = series.get(b.series)?.x;
+            let fwd = x.iter().zip(b.hi).map(|(x, y)| (x * xf, y * yf));
+            let back = x.iter().zip(b.lo).rev().map(|(x, y)| (x * xf, y * yf));
+            let pts = fwd
+                .chain(back)
+                .filter(|(x, y)| keep(*x, spec.x_scale) && keep(*y, spec.y_scale))
+                .collect();
+            Some((b.series, pts))
+        })
+        .collect();
     let markers: Vec<(f64, &str)> = spec.markers.iter().map(|(v, l)| (v * xf, *l)).collect();
     let xs = range(
         scaled.iter().flat_map(|s| s.0.iter().copied()),
         spec.x_scale,
     );
     let ys = range(
-        scaled.iter().flat_map(|s| {
-            s.0.iter()
-                .zip(s.1.iter())
-                .filter(|(x, _)| keep(**x, spec.x_scale))
-                .map(|(_, y)| *y)
-        }),
+        scaled
+            .iter()
+            .flat_map(|s| {
+                s.0.iter()
+                    .zip(s.1.iter())
+                    .filter(|(x, _)| keep(**x, spec.x_scale))
+                    .map(|(_, y)| *y)
+            })
+            .chain(outlines.iter().flat_map(|o| o.1.iter().map(|p| p.1))),
         spec.y_scale,
     );
     // Leave room above the data for the staggered marker labels.
@@ -334,6 +378,16 @@ where
                 .bold_line_style(BLACK.mix(0.15))
                 .draw()
                 .map_err(err)?;
+            for ((i, pts), b) in outlines.iter().zip(bands) {
+                let fill = COLOURS[i % COLOURS.len()].mix(0.2);
+                chart
+                    .draw_series(std::iter::once(Polygon::new(pts.clone(), fill.filled())))
+                    .map_err(err)?
+                    .label(b.label)
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 10), (x + 28, y + 10)], fill.filled())
+                    });
+            }
             for (i, (s, (x, y))) in series.iter().zip(&scaled).enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
                 let points: Vec<(f64, f64)> = x
@@ -396,7 +450,7 @@ where
                     shown += 1;
                 }
             }
-            if series.len() > 1 {
+            if series.len() + bands.len() > 1 {
                 chart
                     .configure_series_labels()
                     .position(SeriesLabelPosition::LowerLeft)

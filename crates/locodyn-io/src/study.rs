@@ -21,6 +21,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use locodyn::case::Case;
 use locodyn::simulation::{RunOutput, Simulation};
+use locodyn::study::spread::quantile;
 use locodyn::study::{
     CaseInfo, Manifest, Metrics, PRESETS, Pick, Plan, Row, Shard, Spread, Status, StudySpec,
     SweepInfo, case_hash, json_cell, key_unit, metrics, opt, paper_comparison, points_table, sig,
@@ -33,7 +34,7 @@ use serde_json::Value as Json;
 
 use crate::error::user_error;
 use crate::folder::{StagedDir, write_atomic};
-use crate::plot::{PlotSpec, Scale, Series, line_plot};
+use crate::plot::{Band, PlotSpec, Scale, Series, band_plot};
 
 /// Loads a study: a preset name or a study file path.
 pub fn load_study(what: &str) -> Result<StudySpec> {
@@ -528,11 +529,13 @@ fn safe_stem(s: &str) -> String {
         .collect()
 }
 
-/// One curve of a sweep plot: x values and the spread of y at each x.
+/// One curve of a sweep plot: x values, the spread of y at each x and its 10th and 90th
+/// percentiles over the seeds (Hyndman & Fan definition 7, as in life_spread.csv).
 struct Curve {
     label: String,
     x: Vec<f64>,
     spread: Vec<Spread>,
+    p10_p90: Vec<(f64, f64)>,
 }
 
 /// The curves of one metric in one sweep: one per combination of the other swept keys.
@@ -575,11 +578,20 @@ fn sweep_curves(rows: &[Row], sweep: &SweepInfo, pick: Pick) -> Vec<Curve> {
         .into_iter()
         .filter_map(|label| {
             let pts = groups.remove(&label)?;
-            let (x, spread): (Vec<f64>, Vec<Spread>) = pts
-                .into_values()
-                .filter_map(|(x, ys)| spread(&ys).map(|s| (x, s)))
-                .unzip();
-            (!x.is_empty()).then_some(Curve { label, x, spread })
+            let mut curve = Curve {
+                label,
+                x: Vec::new(),
+                spread: Vec::new(),
+                p10_p90: Vec::new(),
+            };
+            for (x, mut ys) in pts.into_values() {
+                let Some(s) = spread(&ys) else { continue };
+                ys.sort_by(f64::total_cmp);
+                curve.x.push(x);
+                curve.spread.push(s);
+                curve.p10_p90.push((quantile(&ys, 0.1), quantile(&ys, 0.9)));
+            }
+            (!curve.x.is_empty()).then_some(curve)
         })
         .collect()
 }
@@ -686,6 +698,8 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
         for mp in PLOTS {
             // Owned data first; the plot borrows it.
             let mut lines: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+            // P10–P90 over seeds: (label, line index, lower, upper).
+            let mut shades: Vec<(String, usize, Vec<f64>, Vec<f64>)> = Vec::new();
             for (method, pick) in mp.methods {
                 for c in sweep_curves(rows, sweep, *pick) {
                     let name = match (method.is_empty(), c.label.is_empty()) {
@@ -705,15 +719,11 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
                             format!("{name} mean")
                         };
                         lines.push((base, c.x.clone(), ys(|s| s.mean)));
-                        lines.push((
-                            format!("{name} min over seeds").trim().to_string(),
-                            c.x.clone(),
-                            ys(|s| s.min),
-                        ));
-                        lines.push((
-                            format!("{name} max over seeds").trim().to_string(),
-                            c.x.clone(),
-                            ys(|s| s.max),
+                        shades.push((
+                            format!("{name} P10–P90 over seeds").trim().to_string(),
+                            lines.len() - 1,
+                            c.p10_p90.iter().map(|p| p.0 * mp.scale).collect(),
+                            c.p10_p90.iter().map(|p| p.1 * mp.scale).collect(),
                         ));
                     } else {
                         let label = if name.is_empty() {
@@ -732,6 +742,7 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
             let peak = lines
                 .iter()
                 .flat_map(|l| l.2.iter())
+                .chain(shades.iter().flat_map(|b| b.3.iter()))
                 .fold(0.0_f64, |m, y| m.max(y.abs()));
             let e = if peak > 0.0 {
                 peak.log10().floor() as i32
@@ -742,6 +753,9 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
                 let f = 10f64.powi(-e);
                 for l in &mut lines {
                     l.2.iter_mut().for_each(|y| *y *= f);
+                }
+                for b in &mut shades {
+                    b.2.iter_mut().chain(b.3.iter_mut()).for_each(|y| *y *= f);
                 }
                 format!("{}, 10{} {}", mp.y_label, superscript(e), mp.unit)
             } else {
@@ -758,7 +772,16 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
                 .iter()
                 .map(|(l, x, y)| Series { label: l, x, y })
                 .collect();
-            line_plot(
+            let bands: Vec<Band> = shades
+                .iter()
+                .map(|(l, i, lo, hi)| Band {
+                    label: l,
+                    series: *i,
+                    lo,
+                    hi,
+                })
+                .collect();
+            band_plot(
                 &dir.path(&stem),
                 &PlotSpec {
                     title: &format!("{title} — {}", manifest.study),
@@ -769,6 +792,7 @@ fn draw_figures(dir: &StagedDir, manifest: &Manifest, rows: &[Row]) -> Result<Ve
                     markers: &[],
                 },
                 &series,
+                &bands,
             )?;
             figures.push(Figure {
                 sweep: sweep.label.clone(),
