@@ -506,7 +506,8 @@ pub fn run(args: StudyArgs) -> Result<()> {
             out.display()
         );
     }
-    if let Some(profile) = &spec.duty {
+    // A shard holds only some grid points: `locodyn merge` combines the duty profile.
+    if let Some(profile) = spec.duty.as_ref().filter(|_| shard.is_none()) {
         write_duty(
             profile,
             &plan.manifest.keys,
@@ -546,6 +547,18 @@ pub fn run_merge(args: MergeArgs) -> Result<()> {
             rows.len(),
             out.display()
         );
+    }
+    let manifest = study::read_manifest(&out)?;
+    if let Some(text) = &manifest.duty {
+        if missing > 0 {
+            eprintln!("warning: duty.csv not written: the duty profile needs every case finished");
+        } else {
+            let profile = toml::from_str::<toml::Value>(text)
+                .map_err(anyhow::Error::from)
+                .and_then(|v| locodyn::study::parse_duty(&v).map_err(anyhow::Error::from))
+                .map_err(|e| user_error(format!("{}: manifest.json duty: {e}", out.display())))?;
+            write_duty(&profile, &manifest.keys, &rows, &out, args.quiet)?;
+        }
     }
     if missing > 0 {
         let names: Vec<&str> = rows

@@ -135,3 +135,45 @@ fn flat_limit_writes_the_bracket() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("run.speed_kmh"), "{stderr}");
 }
+
+/// A duty study run in two shards and merged writes the same duty.csv, byte for byte, as the
+/// unsharded run: the duty profile travels in manifest.json, and a shard (which holds only
+/// some grid points) leaves the combination to `locodyn merge`.
+#[test]
+fn merged_shards_write_the_single_runs_duty_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = format!(
+        "name = \"duty\"\n{SET}[grid]\n\"run.speed_kmh\" = [40, 80]\n\
+         [duty]\nbasis = \"time\"\nannual_km = 150000\n\
+         [[duty.bin]]\nshare = 0.25\nwhere = {{ \"run.speed_kmh\" = 40 }}\n\
+         [[duty.bin]]\nshare = 0.75\nwhere = {{ run = {{ speed_kmh = 80 }} }}\n"
+    );
+    std::fs::write(dir.path().join("duty.toml"), study).unwrap();
+    let run = |args: &[&str]| {
+        let (code, stdout, stderr) = locodyn(args, dir.path());
+        assert_eq!(code, 0, "{args:?}\n{stdout}\n{stderr}");
+        stdout
+    };
+    run(&["study", "duty.toml", "-q", "--out", "single"]);
+    for k in ["1", "2"] {
+        run(&[
+            "study",
+            "duty.toml",
+            "-q",
+            "--shard",
+            &format!("{k}/2"),
+            "--out",
+            &format!("s{k}"),
+        ]);
+        assert!(!dir.path().join(format!("s{k}/duty.csv")).exists());
+    }
+    let stdout = run(&["merge", "s1", "s2", "--out", "merged"]);
+    assert!(stdout.contains("service life"), "{stdout}");
+    let single = std::fs::read(dir.path().join("single/duty.csv")).unwrap();
+    let merged = std::fs::read(dir.path().join("merged/duty.csv")).unwrap();
+    assert!(single.len() > 100);
+    assert_eq!(
+        String::from_utf8(merged).unwrap(),
+        String::from_utf8(single).unwrap()
+    );
+}

@@ -60,6 +60,35 @@ pub struct DutyProfile {
     pub bins: Vec<DutyBin>,
 }
 
+impl DutyProfile {
+    /// The profile as a `[duty]` table that [`parse_duty`] reads back to the same profile (kept
+    /// in the study's manifest so that `locodyn merge` combines the merged rows the same way).
+    pub fn to_toml(&self) -> toml::Value {
+        let mut t = toml::Table::new();
+        let basis = match self.basis {
+            ShareBasis::Time => "time",
+            ShareBasis::Distance => "distance",
+        };
+        t.insert("basis".into(), basis.into());
+        if let Some(a) = self.annual_km {
+            t.insert("annual_km".into(), a.into());
+        }
+        let bins = self
+            .bins
+            .iter()
+            .map(|b| {
+                let mut bt = toml::Table::new();
+                bt.insert("share".into(), b.share.into());
+                let select: toml::Table = b.select.iter().cloned().collect();
+                bt.insert("where".into(), select.into());
+                toml::Value::Table(bt)
+            })
+            .collect::<Vec<_>>();
+        t.insert("bin".into(), bins.into());
+        toml::Value::Table(t)
+    }
+}
+
 /// Largest annual mileage accepted, km/year (a locomotive running 24 h a day at 200 km/h runs
 /// about 1.75·10⁶ km a year).
 pub const MAX_ANNUAL_KM: f64 = 2.0e6;

@@ -39,6 +39,10 @@ pub struct Manifest {
     pub base_case: String,
     /// Every case, by index.
     pub cases: Vec<CaseInfo>,
+    /// The study's duty profile as a `[duty]` table in TOML (absent without one), so that
+    /// `locodyn merge` writes the same duty.csv as the unsharded run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duty: Option<String>,
 }
 
 /// One sweep in the manifest.
@@ -517,6 +521,10 @@ pub fn expand(spec: &StudySpec, cli_set: &[String], seeds: Option<u32>) -> Resul
             set,
             base_case: base_named.to_toml_string(),
             cases: infos,
+            duty: spec
+                .duty
+                .as_ref()
+                .and_then(|d| toml::to_string(&d.to_toml()).ok()),
         },
         cases,
         base_dir: spec.base_dir.clone(),
