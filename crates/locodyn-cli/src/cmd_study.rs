@@ -445,17 +445,8 @@ pub fn run(args: StudyArgs) -> Result<()> {
     let mut plan = locodyn::study::expand(&spec, &args.set, args.seeds)?;
     // Deprecated keys of the base case (every case shares them).
     if let Some(case) = plan.cases.first() {
-        for note in case.deprecations() {
+        for note in case.deprecations().into_iter().chain(case.warnings()) {
             eprintln!("warning: study `{}`: {note}", spec.name);
-        }
-        if case.vehicle.model == locodyn::case::VehicleModel::Locomotive
-            && let Ok(pair) =
-                locodyn::gear::geometry::GearPair::new(case.vehicle.locomotive.gear.pair())
-            && !args.quiet
-        {
-            for w in locodyn::gear::tvms::sainsot_range_warnings(&pair) {
-                eprintln!("note: {w}");
-            }
         }
     }
     plan.full_output |= args.full;
@@ -515,7 +506,8 @@ pub fn run(args: StudyArgs) -> Result<()> {
             out.display()
         );
     }
-    if let Some(profile) = &spec.duty {
+    // A shard holds only some grid points: `locodyn merge` combines the duty profile.
+    if let Some(profile) = spec.duty.as_ref().filter(|_| shard.is_none()) {
         write_duty(
             profile,
             &plan.manifest.keys,
@@ -555,6 +547,18 @@ pub fn run_merge(args: MergeArgs) -> Result<()> {
             rows.len(),
             out.display()
         );
+    }
+    let manifest = study::read_manifest(&out)?;
+    if let Some(text) = &manifest.duty {
+        if missing > 0 {
+            eprintln!("warning: duty.csv not written: the duty profile needs every case finished");
+        } else {
+            let profile = toml::from_str::<toml::Value>(text)
+                .map_err(anyhow::Error::from)
+                .and_then(|v| locodyn::study::parse_duty(&v).map_err(anyhow::Error::from))
+                .map_err(|e| user_error(format!("{}: manifest.json duty: {e}", out.display())))?;
+            write_duty(&profile, &manifest.keys, &rows, &out, args.quiet)?;
+        }
     }
     if missing > 0 {
         let names: Vec<&str> = rows
