@@ -40,53 +40,68 @@ pub fn static_equilibrium<M: SecondOrderModel>(
         }
         let rhs = DVector::from_iterator(m, idx.iter().map(|&i| -a[i]));
         // Newton step; if the Jacobian is singular (a contact with no stiffness yet), regularise
-        // it like Levenberg–Marquardt with a growing diagonal until it solves.
-        let scale = (0..m)
+        // it like Levenberg–Marquardt with a growing diagonal until it solves. The same damping
+        // is applied when a step cannot lower the residual even when shortened ten-thousandfold
+        // (a rotor whose mesh flank opens along the step: its column is nearly zero and the
+        // undamped step is hundreds of radians), rather than taking a step that raises it.
+        let diag = (0..m)
             .map(|k| jac[(k, k)].abs())
             .fold(0.0_f64, f64::max)
             .max(1.0);
+        let x0: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
         let mut mu = 0.0;
-        let dx = loop {
+        let (dx, scale) = loop {
             let mut j = jac.clone();
             for k in 0..m {
-                j[(k, k)] -= mu * scale;
+                j[(k, k)] -= mu * diag;
             }
-            if let Some(dx) = j.lu().solve(&rhs)
-                && dx.iter().all(|d| d.is_finite())
-            {
-                break dx;
+            let solved = j.lu().solve(&rhs).filter(|dx| dx.iter().all(|d| d.is_finite()));
+            let Some(dx) = solved else {
+                mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
+                if mu > 1.0 {
+                    return Err(Error::Numerical {
+                        time_s: 0.0,
+                        what: "the static stiffness matrix is singular".into(),
+                        advice: "A body has no static support: check that every mass is \
+                                 connected by a spring, and that no wheel or bearing starts out \
+                                 of contact"
+                            .into(),
+                    });
+                }
+                continue;
+            };
+            // Backtracking: halve the step until the residual falls.
+            let mut scale = 1.0;
+            let lowered = loop {
+                for (k, &i) in idx.iter().enumerate() {
+                    x[i] = x0[k] + scale * dx[k];
+                }
+                // A trial state the model refuses (a contact pressed past its guard by a long
+                // Newton step) is a step to shorten, not a failure of the case.
+                let r = match model.accelerations(0.0, x, v, &mut a) {
+                    Ok(()) => norm(&a),
+                    Err(e) if scale < 1e-4 && mu >= 1.0 => return Err(e),
+                    Err(_) => f64::INFINITY,
+                };
+                if r < r0 {
+                    r0 = r;
+                    break true;
+                }
+                if scale < 1e-4 {
+                    if mu >= 1.0 {
+                        // Damped as far as it goes: keep the shortest step.
+                        r0 = r;
+                        break true;
+                    }
+                    break false;
+                }
+                scale *= 0.5;
+            };
+            if lowered {
+                break (dx, scale);
             }
             mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
-            if mu > 1.0 {
-                return Err(Error::Numerical {
-                    time_s: 0.0,
-                    what: "the static stiffness matrix is singular".into(),
-                    advice: "A body has no static support: check that every mass is connected by \
-                             a spring, and that no wheel or bearing starts out of contact"
-                        .into(),
-                });
-            }
         };
-        // Backtracking: halve the step until the residual falls.
-        let x0: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
-        let mut scale = 1.0;
-        loop {
-            for (k, &i) in idx.iter().enumerate() {
-                x[i] = x0[k] + scale * dx[k];
-            }
-            // A trial state the model refuses (a contact pressed past its guard by a long
-            // Newton step) is a step to shorten, not a failure of the case.
-            let r = match model.accelerations(0.0, x, v, &mut a) {
-                Ok(()) => norm(&a),
-                Err(e) if scale < 1e-4 => return Err(e),
-                Err(_) => f64::INFINITY,
-            };
-            if r < r0 || scale < 1e-4 {
-                r0 = r;
-                break;
-            }
-            scale *= 0.5;
-        }
         let step = dx.amax() * scale;
         if step < numerics.static_step_tolerance_m || r0 < numerics.static_residual_tolerance_m_s2 {
             return Ok(iteration);
