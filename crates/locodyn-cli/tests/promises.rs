@@ -532,13 +532,10 @@ fn static_solve_guard_stops_before_the_run() {
     assert!(left.is_empty(), "nothing written: {left:?}");
 }
 
-/// `run.speed_kmh` allows any speed above 0, but the locomotive's static equilibrium does not
-/// converge below about 31.5 km/h (measured: exit 3 at 30, 25, 20, 15, 10, 5, 1 km/h with linear
-/// and roller bearings, healthy or flat, smooth or rough rail, also with 1000 Newton
-/// iterations; exit 0 from 31.5 km/h). Kept as a failing check of a known defect: either the
-/// solve or the key's range must change.
+/// `run.speed_kmh` allows any speed above 0: at 20 km/h the locomotive's static equilibrium
+/// converges (it used to exit 3 below about 31.5 km/h, when the Newton solve took steps that
+/// raised its residual and cycled between two states; see `static_equilibrium`).
 #[test]
-#[ignore = "known defect: the locomotive's static solve fails below about 31.5 km/h"]
 fn the_locomotive_runs_at_20_kmh() {
     let dir = tempfile::tempdir().unwrap();
     let (code, _, stderr) = locodyn(

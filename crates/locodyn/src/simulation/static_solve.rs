@@ -10,12 +10,38 @@ use crate::{Error, Result};
 /// Solves `a(x, v) = 0` for the DOFs marked in `free` at the nominal velocities `v` (zero, or
 /// the rolling speeds of wheels and rotors), starting from `x`; the other DOFs keep their
 /// values. Returns the number of Newton iterations.
+///
+/// Plain Newton with backtracking is tried first; a step it cannot shorten into a lower
+/// residual it takes anyway, which can land on a neighbouring equilibrium one gear tooth away
+/// (the reference results are pinned to the one it finds) or cycle between two states for
+/// ever (the locomotive below about 31.5 km/h). If it fails, the solve restarts from `x` with
+/// such steps damped instead (Levenberg–Marquardt), which never raises the residual.
 pub fn static_equilibrium<M: SecondOrderModel>(
     model: &mut M,
     x: &mut [f64],
     v: &[f64],
     free: &[bool],
     numerics: &NumericsParams,
+) -> Result<usize> {
+    let start = x.to_vec();
+    match newton(model, x, v, free, numerics, false) {
+        Ok(iterations) => Ok(iterations),
+        Err(_) => {
+            x.copy_from_slice(&start);
+            newton(model, x, v, free, numerics, true)
+        }
+    }
+}
+
+/// Newton's method on the free DOFs; with `guarded`, a step that cannot lower the residual is
+/// damped rather than taken.
+fn newton<M: SecondOrderModel>(
+    model: &mut M,
+    x: &mut [f64],
+    v: &[f64],
+    free: &[bool],
+    numerics: &NumericsParams,
+    guarded: bool,
 ) -> Result<usize> {
     let n = x.len();
     let idx: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
@@ -40,10 +66,10 @@ pub fn static_equilibrium<M: SecondOrderModel>(
         }
         let rhs = DVector::from_iterator(m, idx.iter().map(|&i| -a[i]));
         // Newton step; if the Jacobian is singular (a contact with no stiffness yet), regularise
-        // it like Levenberg–Marquardt with a growing diagonal until it solves. The same damping
-        // is applied when a step cannot lower the residual even when shortened ten-thousandfold
-        // (a rotor whose mesh flank opens along the step: its column is nearly zero and the
-        // undamped step is hundreds of radians), rather than taking a step that raises it.
+        // it like Levenberg–Marquardt with a growing diagonal until it solves. Guarded, the same
+        // damping is applied when a step cannot lower the residual even when shortened
+        // ten-thousandfold (a rotor whose mesh flank opens along the step: its column is nearly
+        // zero and the undamped step is hundreds of radians), rather than taking it.
         let diag = (0..m)
             .map(|k| jac[(k, k)].abs())
             .fold(0.0_f64, f64::max)
@@ -55,7 +81,10 @@ pub fn static_equilibrium<M: SecondOrderModel>(
             for k in 0..m {
                 j[(k, k)] -= mu * diag;
             }
-            let solved = j.lu().solve(&rhs).filter(|dx| dx.iter().all(|d| d.is_finite()));
+            let solved = j
+                .lu()
+                .solve(&rhs)
+                .filter(|dx| dx.iter().all(|d| d.is_finite()));
             let Some(dx) = solved else {
                 mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
                 if mu > 1.0 {
@@ -80,7 +109,7 @@ pub fn static_equilibrium<M: SecondOrderModel>(
                 // Newton step) is a step to shorten, not a failure of the case.
                 let r = match model.accelerations(0.0, x, v, &mut a) {
                     Ok(()) => norm(&a),
-                    Err(e) if scale < 1e-4 && mu >= 1.0 => return Err(e),
+                    Err(e) if scale < 1e-4 && (mu >= 1.0 || !guarded) => return Err(e),
                     Err(_) => f64::INFINITY,
                 };
                 if r < r0 {
@@ -88,8 +117,8 @@ pub fn static_equilibrium<M: SecondOrderModel>(
                     break true;
                 }
                 if scale < 1e-4 {
-                    if mu >= 1.0 {
-                        // Damped as far as it goes: keep the shortest step.
+                    if mu >= 1.0 || !guarded {
+                        // Unguarded, or damped as far as it goes: keep the shortest step.
                         r0 = r;
                         break true;
                     }
