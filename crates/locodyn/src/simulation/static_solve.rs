@@ -68,8 +68,8 @@ fn newton<M: SecondOrderModel>(
         // Newton step; if the Jacobian is singular (a contact with no stiffness yet), regularise
         // it like Levenberg–Marquardt with a growing diagonal until it solves. Guarded, the same
         // damping is applied when a step cannot lower the residual even when shortened
-        // ten-thousandfold (a rotor whose mesh flank opens along the step: its column is nearly
-        // zero and the undamped step is hundreds of radians), rather than taking it.
+        // ten-thousandfold (a nearly zero column: at 20 km/h the locomotive's undamped step turns
+        // a rotor by 428 rad), rather than taking it.
         let diag = (0..m)
             .map(|k| jac[(k, k)].abs())
             .fold(0.0_f64, f64::max)
