@@ -102,7 +102,7 @@ fn standard_error_estimator_falls_as_one_over_root_n() {
 /// independent track samples. 32 seeds in G = 4 groups of N = 8: the one-way analysis of
 /// variance ratio F = N·var(group means)/(pooled within-group variance) follows F(3, 28)
 /// when the group means scatter as s/√N; its 0.5 % and 99.5 % quantiles are 0.0235 and 5.32
-/// (regularised incomplete beta, checked against the F table of any statistics text).
+/// (scipy.stats.f.ppf(0.005, 3, 28) = 0.02352 and f.ppf(0.995, 3, 28) = 5.317, SciPy 1.x).
 /// Means that did not average (seeds repeating one track) give F ≈ N = 8 and fail.
 #[test]
 fn seed_means_scatter_as_one_over_root_n() {
