@@ -137,23 +137,33 @@ fn reference_case_limit_is_sharp() {
     );
 }
 
-/// 500 µm of bearing clearance without damping fails in the static solve: the message names
-/// the motor bearings and their clearance key, and does not advise a smaller time step.
+/// 500 µm of bearing clearance without damping has a static equilibrium (the damped Newton
+/// retry of the static solve finds it; the undamped line search used to cycle and report a
+/// failure) and runs. With the larger clearance fewer rollers carry the load, so the most loaded
+/// roller carries more and the drive-end life is shorter than at the default clearance: the
+/// trend of life against positive operating clearance in Harris & Kotzalas, Rolling Bearing
+/// Analysis (5th ed., 2007), and ISO/TS 16281 (docs/bearing.md).
 #[test]
-fn wide_bearing_clearance_names_the_bearings() {
-    let case = Case::from_toml_str(
-        "",
-        &[
-            "vehicle.locomotive.motor_bearings.operating_clearance_um=500".into(),
-            "vehicle.locomotive.motor_bearings.damping_ns_m=0".into(),
-        ],
-    )
-    .unwrap();
-    let msg = Simulation::from_case(&case, &ExternalInputs::default())
-        .err()
-        .expect("500 µm clearance must not build")
-        .to_string();
-    assert!(msg.contains("operating_clearance_um"), "{msg}");
-    assert!(msg.contains("motor bearings"), "{msg}");
-    assert!(msg.contains("does not help"), "{msg}");
+fn wide_bearing_clearance_runs_and_shortens_the_life() {
+    let life = |extra: &[&str]| {
+        let mut set: Vec<String> =
+            vec!["run.duration_s=0.3".into(), "run.settle_time_s=0.1".into()];
+        set.extend(extra.iter().map(|s| s.to_string()));
+        let case = Case::from_toml_str("", &set).unwrap();
+        let mut sim = Simulation::from_case(&case, &ExternalInputs::default())
+            .expect("the static solve converges");
+        let out = sim.run(&mut |_| {}).expect("the run completes");
+        let b = out.bearings.iter().find(|b| b.id == "1-de").unwrap();
+        b.damage.lundberg_palmgren.life_km()
+    };
+    let default = life(&[]);
+    let wide = life(&[
+        "vehicle.locomotive.motor_bearings.operating_clearance_um=500",
+        "vehicle.locomotive.motor_bearings.damping_ns_m=0",
+    ]);
+    assert!(default.is_finite() && wide.is_finite(), "{default} {wide}");
+    assert!(
+        wide < default,
+        "500 µm: {wide} km, default clearance: {default} km"
+    );
 }
