@@ -279,6 +279,14 @@ fn irregularity(args: IrregularityArgs) -> Result<()> {
         dx,
         r.points
     );
+    if r.blocks > 1 {
+        outln!(
+            "blocks     {} independent blocks of {} m, cross-faded over {} m",
+            r.blocks,
+            r.period_m,
+            r.overlap_m
+        );
+    }
     if r.analysed_from_m > 0.0 {
         outln!(
             "fade-in    zero {} m, ramp {} m; statistics from x = {} m",

@@ -300,9 +300,10 @@ fn peak_rss_kb(args: &[&str]) -> u64 {
 
 /// A 600 s single-wheel run streams its time history to disk: its peak memory is that of a
 /// 60 s run (within 25 % and 4 MB; keeping the samples in memory would need 10× the 60 s
-/// run's samples). On a smooth rail: the random irregularity sample is an input made for the
-/// whole distance at once (0.1 m spacing, one inverse FFT) and grows with it, about 1.6 MB per
-/// km measured, which this test of the outputs must not mix in. Linux only (reads /proc).
+/// run's samples). On the default FRA class-6 rail: the 600 s run's 13.3 km sample is made in
+/// blocks (docs/dynamics.md §5.4), so beyond the 8 bytes a point of the sample itself (1 MB
+/// here) it holds no more than the 60 s run; before, one inverse FFT of the whole distance
+/// grew the peak by about 1.6 MB per km. Linux only (reads /proc).
 #[test]
 fn memory_does_not_grow_with_duration() {
     if !Path::new("/proc/self/status").exists() {
@@ -327,8 +328,6 @@ fn memory_does_not_grow_with_duration() {
             "output.interval_s=1e-3",
             "--set",
             "output.channels=[\"*\"]",
-            "--set",
-            "irregularity.kind=\"none\"",
         ])
     };
     let short = run("60");

@@ -185,8 +185,12 @@ pub struct IrregularityReport {
     pub lines: usize,
     /// Line spacing, rad/m.
     pub line_spacing_rad_per_m: f64,
-    /// Period of the sample, m.
+    /// Period of the harmonic sum, m (of each block when the sample has several).
     pub period_m: f64,
+    /// Blocks the sample is made of (1: one period; more: independent blocks cross-faded).
+    pub blocks: usize,
+    /// Length of each cross-fade between blocks, m (0 for one block).
+    pub overlap_m: f64,
     /// Fade-in.
     pub fade_in: FadeReport,
     /// Statistics and PSD from this position on, m.
@@ -362,10 +366,13 @@ pub fn irregularity(a: &IrregularityInput) -> Result<IrregularityOutput> {
         omega_min_rad_per_m: info.omega_min_rad_per_m,
         omega_max_rad_per_m: info.omega_max_rad_per_m,
         seed: a.seed,
-        generator: "harmonic superposition A_k = sqrt(2 S dOmega), ChaCha8 phases, inverse FFT",
+        generator: "harmonic superposition A_k = sqrt(2 S dOmega), ChaCha8 phases, inverse FFT; \
+                    long samples in cross-faded blocks",
         lines: info.lines,
         line_spacing_rad_per_m: info.line_spacing_rad_per_m,
         period_m: info.period_m,
+        blocks: info.blocks,
+        overlap_m: info.overlap_m,
         fade_in: FadeReport {
             zero_m: fade_in.zero_m,
             ramp_m: fade_in.ramp_m,

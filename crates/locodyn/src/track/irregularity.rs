@@ -32,6 +32,16 @@
 //!   less of the RMS for these steep spectra.
 //! - The sample is periodic with period `L_p`; `[0, length]` is kept (`z(length) = z(0)` when the
 //!   length is a whole number of grid steps and at least λ_max).
+//! - **Long samples are made in blocks.** When the period M exceeds [`BLOCK_POINTS`] points
+//!   (6.55 km at 0.1 m), one FFT of the whole distance would need working memory growing with
+//!   it (a Bluestein FFT of a prime length about 120 bytes per point). The sample is then made of
+//!   independent periodic blocks of `B = max(BLOCK_POINTS, 8·⌈λ_max/Δx⌉ rounded up to a power of
+//!   two)` points, each with its own lines at `ΔΩ = 2π/(B·Δx)` and phases drawn in turn from the
+//!   same generator, and neighbours overlap by `O = 2·⌈λ_max/Δx⌉` points where the sample is
+//!   `cos θ·z_prev + sin θ·z_next`, `θ = ½π·(i + ½)/O`. The squared weights sum to 1, so the
+//!   variance is `∫S dΩ` at every point in expectation (exactly within each block's own
+//!   period), and the join has no step. Memory is then the sample itself (8 bytes a point) plus
+//!   one block. Samples of one block are unchanged by this.
 //! - An optional fade-in multiplies the sample by 0 up to `zero_m`, then by a linear or cosine
 //!   ramp over `ramp_m`, so the run does not start with a jump (the MATLAB generator of
 //!   docs/dynamics.md §5.4 uses 10 % zero then 10 % linear ramp).
@@ -717,8 +727,14 @@ pub struct SampleInfo {
     pub line_spacing_rad_per_m: f64,
     /// Number of harmonic lines.
     pub lines: usize,
-    /// Period L_p of the harmonic sum, m (≥ the sample length).
+    /// Period L_p of the harmonic sum, m: ≥ the sample length for a one-block sample, the block
+    /// length for a longer one.
     pub period_m: f64,
+    /// Number of blocks: 1 when the whole sample is one period; more for a sample longer than
+    /// [`BLOCK_POINTS`] grid points, made of independent blocks joined by cross-fades.
+    pub blocks: usize,
+    /// Length of each cross-fade between blocks, m (0 for one block).
+    pub overlap_m: f64,
     /// Target variance `∫S dΩ` over the band, m² (before any fade-in).
     pub target_variance_m2: f64,
     /// Seed of the phases.
@@ -743,25 +759,41 @@ struct Line {
     phase: f64,
 }
 
-/// The harmonic lines of a sample and the grid they live on.
+/// The harmonic lines of a one-period sample.
 struct Harmonics {
     lines: Vec<Line>,
-    /// FFT length M (points per period).
-    period_points: usize,
-    /// Grid spacing Δx, m.
-    dx: f64,
-    /// Sample intervals J (J + 1 points kept).
-    intervals: usize,
     info: SampleInfo,
 }
 
-fn harmonics(spectrum: IrregularitySpectrum, s: &SampleSettings) -> Result<Harmonics> {
+/// Checks the settings and the band; gives the spacing Δx, the sample intervals J and the period
+/// M = max(J, ⌈λ_max/Δx⌉) of a one-period sample.
+fn grid(spectrum: IrregularitySpectrum, s: &SampleSettings) -> Result<(f64, usize, usize)> {
     s.validate()?;
     spectrum.check_band(s.min_wavelength_m, s.max_wavelength_m)?;
     let dx = s.spacing();
     // Relative guard: 1000 m / 0.05 m is 20000.000000000004 in floating point, still 20000.
     let intervals = ((s.length_m / dx) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
     let m = intervals.max((s.max_wavelength_m / dx).ceil() as usize);
+    Ok((dx, intervals, m))
+}
+
+/// The lines of a one-period sample (the whole sample as one inverse FFT).
+fn harmonics(spectrum: IrregularitySpectrum, s: &SampleSettings) -> Result<Harmonics> {
+    let (dx, _, m) = grid(spectrum, s)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
+    let (lines, info) = lines_of_period(spectrum, s, m, dx, &mut rng);
+    Ok(Harmonics { lines, info })
+}
+
+/// The harmonic lines of one period of `m` points at spacing `dx`, phases drawn from `rng` in
+/// ascending line order.
+fn lines_of_period(
+    spectrum: IrregularitySpectrum,
+    s: &SampleSettings,
+    m: usize,
+    dx: f64,
+    rng: &mut ChaCha8Rng,
+) -> (Vec<Line>, SampleInfo) {
     let period = m as f64 * dx;
     let d_omega = TAU / period;
     let (lo, hi) = (TAU / s.max_wavelength_m, TAU / s.min_wavelength_m);
@@ -769,7 +801,6 @@ fn harmonics(spectrum: IrregularitySpectrum, s: &SampleSettings) -> Result<Harmo
     // spacing ≤ λ_min/4 keeps k_hi below the Nyquist index M/2.
     let k_lo = ((lo / d_omega) + 0.5).floor().max(1.0) as usize;
     let k_hi = ((hi / d_omega) + 0.5).floor() as usize;
-    let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
     let mut lines = Vec::with_capacity(k_hi + 1 - k_lo);
     for k in k_lo..=k_hi {
         let phase = TAU * rng.random::<f64>();
@@ -792,16 +823,102 @@ fn harmonics(spectrum: IrregularitySpectrum, s: &SampleSettings) -> Result<Harmo
         line_spacing_rad_per_m: d_omega,
         lines: lines.len(),
         period_m: period,
+        blocks: 1,
+        overlap_m: 0.0,
         target_variance_m2: spectrum.variance_in_band(lo, hi),
         seed: s.seed,
     };
-    Ok(Harmonics {
-        lines,
-        period_points: m,
-        dx,
-        intervals,
-        info,
-    })
+    (lines, info)
+}
+
+/// Points per block of a long sample (2¹⁶: 6.55 km at the default 0.1 m spacing). A sample
+/// whose period fits in one block is one inverse FFT; a longer one is made block by block, so
+/// the FFT's working memory stays that of one block whatever the distance.
+pub const BLOCK_POINTS: usize = 1 << 16;
+
+/// Block and overlap lengths (points) of a long sample at spacing `dx`: a block holds at least
+/// eight longest wavelengths (a power of two, at least [`BLOCK_POINTS`]), and neighbours are
+/// cross-faded over two longest wavelengths, so every wavelength of the band passes the join
+/// within a slowly varying window.
+fn block_layout(max_wavelength_m: f64, dx: f64) -> (usize, usize) {
+    let longest = (max_wavelength_m / dx).ceil() as usize;
+    let block = (8 * longest).next_power_of_two().max(BLOCK_POINTS);
+    (block, 2 * longest)
+}
+
+/// One inverse real FFT of the lines of one period, reused across blocks.
+struct PeriodSynthesis {
+    fft: std::sync::Arc<dyn realfft::ComplexToReal<f64>>,
+    spectrum_in: Vec<Complex<f64>>,
+    values: Vec<f64>,
+}
+
+impl PeriodSynthesis {
+    fn new(m: usize) -> Self {
+        let fft = RealFftPlanner::<f64>::new().plan_fft_inverse(m);
+        let spectrum_in = fft.make_input_vec();
+        let values = fft.make_output_vec();
+        PeriodSynthesis {
+            fft,
+            spectrum_in,
+            values,
+        }
+    }
+
+    /// Σ A·cos(Ω_k·x_j + φ_k) at the `m` grid points of one period.
+    fn evaluate(&mut self, lines: &[Line], dx: f64) -> Result<&[f64]> {
+        self.spectrum_in.fill(Complex::new(0.0, 0.0));
+        for line in lines {
+            // c2r computes Σ_k X_k e^{+2πijk/M} over the full Hermitian spectrum, i.e.
+            // X_0 + 2·Re Σ_{k≥1} X_k e^{…}: X_k = (A/2)e^{iφ} gives Σ A·cos(Ω_k x_j + φ).
+            self.spectrum_in[line.k] = Complex::from_polar(0.5 * line.amplitude, line.phase);
+        }
+        self.fft
+            .process(&mut self.spectrum_in, &mut self.values)
+            .map_err(|e| Error::invalid("spacing_m", dx, format!("inverse FFT failed: {e}")))?;
+        Ok(&self.values)
+    }
+}
+
+/// A sample of `intervals + 1` points made of independent periodic blocks of `block` points,
+/// each joined to the one before over `overlap` points by `cos θ·z_prev + sin θ·z_next`,
+/// θ = ½π·(i + ½)/overlap: the weights' squares sum to 1, so for independent blocks the
+/// variance is the band integral at every point, and the join has no step.
+fn blocked_sample(
+    spectrum: IrregularitySpectrum,
+    s: &SampleSettings,
+    intervals: usize,
+    dx: f64,
+    block: usize,
+    overlap: usize,
+) -> Result<(Vec<f64>, SampleInfo)> {
+    debug_assert!(overlap > 0 && overlap < block);
+    let points = intervals + 1;
+    let stride = block - overlap;
+    let blocks = 1 + (points.saturating_sub(block)).div_ceil(stride);
+    let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
+    let mut synthesis = PeriodSynthesis::new(block);
+    let mut z = vec![0.0; points];
+    let mut info = None;
+    for b in 0..blocks {
+        let (lines, block_info) = lines_of_period(spectrum, s, block, dx, &mut rng);
+        info.get_or_insert(block_info);
+        let values = synthesis.evaluate(&lines, dx)?;
+        let start = b * stride;
+        for (i, &v) in values.iter().enumerate().take(points - start) {
+            let g = start + i;
+            z[g] = if b > 0 && i < overlap {
+                let theta = 0.5 * PI * (i as f64 + 0.5) / overlap as f64;
+                z[g] * theta.cos() + v * theta.sin()
+            } else {
+                v
+            };
+        }
+    }
+    let mut info = info.expect("at least one block");
+    info.blocks = blocks;
+    info.overlap_m = overlap as f64 * dx;
+    Ok((z, info))
 }
 
 /// How positions map to stored points.
@@ -852,28 +969,26 @@ impl IrregularityProfile {
         spectrum: IrregularitySpectrum,
         settings: &SampleSettings,
     ) -> Result<Self> {
-        let h = harmonics(spectrum, settings)?;
-        let m = h.period_points;
-        let fft = RealFftPlanner::<f64>::new().plan_fft_inverse(m);
-        let mut spectrum_in = fft.make_input_vec();
-        for line in &h.lines {
-            // c2r computes Σ_k X_k e^{+2πijk/M} over the full Hermitian spectrum, i.e.
-            // X_0 + 2·Re Σ_{k≥1} X_k e^{…}: X_k = (A/2)e^{iφ} gives Σ A·cos(Ω_k x_j + φ).
-            spectrum_in[line.k] = Complex::from_polar(0.5 * line.amplitude, line.phase);
-        }
-        let mut values = fft.make_output_vec();
-        fft.process(&mut spectrum_in, &mut values)
-            .map_err(|e| Error::invalid("spacing_m", h.dx, format!("inverse FFT failed: {e}")))?;
-        // One period holds M points; the point at x = M·Δx (when kept) repeats x = 0.
-        let values: Vec<f64> = (0..=h.intervals).map(|j| values[j % m]).collect();
+        let (dx, intervals, m) = grid(spectrum, settings)?;
+        let (values, info) = if m <= BLOCK_POINTS {
+            let h = harmonics(spectrum, settings)?;
+            let mut synthesis = PeriodSynthesis::new(m);
+            let one_period = synthesis.evaluate(&h.lines, dx)?;
+            // One period holds M points; the point at x = M·Δx (when kept) repeats x = 0.
+            let values: Vec<f64> = (0..=intervals).map(|j| one_period[j % m]).collect();
+            (values, h.info)
+        } else {
+            let (block, overlap) = block_layout(settings.max_wavelength_m, dx);
+            blocked_sample(spectrum, settings, intervals, dx, block, overlap)?
+        };
         let mut profile = IrregularityProfile {
             lookup: Lookup::Uniform {
                 x0: 0.0,
-                inv_dx: 1.0 / h.dx,
-                dx: h.dx,
+                inv_dx: 1.0 / dx,
+                dx,
             },
             z: values,
-            info: Some(h.info),
+            info: Some(info),
         };
         profile.apply_fade_in(&settings.fade_in);
         Ok(profile)
@@ -1229,7 +1344,7 @@ mod tests {
         };
         let rms = h.info.target_rms_m();
         for j in [0_usize, 1, 17, 1234, 3999, 4000] {
-            let x = j as f64 * h.dx;
+            let x = j as f64 * s.spacing();
             assert!(
                 (p.elevation_at(x) - direct(x)).abs() < 1e-9 * rms,
                 "j = {j}"
@@ -1299,6 +1414,103 @@ mod tests {
         assert!(coverage >= 0.90, "coverage {coverage} over {count} bins");
         let mean_ratio = ratio_sum / count as f64;
         assert!((mean_ratio - 1.0).abs() < 0.03, "mean ratio {mean_ratio}");
+    }
+
+    /// A long sample is made of blocks (here 4), and the Welch test above runs on it.
+    #[test]
+    fn ten_km_sample_is_made_in_blocks() {
+        let p = IrregularityProfile::from_spectrum(FRA6, &settings(10_000.0, 42)).unwrap();
+        let info = p.info().unwrap();
+        assert_eq!(info.blocks, 4);
+        assert_eq!(p.len(), 200_001);
+        assert!((info.period_m - BLOCK_POINTS as f64 * 0.05).abs() < 1e-9);
+        assert!((info.overlap_m - 2.0 * 50.0).abs() < 1e-9);
+        // Same seed, same sample; the first block's lines are those of a one-block sample of
+        // one block's period (same phases in the same order).
+        let q = IrregularityProfile::from_spectrum(FRA6, &settings(10_000.0, 42)).unwrap();
+        assert_eq!(p.elevations(), q.elevations());
+    }
+
+    /// Small blocks for the block tests: λ 0.5–5 m at 0.05 m, block 1024 points (51.2 m),
+    /// cross-fade 200 points (10 m = 2 λ_max), 5 blocks (1024 + 4·824 points).
+    fn small_blocks(seed: u64) -> (SampleSettings, Vec<f64>, SampleInfo) {
+        let s = SampleSettings {
+            length_m: 220.0,
+            max_wavelength_m: 5.0,
+            seed,
+            ..SampleSettings::default()
+        };
+        let (block, overlap) = (1024, 200);
+        let intervals = 1024 + 4 * 824 - 1;
+        let (z, info) = blocked_sample(FRA6, &s, intervals, 0.05, block, overlap).unwrap();
+        (s, z, info)
+    }
+
+    /// Inside a cross-fade the sample is `cos θ·(block b−1's harmonic sum) + sin θ·(block b's)`,
+    /// each evaluated directly as Σ A·cos(Ω_k·x + φ_k) on its own block's coordinate, with the
+    /// blocks' phases drawn in turn from the seed.
+    #[test]
+    fn blocks_equal_direct_harmonic_sums_joined_by_the_cross_fade() {
+        let (s, z, info) = small_blocks(7);
+        assert_eq!(info.blocks, 5);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let blocks: Vec<Vec<Line>> = (0..5)
+            .map(|_| lines_of_period(FRA6, &s, 1024, 0.05, &mut rng).0)
+            .collect();
+        let d_omega = info.line_spacing_rad_per_m;
+        let sum = |lines: &[Line], i: usize| -> f64 {
+            let x = i as f64 * 0.05;
+            lines
+                .iter()
+                .map(|l| l.amplitude * (l.k as f64 * d_omega * x + l.phase).cos())
+                .sum()
+        };
+        let rms = info.target_rms_m();
+        let stride = 1024 - 200;
+        for g in [0_usize, 500, 823, 824, 900, 1023, 1024, 2000, 3296, 3495, 4319] {
+            let b = (g / stride).min(4);
+            let i = g - b * stride;
+            let expected = if b > 0 && i < 200 {
+                let theta = 0.5 * PI * (i as f64 + 0.5) / 200.0;
+                theta.cos() * sum(&blocks[b - 1], i + stride) + theta.sin() * sum(&blocks[b], i)
+            } else {
+                sum(&blocks[b], i)
+            };
+            assert!((z[g] - expected).abs() < 1e-9 * rms, "point {g}");
+        }
+    }
+
+    /// The cross-fade keeps the variance and the roughness: over 400 seeds, the mean square in
+    /// the cross-fades is the band integral ∫S dΩ within 4 % (weights summing to 1 instead of
+    /// their squares would give 2/3 of it), and the mean square of the point-to-point
+    /// differences there equals that inside the blocks within 4 % (a hard switch between blocks
+    /// would add a step of about √2·RMS at each join).
+    #[test]
+    fn cross_fades_keep_variance_and_roughness() {
+        let stride = 1024 - 200;
+        let (mut fade_z2, mut fade_d2, mut inner_d2) = (0.0, 0.0, 0.0);
+        let (mut n_fade, mut n_inner) = (0usize, 0usize);
+        let mut target = 0.0;
+        for seed in 0..400 {
+            let (_, z, info) = small_blocks(seed);
+            target = info.target_variance_m2;
+            for g in 0..z.len() - 1 {
+                let (b, i) = (g / stride, g % stride);
+                let d2 = (z[g + 1] - z[g]).powi(2);
+                if b >= 1 && b < info.blocks && i < 200 {
+                    fade_z2 += z[g] * z[g];
+                    fade_d2 += d2;
+                    n_fade += 1;
+                } else {
+                    inner_d2 += d2;
+                    n_inner += 1;
+                }
+            }
+        }
+        let variance_ratio = fade_z2 / n_fade as f64 / target;
+        assert!((variance_ratio - 1.0).abs() < 0.04, "{variance_ratio}");
+        let roughness_ratio = (fade_d2 / n_fade as f64) / (inner_d2 / n_inner as f64);
+        assert!((roughness_ratio - 1.0).abs() < 0.04, "{roughness_ratio}");
     }
 
     #[test]
