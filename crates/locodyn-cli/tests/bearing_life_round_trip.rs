@@ -105,23 +105,20 @@ fn bearing_life_reproduces_a_runs_lives() {
         );
     }
 
-    // The run's duty cycle bins the whole recorded history (from t = 0): it reproduces the
-    // Miner sum of that history from t = 0. ISO basic: each bin's load is the revolution-
-    // weighted P^(10/3) mean of the run's fine histogram, whose bins (≤ max/2048 wide) place a
-    // sample within half a width, about 0.04 % of the load here, so the basic damage within
-    // 3 × 0.04 % (measured 1e-5). L_nm and L-P use each bin's load in laws of other shapes
-    // (a_ISO(P), roller loads to the power 4): bins 2.2 kN wide against 34 kN give second-order
-    // errors of about (2.2/34)²/4 = 1e-3 (measured 1e-3 and 2e-4).
-    let whole = json(&[
-        "bearing",
-        "life",
-        "--from-run",
-        f,
-        "--from-s",
-        "0",
-        "--json",
-    ]);
+    // The run's duty cycle bins the recorded history from the settle time, where the run's
+    // lives start: it reproduces the Miner sum of that history. ISO basic: each bin's load is
+    // the revolution-weighted P^(10/3) mean of the run's fine histogram, whose bins (≤ max/2048
+    // wide) place a sample within half a width, about 0.04 % of the load here, so the basic
+    // damage within 3 × 0.04 % (measured 1e-5). L_nm and L-P use each bin's load in laws of
+    // other shapes (a_ISO(P), roller loads to the power 4): bins 2.2 kN wide against 34 kN give
+    // second-order errors of about (2.2/34)²/4 = 1e-3 (measured 1e-3 and 2e-4).
+    let whole = json(&["bearing", "life", "--from-run", f, "--json"]);
     let duty_file = full.join("duty_cycle_bearing_1-de.csv");
+    let header = std::fs::read_to_string(&duty_file).unwrap();
+    assert!(
+        header.lines().next().unwrap().contains("from t = 0.5 s"),
+        "{header}"
+    );
     let duty = json(&[
         "bearing",
         "life",
@@ -131,6 +128,11 @@ fn bearing_life_reproduces_a_runs_lives() {
         duty_file.to_str().unwrap(),
         "--json",
     ]);
+    // And so the run's own lives: within the history's bounds above plus the binning's.
+    let basic = ratio(&duty, "iso281_basic");
+    assert!((basic - 1.0).abs() < 2e-4 + 1.5e-3, "duty basic {basic}");
+    let lnm = ratio(&duty, "iso281");
+    assert!((lnm - 1.0).abs() < 1e-3 + 5e-3, "duty Lnm {lnm}");
     let rel = |m: &str| life_rev(&duty, m) / life_rev(&whole, m) - 1.0;
     assert!(
         rel("iso281_basic").abs() < 1.5e-3,

@@ -150,8 +150,9 @@ fn merged_shards_keep_a_failed_case() {
 /// R = 0.625 m and f_m = 120·f_w (the 120-tooth gear wheel); every gear's mean mesh force times
 /// the pinion base radius r_b = 23·8 mm·cos 20°/2 carries the mean motor torque (docs/model.md
 /// §2–4; within 1 %); every bearing's life is its distance over its Miner damage; the duty
-/// cycle of every bearing (recorded from t = 0) has time shares adding to 1, the rotor's
-/// revolutions (120/23 per wheel revolution, within 1 %) and a header naming the bearing.
+/// cycle of every bearing (recorded from the settle time, like the lives) has time shares
+/// adding to 1, the rotor's revolutions (120/23 per wheel revolution, within 1 %) and a header
+/// naming the bearing.
 #[test]
 fn summary_gears_bearings_and_duty_cycles() {
     let dir = tempfile::tempdir().unwrap();
@@ -248,9 +249,9 @@ fn summary_gears_bearings_and_duty_cycles() {
             "{}: time shares add to {total}",
             duty.display()
         );
-        // The rotor turns 120/23 times per wheel revolution over the recorded 0.4 s.
+        // The rotor turns 120/23 times per wheel revolution over the 0.3 s after settling.
         let revolutions = sum("revolutions");
-        let expected = fw * 120.0 / 23.0 * 0.4;
+        let expected = fw * 120.0 / 23.0 * (0.4 - 0.1);
         assert!(
             (revolutions / expected - 1.0).abs() < 0.01,
             "{}: {revolutions} revolutions vs {expected}",

@@ -96,6 +96,7 @@ pub fn run_into(
         selection.clone(),
         duty.iter().map(|d| d.1).collect(),
         interval_s,
+        sim.case.run.settle_time_s,
     );
     let all: Vec<usize> = (0..descs.len()).collect();
     let mut output = sim.run_with(&mut tee, all, progress)?;
@@ -366,7 +367,7 @@ pub fn write_duty_cycles(
             }
         }
         let mut text = format!(
-            "# locodyn {} duty cycle of motor bearing {} ({}), case `{}`, {} km/h, recorded from t = 0 s to {} s every {} s\n\
+            "# locodyn {} duty cycle of motor bearing {} ({}), case `{}`, {} km/h, recorded from t = {} s (the settle time, where the run's lives start) to {} s every {} s\n\
              # units: load_min_n, load_max_n, load_n, fx_n, fz_n in N (bearing force on the rotor, x forward, z down); load_angle_deg = atan2(fz_n, fx_n) in deg; time_fraction of the recorded time, 1; speed_rpm of the rotor, r/min; revolutions in the bin, 1\n\
              load_min_n,load_max_n,load_n,fx_n,fz_n,load_angle_deg,time_fraction,speed_rpm,revolutions\n",
             locodyn::VERSION,
@@ -374,6 +375,7 @@ pub fn write_duty_cycles(
             designation,
             case.name,
             case.run.speed_kmh,
+            case.run.settle_time_s,
             case.run.duration_s,
             case.output.interval_s
         );

@@ -238,7 +238,8 @@ pub struct DutyChannels {
 }
 
 /// A sink that receives every channel, passes the selected ones on to `inner` and keeps a
-/// bounded load histogram per bearing for the duty cycles.
+/// bounded load histogram per bearing for the duty cycles, from `from_s` on (the settle time,
+/// where the run's lives start, so that the duty cycle gives the run's lives).
 pub struct TeeSink<'a> {
     inner: &'a mut dyn SampleSink,
     selection: Vec<usize>,
@@ -246,17 +247,19 @@ pub struct TeeSink<'a> {
     /// One histogram per entry of `duty`.
     pub histograms: Vec<LoadHistogram>,
     dt_s: f64,
+    from_s: f64,
     buffer: Vec<Vec<f64>>,
 }
 
 impl<'a> TeeSink<'a> {
     /// Passes the channels at `selection` to `inner`; accumulates `duty` with sample interval
-    /// `dt_s`.
+    /// `dt_s` (s) from the sample at time `from_s` (s) on.
     pub fn new(
         inner: &'a mut dyn SampleSink,
         selection: Vec<usize>,
         duty: Vec<DutyChannels>,
         dt_s: f64,
+        from_s: f64,
     ) -> Self {
         TeeSink {
             inner,
@@ -264,6 +267,7 @@ impl<'a> TeeSink<'a> {
             selection,
             duty,
             dt_s,
+            from_s,
             buffer: Vec::new(),
         }
     }
@@ -281,8 +285,10 @@ impl SampleSink for TeeSink<'_> {
     }
 
     fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> locodyn::Result<()> {
+        // The same first sample as `bearing life --from-s` (LoadHistory::from_time).
+        let first = time_s.partition_point(|&t| t < self.from_s - 1e-12);
         for (h, d) in self.histograms.iter_mut().zip(&self.duty) {
-            for i in 0..time_s.len() {
+            for i in first..time_s.len() {
                 let rpm = columns[d.speed][i].abs() * 60.0 / (2.0 * std::f64::consts::PI);
                 h.add(columns[d.fx][i], columns[d.fz][i], rpm, self.dt_s);
             }
