@@ -21,6 +21,7 @@ import json
 import math
 import os
 import sys
+import warnings
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
@@ -34,6 +35,7 @@ __version__: str = _native.__version__
 __all__ = [
     "Case",
     "CaseError",
+    "ModelWarning",
     "NumericalError",
     "Result",
     "run",
@@ -43,6 +45,12 @@ __all__ = [
     "track",
     "__version__",
 ]
+
+
+class ModelWarning(UserWarning):
+    """A note about the model a case builds, e.g. a fit used outside the range it was fitted
+    on; :func:`run` issues one per line of the summary's ``warnings`` (what the CLI prints as
+    ``warning:``)."""
 
 
 def _toml_value(value: Any) -> str:
@@ -305,7 +313,10 @@ def run(case: Case, progress: Union[bool, Callable[[float], Any]] = False) -> Re
         cb = None
     else:
         cb = progress
-    return Result(_native.run(case._native, cb), case)
+    result = Result(_native.run(case._native, cb), case)
+    for note in result.summary.get("warnings", []):
+        warnings.warn(note, ModelWarning, stacklevel=2)
+    return result
 
 
 def study(

@@ -52,6 +52,27 @@ def test_summary_equals_the_cli_summary_json(reference):
     assert "performance" in result.summary
 
 
+def test_run_warns_like_the_cli(cli, tmp_path):
+    """The default pinion is outside the Sainsot fillet fit: the CLI prints one `warning:`
+    line, Python issues the same text once as a ModelWarning, and summary.json lists it; the
+    single wheel has no gear and no warning."""
+    with pytest.warns(locodyn.ModelWarning) as caught:
+        result = locodyn.run(short_case())
+    notes = [str(w.message) for w in caught if issubclass(w.category, locodyn.ModelWarning)]
+    assert len(notes) == 1 and "Sainsot" in notes[0]
+    assert result.summary["warnings"] == notes
+    p = run_cli(cli, "run", "-q", "--out", str(tmp_path / "r"),
+                *[f"--set={s}" for s in SHORT_SET], cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert [line[len("warning: "):] for line in p.stderr.splitlines()
+            if line.startswith("warning: ")] == notes
+    single = locodyn.Case.reference().update({**SHORT, "vehicle.model": "single-wheel"})
+    import warnings as w
+    with w.catch_warnings():
+        w.simplefilter("error", locodyn.ModelWarning)
+        assert locodyn.run(single).summary["warnings"] == []
+
+
 def test_lives_are_the_summary_lives(reference):
     result, _ = reference
     lives = result.lives

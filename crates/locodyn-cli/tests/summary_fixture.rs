@@ -37,7 +37,10 @@ fn compare(mut now: serde_json::Value, mut then: serde_json::Value) {
     assert_eq!(p_now["vehicle_steps"], p_then["vehicle_steps"]);
     assert!(p_now["wall_s"].is_number() && p_now["real_time_factor"].is_number());
     // Keys added since the fixtures were written (docs/architecture.md: keys are added freely,
-    // never renamed): the ISO 281 basic life of every bearing. Everything else is compared.
+    // never renamed): the warnings and the ISO 281 basic life of every bearing. Everything else
+    // is compared.
+    let warnings = now.as_object_mut().unwrap().remove("warnings").unwrap();
+    assert!(warnings.is_array());
     if let Some(bearings) = now["bearings"].as_array_mut() {
         for b in bearings {
             assert!(

@@ -220,6 +220,10 @@ pub struct Summary {
     pub wheel_rotation_hz: f64,
     /// Gear mesh frequency f_m, Hz (null without gears).
     pub mesh_frequency_hz: Option<f64>,
+    /// Warnings the run printed: model fits used outside their range ([`Case::warnings`]) and
+    /// deprecated keys of the case file (empty when none; absent in summaries before 0.1.1).
+    #[serde(default)]
+    pub warnings: Vec<String>,
     /// Every wheel's rail force.
     pub wheels: Vec<WheelSummary>,
     /// Every gear's mesh force.
@@ -285,6 +289,7 @@ impl Summary {
             distance_m: out.distance_m,
             wheel_rotation_hz: out.wheel_rotation_hz,
             mesh_frequency_hz: out.mesh_frequency_hz,
+            warnings: case.warnings().into_iter().chain(case.deprecations()).collect(),
             wheels,
             gears,
             bearings: out
