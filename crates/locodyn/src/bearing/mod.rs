@@ -8,6 +8,7 @@ pub mod geometry;
 pub mod kinematics;
 pub mod load_distribution;
 pub mod presets;
+pub mod quasi_static;
 pub mod rating;
 pub mod traction;
 

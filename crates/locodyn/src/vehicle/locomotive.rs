@@ -853,9 +853,9 @@ impl Vehicle for Locomotive {
 
     /// Stage 0 solves with linear bearings (always in contact); stage 1 places every bearing
     /// end just outside its clearance in the direction of its stage-0 load and solves with the
-    /// roller model, whose contacts are then closed.
+    /// roller (or quasi-static) model, whose contacts are then closed.
     fn static_stages(&self) -> usize {
-        if self.p.motor_bearings.model == MotorBearingModel::Roller {
+        if self.p.motor_bearings.model != MotorBearingModel::Linear {
             2
         } else {
             1

@@ -1,5 +1,6 @@
-//! The two bearings of a traction motor (drive end at the pinion, non-drive end), each either a
-//! linear radial spring or the roller–cage dynamics model, and their fatigue damage per step.
+//! The two bearings of a traction motor (drive end at the pinion, non-drive end), each a linear
+//! radial spring, the roller–cage dynamics model or the quasi-static roller model, and their
+//! fatigue damage per step.
 //!
 //! Each bearing sits at its own axial station of the rotor. The rotor translates and tilts
 //! (two tilt DOFs), so the pinion force and the rotor weight split between the two ends by
@@ -15,6 +16,7 @@
 use crate::Result;
 use crate::bearing::BearingGeometry;
 use crate::bearing::dynamics::{BearingDynamicsParams, RingForces, RingMotion, RollerBearing};
+use crate::bearing::quasi_static::QuasiStaticBearing;
 use crate::bearing::rating::Ratings;
 use crate::life::iso281::{Contamination, Iso281Params, Lubrication};
 use crate::life::lundberg_palmgren::{LAMBDA_DEFAULT, LundbergPalmgren, RotatingRing};
@@ -27,8 +29,12 @@ pub enum MotorBearingModel {
     /// Roller-by-roller dynamics with cage and traction (docs/model.md §5).
     Roller,
     /// A linear radial spring–damper per bearing (fast; for checks and parameter studies of
-    /// the vehicle only).
+    /// the vehicle only: its Lundberg–Palmgren life puts the whole load on one roller).
     Linear,
+    /// Roller loads from the ring displacement by the line-contact law, rollers carried round
+    /// at the pure-rolling cage speed, no roller or cage dynamics (docs/model.md §5,
+    /// "Quasi-static option"): for long runs and large studies.
+    QuasiStatic,
 }
 
 /// Parameters of one motor bearing.
@@ -78,6 +84,7 @@ impl Default for BearingLifeSettings {
 enum Element {
     Linear { k: f64 },
     Roller(Box<RollerBearing>),
+    QuasiStatic(Box<QuasiStaticBearing>),
 }
 
 /// Loads of one bearing at the last evaluated state, for observers (Miner damage, duty cycles).
@@ -140,6 +147,9 @@ impl MotorBearing {
                 b.initialise(rotor_speed_rad_s, 0.0)?;
                 Element::Roller(Box::new(b))
             }
+            MotorBearingModel::QuasiStatic => Element::QuasiStatic(Box::new(
+                QuasiStaticBearing::new(g, params.dynamics.contact_stiffness_n_per_m10_9)?,
+            )),
         };
         Ok(MotorBearing {
             radial_loads: vec![0.0; g.roller_count * g.rows.max(1)],
@@ -157,7 +167,7 @@ impl MotorBearing {
     pub fn roller(&self) -> Option<&RollerBearing> {
         match &self.element {
             Element::Roller(b) => Some(b),
-            Element::Linear { .. } => None,
+            Element::Linear { .. } | Element::QuasiStatic(_) => None,
         }
     }
 
@@ -198,6 +208,11 @@ impl MotorBearing {
                     rf.inner_force_n[1] - c * du[1],
                 ]
             }
+            Element::QuasiStatic(b) => {
+                let f = b.inner_force_n(&motion);
+                self.radial_loads[..b.loads_n().len()].copy_from_slice(b.loads_n());
+                [-f[0] - c * du[0], f[1] - c * du[1]]
+            }
         };
         self.force_on_rotor_n = force;
         self.relative_speed_rad_s = speeds_rad_s[0] - speeds_rad_s[1];
@@ -222,9 +237,13 @@ impl MotorBearing {
         speeds_rad_s: [f64; 2],
     ) -> Result<()> {
         let motion = ring_motion(u, du, speeds_rad_s);
-        if let Element::Roller(b) = &mut self.element {
-            let rf = b.advance(dt_s, substeps, &self.previous, &motion)?;
-            self.accepted = Some((motion, rf));
+        match &mut self.element {
+            Element::Roller(b) => {
+                let rf = b.advance(dt_s, substeps, &self.previous, &motion)?;
+                self.accepted = Some((motion, rf));
+            }
+            Element::QuasiStatic(b) => b.advance(dt_s, &self.previous, &motion),
+            Element::Linear { .. } => {}
         }
         self.previous = motion;
         Ok(())

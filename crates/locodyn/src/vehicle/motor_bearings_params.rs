@@ -81,7 +81,8 @@ const PRESET_SRC: &str =
 crate::param_table! {
     /// The two bearings of every traction motor.
     pub struct MotorBearingsParams {
-        /// Motor bearing model: roller (roller-cage dynamics, docs/model.md §5) or linear (radial
+        /// Motor bearing model: roller (roller-cage dynamics, docs/model.md §5), quasi-static
+        /// (roller loads from the ring displacement, no roller dynamics; fast) or linear (radial
         /// springs)
         model: MotorBearingModel = MotorBearingModel::Roller => "model"
             via "crate::params::units::si" ["-"] (-) "-";
