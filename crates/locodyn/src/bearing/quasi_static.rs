@@ -95,10 +95,17 @@ impl QuasiStaticBearing {
     /// Turns the cage over an accepted step of `dt_s` (s) from the ring speeds of `from` to
     /// those of `to` (trapezoidal rule on the pure-rolling cage speed).
     pub fn advance(&mut self, dt_s: f64, from: &RingMotion, to: &RingMotion) {
-        let g = &self.geometry;
-        let w0 = cage_speed_rad_s(g, from.inner_speed_rad_s, from.outer_speed_rad_s);
-        let w1 = cage_speed_rad_s(g, to.inner_speed_rad_s, to.outer_speed_rad_s);
+        let (w0, w1) = (self.cage_speed_rad_s(from), self.cage_speed_rad_s(to));
         self.cage_angle_rad = (self.cage_angle_rad + 0.5 * (w0 + w1) * dt_s).rem_euclid(TAU);
+    }
+
+    /// Pure-rolling cage speed at the ring speeds of `motion`, rad/s.
+    pub fn cage_speed_rad_s(&self, motion: &RingMotion) -> f64 {
+        cage_speed_rad_s(
+            &self.geometry,
+            motion.inner_speed_rad_s,
+            motion.outer_speed_rad_s,
+        )
     }
 
     /// Roller loads Q_j of the last evaluation (all rows at azimuth j), N.

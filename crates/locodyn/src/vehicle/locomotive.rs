@@ -1018,14 +1018,7 @@ impl Vehicle for Locomotive {
                 w.channel(e, Q::BearingForceX, name, -b.force_on_rotor_n[0]);
                 let name = || format!("bearing_{n}_{s}_fz_n");
                 w.channel(e, Q::BearingForceZ, name, -b.force_on_rotor_n[1]);
-                let (q, f, cage) = match b.roller() {
-                    Some(r) => (
-                        r.inner_loads_n()[0],
-                        r.inner_friction_n()[0],
-                        r.cage_speed_rad_s(),
-                    ),
-                    None => (0.0, 0.0, 0.0),
-                };
+                let (q, f, cage) = b.roller_1_and_cage();
                 let r1 = Entity::Roller {
                     motor: n,
                     end,

@@ -163,11 +163,18 @@ impl MotorBearing {
         })
     }
 
-    /// The roller model, if this bearing has one.
-    pub fn roller(&self) -> Option<&RollerBearing> {
+    /// Load and traction force of roller 1 (N) and the cage speed (rad/s, rotor sense) for the
+    /// output channels: the roller model's states; the quasi-static model's roller-1 load and
+    /// pure-rolling cage speed (no traction); zeros for the linear spring.
+    pub fn roller_1_and_cage(&self) -> (f64, f64, f64) {
         match &self.element {
-            Element::Roller(b) => Some(b),
-            Element::Linear { .. } | Element::QuasiStatic(_) => None,
+            Element::Roller(r) => (
+                r.inner_loads_n()[0],
+                r.inner_friction_n()[0],
+                r.cage_speed_rad_s(),
+            ),
+            Element::QuasiStatic(b) => (b.loads_n()[0], 0.0, b.cage_speed_rad_s(&self.previous)),
+            Element::Linear { .. } => (0.0, 0.0, 0.0),
         }
     }
 
