@@ -289,7 +289,11 @@ impl Summary {
             distance_m: out.distance_m,
             wheel_rotation_hz: out.wheel_rotation_hz,
             mesh_frequency_hz: out.mesh_frequency_hz,
-            warnings: case.warnings().into_iter().chain(case.deprecations()).collect(),
+            warnings: case
+                .warnings()
+                .into_iter()
+                .chain(case.deprecations())
+                .collect(),
             wheels,
             gears,
             bearings: out

@@ -1467,7 +1467,9 @@ mod tests {
         };
         let rms = info.target_rms_m();
         let stride = 1024 - 200;
-        for g in [0_usize, 500, 823, 824, 900, 1023, 1024, 2000, 3296, 3495, 4319] {
+        for g in [
+            0_usize, 500, 823, 824, 900, 1023, 1024, 2000, 3296, 3495, 4319,
+        ] {
             let b = (g / stride).min(4);
             let i = g - b * stride;
             let expected = if b > 0 && i < 200 {
