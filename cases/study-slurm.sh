@@ -60,11 +60,15 @@ if [ -z "${SLURM_ARRAY_TASK_ID:-}" ] || [ -z "${SLURM_ARRAY_JOB_ID:-}" ]; then
 fi
 echo "task $SLURM_ARRAY_TASK_ID of job $SLURM_ARRAY_JOB_ID: $LOCODYN study $STUDY -> $OUT" >&2
 
-# The last task queues the merge before it runs its own shard, so the merge is queued whatever
-# this task's exit status; afterany runs it once every task of the array has ended. A requeued
-# task (SLURM_RESTART_COUNT > 0) has queued it already. A failed sbatch (a site that does not
-# allow submitting from compute nodes) is reported and the shard still runs.
-if [ "$SLURM_ARRAY_TASK_ID" = "${SLURM_ARRAY_TASK_MAX:-}" ] && [ "${SLURM_RESTART_COUNT:-0}" = 0 ]; then
+# The first task to start queues the merge, before it runs its own shard, so the merge is
+# queued whatever any task's exit status, and even when later tasks are cancelled before they
+# start; afterany runs it once every task of the array has ended. `mkdir` is atomic on the shared
+# file system, so exactly one task per array job (and not its requeued tries) wins the marker
+# folder. A failed sbatch (a site that does not allow submitting from compute nodes) is reported,
+# the marker removed so that another task tries again, and the shard still runs.
+mkdir -p "$OUT"
+marker="$OUT/.merge-queued-$SLURM_ARRAY_JOB_ID"
+if mkdir "$marker" 2>/dev/null; then
     printf -v merge_cmd '%q merge %q/shard-* --out %q' "$LOCODYN" "$OUT" "$OUT/all"
     merge_opts=(--dependency="afterany:$SLURM_ARRAY_JOB_ID" --job-name=locodyn-merge
         --output=locodyn-merge-%j.log --ntasks=1 --cpus-per-task=1 --mem=2G --time=00:30:00)
@@ -73,6 +77,7 @@ if [ "$SLURM_ARRAY_TASK_ID" = "${SLURM_ARRAY_TASK_MAX:-}" ] && [ "${SLURM_RESTAR
     if merge_id=$(sbatch --parsable "${merge_opts[@]}" --wrap="$merge_cmd"); then
         echo "merge queued as job $merge_id (after the array): $merge_cmd" >&2
     else
+        rmdir "$marker"
         echo "warning: could not queue the merge; once the array has ended run: $merge_cmd" >&2
     fi
 fi

@@ -534,3 +534,73 @@ fn full_case_folders_are_a_plain_run() {
         "same time histories"
     );
 }
+
+/// Runs `cases/study-slurm.sh` as the array task `task` of array job `job` (tasks 0–1), with
+/// stand-ins for `sbatch` and `locodyn` that record their arguments in `dir`; returns the merge
+/// submissions recorded so far.
+fn slurm_task(dir: &Path, job: &str, task: &str, restart: &str) -> Vec<String> {
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let sbatch = bin.join("sbatch");
+    let stub = |path: &Path, log: &str, out: &str| {
+        let text = format!(
+            "#!/bin/sh\necho \"$@\" >> '{}'\n{out}\n",
+            dir.join(log).display()
+        );
+        std::fs::write(path, text).unwrap();
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755)).unwrap();
+    };
+    stub(&sbatch, "sbatch.log", "echo 99");
+    stub(&bin.join("locodyn"), "locodyn.log", "true");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/study-slurm.sh");
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap());
+    let out = Command::new("bash")
+        .arg(&script)
+        .current_dir(dir)
+        .env("PATH", path)
+        .env_remove("LOCODYN")
+        .env("SLURM_ARRAY_JOB_ID", job)
+        .env("SLURM_ARRAY_TASK_ID", task)
+        .env("SLURM_ARRAY_TASK_MAX", "1")
+        .env("SLURM_RESTART_COUNT", restart)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::read_to_string(dir.join("sbatch.log"))
+        .unwrap_or_default()
+        .lines()
+        .map(str::to_owned)
+        .collect()
+}
+
+/// The Slurm script queues exactly one merge per array job, from whichever task starts first
+/// (so a cancelled or failed last task cannot lose it), not again from a requeued task or the
+/// other tasks, and again for a resubmitted array (a new job id); every task runs its shard.
+#[test]
+fn slurm_script_queues_one_merge_per_array_job() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let merges = slurm_task(d, "7", "1", "0");
+    assert_eq!(merges.len(), 1, "{merges:?}");
+    assert!(merges[0].contains("--dependency=afterany:7"), "{merges:?}");
+    assert!(
+        merges[0].contains("merge results/paper/shard-*"),
+        "{merges:?}"
+    );
+    assert_eq!(slurm_task(d, "7", "0", "0").len(), 1);
+    assert_eq!(slurm_task(d, "7", "1", "1").len(), 1);
+    let merges = slurm_task(d, "8", "0", "0");
+    assert_eq!(merges.len(), 2);
+    assert!(merges[1].contains("afterany:8"));
+    let runs = std::fs::read_to_string(d.join("locodyn.log")).unwrap();
+    assert_eq!(runs.lines().count(), 4, "{runs}");
+    assert!(
+        runs.contains("study paper --out results/paper/shard-0"),
+        "{runs}"
+    );
+}
