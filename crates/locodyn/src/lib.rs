@@ -17,6 +17,7 @@ pub mod channels;
 pub mod constants;
 pub mod contact;
 pub mod error;
+pub(crate) mod fast_math;
 pub mod gear;
 pub mod life;
 pub mod params;

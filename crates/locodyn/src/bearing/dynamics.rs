@@ -87,7 +87,8 @@
 //! 2.0–2.7 µs with 1.
 
 use super::geometry::BearingGeometry;
-use super::traction::{TractionCurve, exp_fast, ln_fast};
+use super::traction::TractionCurve;
+use crate::fast_math::{exp_fast, ln_fast};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 

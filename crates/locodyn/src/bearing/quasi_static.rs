@@ -19,7 +19,7 @@
 use super::BearingGeometry;
 use super::dynamics::{LINE_CONTACT_EXPONENT, RingMotion};
 use super::kinematics::cage_speed_rad_s;
-use super::traction::{exp_fast, ln_fast};
+use crate::fast_math::{exp_fast, ln_fast};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 

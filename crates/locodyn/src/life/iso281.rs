@@ -4,6 +4,7 @@
 //! Units follow the standard: loads in N, speeds in r/min, viscosities in mm²/s, pitch diameter
 //! in mm, lives in 10⁶ revolutions (Mrev) unless a name says otherwise.
 
+use crate::fast_math::{exp_fast, ln_fast};
 use crate::{Error, Result};
 
 /// Life exponent p of roller bearings, L_10 = (C/P)^p, dimensionless.
@@ -320,6 +321,20 @@ impl AisoCurve {
             (0.1 * bracket.powf(-9.185)).min(self.cap)
         }
     }
+
+    /// ln a_ISO at ln x (x = e_C·C_u/P), by the inlined exp and ln of [`crate::fast_math`]
+    /// (for the per-step damage; equal to `at(x).ln()` to rounding). x = 0 is ln x = −∞.
+    #[inline]
+    fn ln_at_ln_x(&self, ln_x: f64) -> f64 {
+        const LN_0_1: f64 = -std::f64::consts::LN_10;
+        let bracket = 1.0 - self.term * exp_fast(0.4 * ln_x);
+        let ln_cap = ln_fast(self.cap);
+        if bracket <= 0.0 {
+            ln_cap
+        } else {
+            (LN_0_1 - 9.185 * ln_fast(bracket)).min(ln_cap)
+        }
+    }
 }
 
 /// a_ISO of a radial roller bearing for viscosity ratio `kappa` κ and load ratio
@@ -414,6 +429,7 @@ impl Iso281Params {
             dynamic_rating_n: c,
             a1,
             ec_cu_n: ec * cu,
+            ln_ec_cu_per_c: (ec * cu / c).ln(),
             contamination_factor: ec,
             kappa,
             curve,
@@ -440,6 +456,8 @@ pub struct Iso281Life {
     dynamic_rating_n: f64,
     a1: f64,
     ec_cu_n: f64,
+    /// ln(e_C·C_u/C) (−∞ for C_u = 0), for the per-step damage.
+    ln_ec_cu_per_c: f64,
     contamination_factor: f64,
     kappa: Option<f64>,
     curve: Option<AisoCurve>,
@@ -498,10 +516,15 @@ impl Iso281Life {
         if p_n <= 0.0 {
             return 0.0;
         }
-        // (P/C)^(10/3) = r³·r^(1/3).
-        let r = p_n / self.dynamic_rating_n;
-        let ratio = r * r * r * r.cbrt();
-        ratio / (1e6 * self.a1 * self.a_iso(p_n))
+        // (P/C)^(10/3)/a_ISO = exp[(10/3)·ln r − ln a_ISO] with r = P/C and x = e_C·C_u/P, so
+        // ln x = ln(e_C·C_u/C) − ln r: one inlined ln and two or three exp/ln instead of the
+        // cbrt and two powf calls that were a sixth of the locomotive's time loop.
+        let ln_r = ln_fast(p_n / self.dynamic_rating_n);
+        let ln_a_iso = match &self.curve {
+            Some(c) => c.ln_at_ln_x(self.ln_ec_cu_per_c - ln_r),
+            None => 0.0,
+        };
+        exp_fast(ROLLER_LIFE_EXPONENT * ln_r - ln_a_iso) / (1e6 * self.a1)
     }
 }
 
@@ -655,6 +678,44 @@ mod tests {
         assert!((l / 3847.0 - 1.0).abs() < 1e-3, "{l}");
         assert!((life_hours(l, 1000.0) - l * 1e6 / 60_000.0).abs() < 1e-9);
         assert_eq!(basic_rating_life_mrev(119e3, 0.0), f64::INFINITY);
+    }
+
+    /// The per-step damage (inlined exp/ln) is 1/L_nm of the libm path (`powf`, ISO 281
+    /// eqs. 34–36) to rounding, over loads from 10 N to 4·C, on every κ branch, in the capped
+    /// region, with the EP rule, with C_u = 0 and without lubrication data.
+    #[test]
+    fn damage_per_rev_is_one_over_the_modified_life() {
+        let lubricated = |nu: f64, ep: bool, cu: f64| Iso281Params {
+            dynamic_rating_n: 119e3,
+            fatigue_limit_n: cu,
+            pitch_diameter_mm: 98.5,
+            reliability_percent: 99.0,
+            lubrication: Some(Lubrication {
+                viscosity_mm2_s: nu,
+                contamination: Contamination::Value(0.5),
+                ep_additives: ep,
+            }),
+        };
+        let mut models = vec![Iso281Params {
+            lubrication: None,
+            ..lubricated(20.0, false, 16.7e3)
+        }];
+        for nu in [2.5, 6.0, 12.0, 40.0, 400.0] {
+            models.push(lubricated(nu, false, 16.7e3));
+            models.push(lubricated(nu, true, 16.7e3));
+        }
+        models.push(lubricated(20.0, false, 0.0));
+        let mut worst: f64 = 0.0;
+        for params in models {
+            let m = params.at_speed(2000.0).unwrap();
+            let mut p = 10.0;
+            while p < 4.0 * 119e3 {
+                let d = m.damage_per_rev(p) * m.modified_life_mrev(p) * 1e6;
+                worst = worst.max((d - 1.0).abs());
+                p *= 1.013;
+            }
+        }
+        assert!(worst < 1e-13, "worst relative difference {worst:e}");
     }
 
     #[test]

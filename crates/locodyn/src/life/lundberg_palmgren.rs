@@ -8,6 +8,7 @@
 //! step; it allocates nothing and uses roots instead of `powf`.
 
 use crate::bearing::BearingGeometry;
+use crate::fast_math::{exp_fast, ln_fast};
 use crate::{Error, Result};
 
 /// Default capacity factor λ = b_m·λν = 1.1 × 0.83 = 0.913, dimensionless: with it the 552
@@ -205,10 +206,11 @@ impl LundbergPalmgren {
             return 0.0;
         }
         let inv_z = 1.0 / self.roller_count as f64;
-        // x^(9/8) = x·x^(1/8) and y^(8/9) = y/y^(1/9): roots are cheaper than powf.
+        // x^(9/8) = x·x^(1/8) by square roots; y^(8/9) by the inlined exp and ln (the software
+        // cbrt and powf were the per-step damage's main cost).
         let x = s_rot * inv_z;
         let y = x * x.sqrt().sqrt().sqrt() + s_stat * inv_z;
-        self.scale * y / y.cbrt().cbrt()
+        self.scale * exp_fast((8.0 / 9.0) * ln_fast(y))
     }
 }
 
@@ -291,17 +293,25 @@ mod tests {
         let g = nu214(0.0);
         let dist = StaticLoadDistribution::from_model(&g, StiffnessModel::Palmgren).unwrap();
         let lp = LundbergPalmgren::new(&g, LAMBDA_DEFAULT, RotatingRing::Inner).unwrap();
+        let lpo = LundbergPalmgren::new(&g, LAMBDA_DEFAULT, RotatingRing::Outer).unwrap();
+        // From 100 N to 3·C_r: the per-step damage (inlined exp/ln) equals the powf formula to
+        // rounding.
+        for load_n in [1e2, 1e3, 5e3, 25e3, 1e5, 4e5] {
+            let (_, q) = dist.solve_radial(load_n).unwrap();
+            for model in [&lp, &lpo] {
+                let (li, lo) = model.ring_lives_mrev(&q);
+                let l10 = (li.powf(-9.0 / 8.0) + lo.powf(-9.0 / 8.0)).powf(-8.0 / 9.0);
+                let d = model.life_mrev(&q) / l10 - 1.0;
+                assert!(d.abs() < 1e-13, "{load_n} N: {d:e}");
+            }
+        }
         let (_, q) = dist.solve_radial(25e3).unwrap();
-        let (li, lo) = lp.ring_lives_mrev(&q);
-        let l10 = (li.powf(-9.0 / 8.0) + lo.powf(-9.0 / 8.0)).powf(-8.0 / 9.0);
-        assert!((lp.life_mrev(&q) / l10 - 1.0).abs() < 1e-12);
         assert_eq!(lp.damage_per_rev(&[0.0; 17]), 0.0);
         assert_eq!(lp.life_mrev(&[0.0; 17]), f64::INFINITY);
         let (_, q2) = dist.solve_radial(50e3).unwrap();
         assert!((lp.life_mrev(&q) / lp.life_mrev(&q2) - 16.0).abs() < 1e-9);
         // Outer ring rotating swaps the exponents: the weaker inner raceway now sees the larger
         // (stationary, 4.5) equivalent load, so the life is shorter.
-        let lpo = LundbergPalmgren::new(&g, LAMBDA_DEFAULT, RotatingRing::Outer).unwrap();
         assert!(lpo.life_mrev(&q) < lp.life_mrev(&q));
     }
 

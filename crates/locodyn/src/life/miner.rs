@@ -6,6 +6,7 @@
 
 use super::iso281::{Iso281Life, ROLLER_LIFE_EXPONENT};
 use super::lundberg_palmgren::LundbergPalmgren;
+use crate::fast_math::{exp_fast, ln_fast};
 use crate::{Error, Result};
 
 /// Running Miner sum of one bearing and one life method. Allocation-free.
@@ -295,7 +296,11 @@ impl DutyCycle {
                 .min(n - 1)
         };
         let revs = speed_rpm.abs() / 60.0 * dt_s;
-        let lp = load_n.max(0.0).powf(ROLLER_LIFE_EXPONENT);
+        let lp = if load_n > 0.0 {
+            exp_fast(ROLLER_LIFE_EXPONENT * ln_fast(load_n))
+        } else {
+            0.0
+        };
         self.time_s[k] += dt_s;
         self.revs[k] += revs;
         self.load_pow_revs[k] += lp * revs;
