@@ -4,6 +4,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Result;
+
+use crate::exit::user_error;
 use locodyn::case::Case;
 use locodyn::channels::Quantity;
 use locodyn::simulation::{RunOutput, Simulation};
@@ -34,10 +36,20 @@ pub struct RunArgs {
     /// Print the summary (the summary.json document) on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Threads for this run: the roller bearings of the motors are split between them (two:
+    /// one bogie each); the results are identical for every count. More than 6 (the motors)
+    /// gains nothing [default: 2, or 1 on a one-core machine].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }
 
 /// Runs `locodyn run`.
 pub fn run(args: RunArgs) -> Result<()> {
+    let threads = match args.threads {
+        Some(0) => return Err(user_error("--threads 0: allowed: 1 or more threads")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get().min(2)),
+    };
     let (case, base) = load_case(args.case.as_deref(), &args.set)?;
     for note in case.deprecations().into_iter().chain(case.warnings()) {
         eprintln!("warning: {note}");
@@ -51,9 +63,19 @@ pub fn run(args: RunArgs) -> Result<()> {
     check_target("--out", &out_dir, None)?;
     let staged = StagedDir::new(&out_dir)?;
     let started = Instant::now();
-    let mut sim = Simulation::from_case(&case, &inputs)?;
     let mut progress = Progress::new(args.quiet, case.run.duration_s);
-    let (output, duty) = run_streaming(&mut sim, &staged, &case, &mut |f| progress.update(f))?;
+    let mut simulate = || -> Result<_> {
+        let mut sim = Simulation::from_case(&case, &inputs)?;
+        sim.set_threads(threads);
+        Ok(run_streaming(&mut sim, &staged, &case, &mut |f| {
+            progress.update(f)
+        })?)
+    };
+    // The run's own pool, so that its threads take no other work while it waits for them.
+    let (output, duty) = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) if threads > 1 => pool.install(simulate)?,
+        _ => simulate()?,
+    };
     progress.finish();
     write_results(&staged, &case, &output)?;
     write_duty_cycles(&staged, &case, &output, &duty)?;

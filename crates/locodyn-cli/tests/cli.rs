@@ -163,6 +163,14 @@ fn bad_input_corpus() {
     for n in ["`run.time_step_s` = -1", "> 0.0000001 and ≤ 0.001 s"] {
         assert!(stderr.contains(n), "{stderr}");
     }
+    // So is a run on no thread, before anything is written.
+    let (code, _, stderr) = locodyn(&["run", "--threads", "0"], dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--threads 0: allowed: 1 or more"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("out").exists());
 }
 
 /// A short run writes every promised file; summary.json has the fields of its schema (docs/architecture.md).

@@ -124,3 +124,40 @@ fn quasi_static_bearings_stay_close_to_the_roller_model() {
         within(&format!("{id} ISO 281 life"), iso, iso_km, bound);
     }
 }
+
+/// The roller bearings spread over two threads (the two bogies' motors, as `locodyn run
+/// --threads 2` does) give the serial run's results bit for bit: every bearing integrates its own
+/// rollers between the same ring motions, whatever thread runs it.
+#[test]
+fn two_threads_give_the_serial_results_bit_for_bit() {
+    let case = Case::from_toml_str("[run]\nduration_s = 0.6\nsettle_time_s = 0.1\n", &[]).unwrap();
+    let serial = run(&case);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let parallel = pool.install(|| {
+        let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+        sim.set_threads(2);
+        sim.run(&mut |_| {}).unwrap()
+    });
+    assert_eq!(serial.bearings.len(), 12);
+    for (s, p) in serial.bearings.iter().zip(&parallel.bearings) {
+        let (ds, dp) = (&s.damage, &p.damage);
+        assert_eq!(
+            ds.lundberg_palmgren.damage(),
+            dp.lundberg_palmgren.damage(),
+            "{}",
+            s.id
+        );
+        assert_eq!(ds.iso281.damage(), dp.iso281.damage(), "{}", s.id);
+    }
+    for (i, (a, b)) in serial.stats.iter().zip(&parallel.stats).enumerate() {
+        assert_eq!(
+            (a.max, a.min, a.rms()),
+            (b.max, b.min, b.rms()),
+            "{}",
+            serial.channels[i].name
+        );
+    }
+}

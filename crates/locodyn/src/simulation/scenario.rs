@@ -198,6 +198,9 @@ impl Vehicle for Box<dyn Vehicle> {
     fn advance_substates(&mut self, t_s: f64, dt_s: f64, x: &[f64], v: &[f64]) -> Result<()> {
         (**self).advance_substates(t_s, dt_s, x, v)
     }
+    fn set_threads(&mut self, threads: usize) {
+        (**self).set_threads(threads)
+    }
     fn bearing_sites(&self) -> Vec<crate::vehicle::BearingSite> {
         (**self).bearing_sites()
     }
@@ -267,6 +270,17 @@ fn wheel_defects(case: &Case, wheel: usize, radius_m: f64) -> Vec<WheelDefect> {
 }
 
 impl Simulation {
+    /// Spreads the motor bearings' roller integration over up to `threads` threads (the
+    /// locomotive's motors split in halves, recursively; the two bogies on two threads). It
+    /// takes effect only when the run is called inside a rayon thread pool
+    /// (`rayon::ThreadPool::install`) of at least that many threads that runs nothing else, as
+    /// `locodyn run --threads` does; elsewhere, e.g. inside a study's pool, keep the default 1
+    /// (a waiting thread could take up another case). The results are bit-identical for every
+    /// count: each bearing integrates its own rollers between the same ring motions.
+    pub fn set_threads(&mut self, threads: usize) {
+        self.system.vehicle.set_threads(threads.max(1));
+    }
+
     fn build_parts(case: &Case, inputs: &ExternalInputs) -> Result<Parts> {
         case.validate()?;
         let speed_m_s = case.run.speed_kmh / 3.6;

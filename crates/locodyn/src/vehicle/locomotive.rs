@@ -101,6 +101,11 @@ pub struct Locomotive {
     seats: Vec<(f64, f64)>,
     /// Drive-end and non-drive-end bearing of each motor.
     bearings: Vec<[MotorBearing; 2]>,
+    /// Ring motions of every bearing at the end of the step being accepted (filled in
+    /// `advance_substates`; kept to avoid an allocation per step).
+    bearing_motions: Vec<[BearingMotion; 2]>,
+    /// Threads the bearings may be spread over in `advance_substates` (1: serial).
+    threads: usize,
     /// First DOF of the rotor tilts (two per rotor: dx/ds, dz/ds).
     tilt0: usize,
 }
@@ -468,6 +473,8 @@ impl Locomotive {
             mesh_force_n: vec![0.0; nw],
             creep_force_n: vec![0.0; nw],
             seats,
+            bearing_motions: vec![[([0.0; 2], [0.0; 2], [0.0; 2]); 2]; nw],
+            threads: 1,
             bearings,
             tilt0,
             p,
@@ -926,15 +933,29 @@ impl Vehicle for Locomotive {
     fn advance_substates(&mut self, _t_s: f64, dt_s: f64, x: &[f64], v: &[f64]) -> Result<()> {
         self.integral_m += self.speed_error_m_s(v) * dt_s;
         let substeps = self.p.bearing_substeps;
-        for j in 0..self.rotors.len() {
-            for e in 0..2 {
-                let (u, du, speeds) = self.bearing_motion(j, e, x, v);
-                self.bearings[j][e]
-                    .advance(dt_s, substeps, u, du, speeds)
-                    .map_err(|err| locate_bearing_error(err, j, e))?;
-            }
+        let mut motions = std::mem::take(&mut self.bearing_motions);
+        for (j, m) in motions.iter_mut().enumerate() {
+            *m = [
+                self.bearing_motion(j, 0, x, v),
+                self.bearing_motion(j, 1, x, v),
+            ];
         }
-        Ok(())
+        // The bearings are independent over a step: each integrates its own rollers between
+        // the ring motions of the step's two ends, so the order (or thread) does not matter.
+        // Only the roller model's step is worth a thread (about 3 µs a bearing, against a few
+        // hundred ns for a fork and join).
+        let roller = self.p.motor_bearings.model == MotorBearingModel::Roller;
+        let groups = match rayon::current_thread_index() {
+            Some(_) if roller => self.threads.min(rayon::current_num_threads()),
+            _ => 1,
+        };
+        let result = advance_bearings(&mut self.bearings, &motions, dt_s, substeps, 0, groups);
+        self.bearing_motions = motions;
+        result
+    }
+
+    fn set_threads(&mut self, threads: usize) {
+        self.threads = threads.max(1);
     }
 
     fn bearing_sites(&self) -> Vec<BearingSite> {
@@ -1040,6 +1061,40 @@ impl Vehicle for Locomotive {
 }
 
 /// Names the bearing in a numerical failure of its roller model.
+/// Advances `bearings` (motors `first`, `first + 1`, …) over the step to `motions`, split in
+/// halves on `groups` threads by `rayon::join` (serially for one group).
+fn advance_bearings(
+    bearings: &mut [[MotorBearing; 2]],
+    motions: &[[BearingMotion; 2]],
+    dt_s: f64,
+    substeps: usize,
+    first: usize,
+    groups: usize,
+) -> Result<()> {
+    if groups > 1 && bearings.len() > 1 {
+        let half = bearings.len() / 2;
+        let (front, rear) = bearings.split_at_mut(half);
+        let (mf, mr) = motions.split_at(half);
+        let g = groups / 2;
+        let (a, b) = rayon::join(
+            || advance_bearings(front, mf, dt_s, substeps, first, g),
+            || advance_bearings(rear, mr, dt_s, substeps, first + half, groups - g),
+        );
+        return a.and(b);
+    }
+    for (k, (pair, m)) in bearings.iter_mut().zip(motions).enumerate() {
+        for (e, (b, &(u, du, speeds))) in pair.iter_mut().zip(m).enumerate() {
+            b.advance(dt_s, substeps, u, du, speeds)
+                .map_err(|err| locate_bearing_error(err, first + k, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Relative displacement and velocity of a bearing's rings (m, m/s; x, z) and their speeds
+/// (rad/s, rotor sense).
+type BearingMotion = ([f64; 2], [f64; 2], [f64; 2]);
+
 fn locate_bearing_error(err: Error, motor: usize, end: usize) -> Error {
     match err {
         Error::Numerical {

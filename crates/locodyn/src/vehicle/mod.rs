@@ -153,6 +153,11 @@ pub trait Vehicle {
         Ok(())
     }
 
+    /// Lets [`Vehicle::advance_substates`] spread independent sub-models (the motor bearings)
+    /// over up to `threads` threads of the rayon pool the run is called in; 1 (the default)
+    /// is serial. Results do not depend on it.
+    fn set_threads(&mut self, _threads: usize) {}
+
     /// The motor bearings, in the order of [`Vehicle::bearing_load`].
     fn bearing_sites(&self) -> Vec<BearingSite> {
         Vec::new()
