@@ -294,9 +294,17 @@ class _StderrProgress:
         sys.stderr.flush()
 
 
-def run(case: Case, progress: Union[bool, Callable[[float], Any]] = False) -> Result:
+def run(
+    case: Case,
+    progress: Union[bool, Callable[[float], Any]] = False,
+    threads: Optional[int] = None,
+) -> Result:
     """Runs a case and returns its :class:`Result` (the channels ``output.channels`` selects
     are kept in memory, every ``output.interval_s``).
+
+    ``threads`` (default 2, or 1 on a one-core machine) splits the roller bearings of the
+    motors between that many threads, as ``locodyn run --threads`` does; the results are the
+    same for every count.
 
     The GIL is released while the simulation runs; Ctrl-C stops it with
     ``KeyboardInterrupt``. ``progress=True`` shows a progress line on standard error; a
@@ -313,7 +321,7 @@ def run(case: Case, progress: Union[bool, Callable[[float], Any]] = False) -> Re
         cb = None
     else:
         cb = progress
-    result = Result(_native.run(case._native, cb), case)
+    result = Result(_native.run(case._native, cb, threads), case)
     for note in result.summary.get("warnings", []):
         warnings.warn(note, ModelWarning, stacklevel=2)
     return result

@@ -473,8 +473,22 @@ fn wait_for<T: Send>(
 /// it runs; Ctrl-C stops it with `KeyboardInterrupt`. `progress(fraction)` is called about
 /// every 20 ms while the fraction grows.
 #[pyfunction]
-#[pyo3(signature = (case, progress = None))]
-fn run(py: Python<'_>, case: &PyCase, progress: Option<Py<PyAny>>) -> PyResult<PyRunResult> {
+#[pyo3(signature = (case, progress = None, threads = None))]
+fn run(
+    py: Python<'_>,
+    case: &PyCase,
+    progress: Option<Py<PyAny>>,
+    threads: Option<usize>,
+) -> PyResult<PyRunResult> {
+    let threads = match threads {
+        Some(0) => {
+            return Err(PyValueError::new_err(
+                "threads = 0: allowed: 1 or more threads",
+            ));
+        }
+        Some(n) => n,
+        None => locodyn_io::run::default_threads(),
+    };
     let inputs = locodyn_io::case_file::external_inputs(&case.case, &case.base_dir)
         .map_err(|e| to_py(py, &e))?;
     let stop = Arc::new(AtomicBool::new(false));
@@ -486,15 +500,19 @@ fn run(py: Python<'_>, case: &PyCase, progress: Option<Py<PyAny>>) -> PyResult<P
         std::thread::Builder::new()
             .name("locodyn-run".into())
             .spawn(move || -> locodyn::Result<_> {
-                let mut sim = Simulation::from_case(&case, &inputs)?;
-                sim.stop = Some(stop);
-                let mut sink = MemorySink::default();
-                let (mut out, duty) = locodyn_io::run::run_into(&mut sim, &mut sink, &mut |f| {
-                    fraction.store(f.to_bits(), Ordering::Relaxed)
-                })?;
-                out.time_s = sink.time_s;
-                out.data = sink.data;
-                Ok((out, duty))
+                locodyn_io::run::with_run_threads(threads, move || {
+                    let mut sim = Simulation::from_case(&case, &inputs)?;
+                    sim.stop = Some(stop);
+                    sim.set_threads(threads);
+                    let mut sink = MemorySink::default();
+                    let (mut out, duty) =
+                        locodyn_io::run::run_into(&mut sim, &mut sink, &mut |f| {
+                            fraction.store(f.to_bits(), Ordering::Relaxed)
+                        })?;
+                    out.time_s = sink.time_s;
+                    out.data = sink.data;
+                    Ok((out, duty))
+                })
             })
             .map_err(|e| PyRuntimeError::new_err(format!("cannot start the run thread: {e}")))?
     };

@@ -73,6 +73,15 @@ def test_run_warns_like_the_cli(cli, tmp_path):
         assert locodyn.run(single).summary["warnings"] == []
 
 
+def test_threads_give_the_same_numbers(reference):
+    """One thread and two (the default) give the same summary bit for bit; 0 is refused."""
+    result, _ = reference
+    serial = locodyn.run(short_case(), threads=1)
+    assert without_performance(serial.summary) == without_performance(result.summary)
+    with pytest.raises(ValueError, match="threads = 0"):
+        locodyn.run(short_case(), threads=0)
+
+
 def test_lives_are_the_summary_lives(reference):
     result, _ = reference
     lives = result.lives

@@ -12,7 +12,8 @@ use locodyn::simulation::{RunOutput, Simulation};
 use locodyn_io::case_file::{external_inputs, load_case};
 use locodyn_io::folder::{StagedDir, check_target};
 use locodyn_io::run::{
-    life_rows, real_time_text, run_streaming, summary, write_duty_cycles, write_results,
+    default_threads, life_rows, real_time_text, run_streaming, summary, with_run_threads,
+    write_duty_cycles, write_results,
 };
 
 /// Arguments of `locodyn run`.
@@ -48,7 +49,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let threads = match args.threads {
         Some(0) => return Err(user_error("--threads 0: allowed: 1 or more threads")),
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get().min(2)),
+        None => default_threads(),
     };
     let (case, base) = load_case(args.case.as_deref(), &args.set)?;
     for note in case.deprecations().into_iter().chain(case.warnings()) {
@@ -64,18 +65,14 @@ pub fn run(args: RunArgs) -> Result<()> {
     let staged = StagedDir::new(&out_dir)?;
     let started = Instant::now();
     let mut progress = Progress::new(args.quiet, case.run.duration_s);
-    let mut simulate = || -> Result<_> {
+    let simulate = || -> Result<_> {
         let mut sim = Simulation::from_case(&case, &inputs)?;
         sim.set_threads(threads);
         Ok(run_streaming(&mut sim, &staged, &case, &mut |f| {
             progress.update(f)
         })?)
     };
-    // The run's own pool, so that its threads take no other work while it waits for them.
-    let (output, duty) = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(pool) if threads > 1 => pool.install(simulate)?,
-        _ => simulate()?,
-    };
+    let (output, duty) = with_run_threads(threads, simulate)?;
     progress.finish();
     write_results(&staged, &case, &output)?;
     write_duty_cycles(&staged, &case, &output, &duty)?;

@@ -16,6 +16,25 @@ use crate::folder::{StagedDir, write_columns, write_file};
 use crate::plot::{PlotSpec, Scale, Series, line_plot};
 use crate::sinks::{CsvSink, DutyChannels, LoadHistogram, ParquetSink, TeeSink};
 
+/// Threads of one run when the user gives none: two (the two bogies' bearings), or one on a
+/// one-core machine.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
+}
+
+/// Runs `simulate` (which builds and runs a [`Simulation`] with
+/// [`Simulation::set_threads`]`(threads)`) on a rayon pool of `threads` threads of its own, so
+/// that the threads take no other work while the run waits for them; on the calling thread for
+/// one thread, or when no pool can be made.
+pub fn with_run_threads<T: Send>(threads: usize, simulate: impl FnOnce() -> T + Send) -> T {
+    if threads > 1 {
+        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            return pool.install(simulate);
+        }
+    }
+    simulate()
+}
+
 /// The file metadata of a Parquet time history: who wrote it, the case, the time windows.
 pub fn parquet_metadata(case: &Case) -> Vec<(String, String)> {
     vec![
