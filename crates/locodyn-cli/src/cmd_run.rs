@@ -68,9 +68,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let simulate = || -> Result<_> {
         let mut sim = Simulation::from_case(&case, &inputs)?;
         sim.set_threads(threads);
-        Ok(run_streaming(&mut sim, &staged, &case, &mut |f| {
-            progress.update(f)
-        })?)
+        run_streaming(&mut sim, &staged, &case, &mut |f| progress.update(f))
     };
     let (output, duty) = with_run_threads(threads, simulate)?;
     progress.finish();

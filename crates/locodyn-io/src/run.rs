@@ -27,12 +27,18 @@ pub fn default_threads() -> usize {
 /// that the threads take no other work while the run waits for them; on the calling thread for
 /// one thread, or when no pool can be made.
 pub fn with_run_threads<T: Send>(threads: usize, simulate: impl FnOnce() -> T + Send) -> T {
-    if threads > 1 {
-        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-            return pool.install(simulate);
-        }
+    let pool = (threads > 1)
+        .then(|| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .ok()
+        })
+        .flatten();
+    match pool {
+        Some(pool) => pool.install(simulate),
+        None => simulate(),
     }
-    simulate()
 }
 
 /// The file metadata of a Parquet time history: who wrote it, the case, the time windows.
