@@ -55,9 +55,57 @@ fn compare(mut now: serde_json::Value, mut then: serde_json::Value) {
     }
     assert_eq!(now["wheels"], then["wheels"], "wheels");
     assert_eq!(now["gears"], then["gears"], "gears");
-    assert_eq!(now["bearings"], then["bearings"], "bearings");
+    // The per-step damage has used the inlined exp/ln since the fixtures were written; it
+    // equals the powf/cbrt path to rounding (the `damage_per_rev` unit tests: 1e-13), so the
+    // bearings' numbers and the damage-ratio channels may differ in their last digits (2.4e-15
+    // at most): same keys, numbers to 1e-12. Every other channel is compared exactly.
+    let (b_now, b_then) = (
+        now.as_object_mut().unwrap().remove("bearings").unwrap(),
+        then.as_object_mut().unwrap().remove("bearings").unwrap(),
+    );
+    same_to_rounding(&b_now, &b_then, "bearings");
+    let damage_channels = |v: &mut serde_json::Value| {
+        let all = v["channels"].as_array_mut().unwrap();
+        let (damage, other): (Vec<_>, Vec<_>) = all
+            .drain(..)
+            .partition(|c| c["name"].as_str().unwrap().contains("_damage_ratio_"));
+        *all = other;
+        serde_json::Value::Array(damage)
+    };
+    let (d_now, d_then) = (damage_channels(&mut now), damage_channels(&mut then));
+    let bearings = b_now.as_array().map_or(0, |b| b.len());
+    assert_eq!(d_now.as_array().unwrap().len(), 2 * bearings);
+    same_to_rounding(&d_now, &d_then, "damage-ratio channels");
     assert_eq!(now["channels"], then["channels"], "channels");
     assert_eq!(now, then, "the whole summary");
+}
+
+/// The same JSON structure and strings; numbers equal to 1e-12 relative.
+fn same_to_rounding(a: &serde_json::Value, b: &serde_json::Value, at: &str) {
+    use serde_json::Value as V;
+    match (a, b) {
+        (V::Number(x), V::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= 1e-12 * x.abs().max(y.abs()),
+                "{at}: {x:e} against {y:e}"
+            );
+        }
+        (V::Array(x), V::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: length");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                same_to_rounding(p, q, &format!("{at}[{i}]"));
+            }
+        }
+        (V::Object(x), V::Object(y)) => {
+            let keys = |m: &serde_json::Map<String, V>| m.keys().cloned().collect::<Vec<_>>();
+            assert_eq!(keys(x), keys(y), "{at}: keys");
+            for (k, p) in x {
+                same_to_rounding(p, &y[k], &format!("{at}.{k}"));
+            }
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
 }
 
 #[test]
