@@ -560,16 +560,25 @@ pub fn run_merge(args: MergeArgs) -> Result<()> {
             write_duty(&profile, &manifest.keys, &rows, &out, args.quiet)?;
         }
     }
-    if missing > 0 {
-        let names: Vec<&str> = rows
-            .iter()
-            .filter(|r| r.status != Status::Ok)
-            .map(|r| r.info.name.as_str())
-            .collect();
+    let names = |status: Status| -> Vec<String> {
+        rows.iter()
+            .filter(|r| r.status == status)
+            .map(|r| r.info.name.clone())
+            .collect()
+    };
+    let absent = names(Status::Missing);
+    if !absent.is_empty() {
         eprintln!(
-            "warning: {missing} case(s) not finished in any folder: {}",
-            names.join(", ")
+            "warning: {} case(s) not run in any folder: {}",
+            absent.len(),
+            absent.join(", ")
         );
+    }
+    // Exit 3, as the study itself does, when a case stopped on a numerical failure; the
+    // merged folder is complete all the same.
+    let failed = names(Status::Failed);
+    if !failed.is_empty() {
+        return Err(locodyn_io::FailedCases(failed).into());
     }
     Ok(())
 }

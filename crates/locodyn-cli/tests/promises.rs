@@ -100,7 +100,8 @@ fn a_study_with_one_failing_case_finishes_the_others() {
 /// The same study run in two shards and merged: the failed case is `failed` in the merged
 /// table as in the unsharded run (not `missing`), its error.txt is copied beside the finished
 /// cases, and study.csv, study.json and points.csv equal the unsharded run's byte for byte
-/// (docs/studies.md). A Slurm array whose one task exits 3 is this case.
+/// (docs/studies.md); the merge exits 3 as the study does. A Slurm array whose one task exits 3
+/// is this case.
 #[test]
 fn merged_shards_keep_a_failed_case() {
     let dir = tempfile::tempdir().unwrap();
@@ -124,11 +125,16 @@ fn merged_shards_keep_a_failed_case() {
     assert_eq!(code, 0, "{stderr}");
     let (code, _, stderr) = study(&["--shard", "2/2"], "shard-2");
     assert_eq!(code, 3, "{stderr}");
+    // The merge writes the whole table and, like the study, exits 3 naming the failed case.
     let (code, _, stderr) = locodyn(
         &["merge", "shard-1", "shard-2", "--out", "merged", "-q"],
         dir.path(),
     );
-    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(code, 3, "{stderr}");
+    assert!(
+        stderr.contains("1 case(s) failed: one-fails_0001"),
+        "{stderr}"
+    );
     let merged = dir.path().join("merged");
     let rows = csv_rows(&merged.join("study.csv"));
     let status = column(&rows, "status");

@@ -21,6 +21,25 @@ pub fn user_error(message: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(UserError(message.into()))
 }
 
+/// Cases of a study that stopped on a numerical failure, found in its folders (each holds
+/// error.txt): a numerical failure of the study as a whole, as when the study ran them.
+#[derive(Debug)]
+pub struct FailedCases(pub Vec<String>);
+
+impl fmt::Display for FailedCases {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} case(s) failed: {}; their folders hold error.txt and log.txt, and `locodyn study \
+             --resume` into the shard runs them again",
+            self.0.len(),
+            self.0.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for FailedCases {}
+
 /// The three kinds of failure of the exit contract.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorKind {
@@ -41,6 +60,9 @@ pub fn kind_of(err: &anyhow::Error) -> ErrorKind {
     for cause in err.chain() {
         if cause.downcast_ref::<UserError>().is_some() {
             return ErrorKind::BadInput;
+        }
+        if cause.downcast_ref::<FailedCases>().is_some() {
+            return ErrorKind::Numerical;
         }
         if let Some(lib) = cause.downcast_ref::<locodyn::Error>() {
             return match lib {
