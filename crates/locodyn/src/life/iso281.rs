@@ -270,6 +270,8 @@ pub struct AisoCurve {
     term: f64,
     /// Cap of a_ISO, dimensionless (50, or 3 under the EP rule).
     cap: f64,
+    /// ln of the cap.
+    ln_cap: f64,
 }
 
 impl AisoCurve {
@@ -294,6 +296,7 @@ impl AisoCurve {
         Ok(AisoCurve {
             term: 1.5859 - b / k.powf(q),
             cap: A_ISO_MAX,
+            ln_cap: A_ISO_MAX.ln(),
         })
     }
 
@@ -304,6 +307,7 @@ impl AisoCurve {
         if kappa < 1.0 && contamination_factor >= 0.2 {
             Ok(AisoCurve {
                 cap: A_ISO_MAX_EP,
+                ln_cap: A_ISO_MAX_EP.ln(),
                 ..Self::new(1.0)?
             })
         } else {
@@ -328,11 +332,10 @@ impl AisoCurve {
     fn ln_at_ln_x(&self, ln_x: f64) -> f64 {
         const LN_0_1: f64 = -std::f64::consts::LN_10;
         let bracket = 1.0 - self.term * exp_fast(0.4 * ln_x);
-        let ln_cap = ln_fast(self.cap);
         if bracket <= 0.0 {
-            ln_cap
+            self.ln_cap
         } else {
-            (LN_0_1 - 9.185 * ln_fast(bracket)).min(ln_cap)
+            (LN_0_1 - 9.185 * ln_fast(bracket)).min(self.ln_cap)
         }
     }
 }
