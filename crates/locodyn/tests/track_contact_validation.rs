@@ -283,6 +283,40 @@ fn non_finite_guard_names_the_channel_the_time_and_the_change() {
     }
 }
 
+/// The contact guard's advice follows the cause: a round wheel on a rough track (FRA class 6,
+/// no defect anywhere) tripped by a guard 1 % above its static compression is told about the
+/// irregularity, not about a defect it does not have; with the reference 30 mm flat the same
+/// guard names the wheel's defect and its keys.
+#[test]
+fn contact_guard_advice_names_the_defect_only_where_there_is_one() {
+    let advice_for = |case: &Case| {
+        let mut sim = Simulation::from_case(case, &ExternalInputs::default()).unwrap();
+        // 1 % above the static compression: the irregularity alone moves the force by ±4 %
+        // (117–125 kN about 120 kN in 1 s), the compression by ±3 %.
+        sim.system.max_compression_m = 1.01 * sim.system.contacts()[0].compression_m;
+        match sim.run(&mut |_| {}) {
+            Err(locodyn::Error::Numerical { what, advice, .. }) => {
+                assert!(what.contains("wheel 1 compresses the rail"), "{what}");
+                advice
+            }
+            other => panic!("expected the contact guard, got {:?}", other.map(|_| ())),
+        }
+    };
+    let mut rough = healthy_case();
+    rough.irregularity.kind = IrregularityKind::Spectrum;
+    rough.run.duration_s = 1.0;
+    rough.run.settle_time_s = 0.1;
+    let advice = advice_for(&rough);
+    assert!(advice.contains("no wheel has a defect"), "{advice}");
+    assert!(advice.contains("irregularity.spectrum"), "{advice}");
+    assert!(!advice.contains("defects[]"), "{advice}");
+    let mut flat = rough.clone();
+    flat.defects = Case::default().defects;
+    let advice = advice_for(&flat);
+    assert!(advice.contains("wheel 1's defect"), "{advice}");
+    assert!(advice.contains("defects[].length_mm"), "{advice}");
+}
+
 /// The flat's impact repeats once per wheel revolution, at f_w = v/(2πR) (docs/validation.md).
 #[test]
 fn flat_impact_repeats_once_per_revolution() {

@@ -57,6 +57,42 @@ pub struct System<V: Vehicle> {
 }
 
 impl<V: Vehicle> System<V> {
+    /// What to change when wheel `j` passes the contact guard: its own defect, if it has one,
+    /// else the irregularity or the defects of the other wheels that reach it through the
+    /// vehicle (the static compression and the time step were checked before the run).
+    fn contact_guard_advice(&self, j: usize) -> String {
+        let defective: Vec<String> = (0..self.wheels.len())
+            .filter(|&i| !self.wheels[i].is_round())
+            .map(|i| (i + 1).to_string())
+            .collect();
+        let cause = if !self.wheels[j].is_round() {
+            format!("the impact of wheel {}'s defect or the irregularity", j + 1)
+        } else if defective.is_empty() {
+            format!(
+                "wheel {}'s response to the irregularity (no wheel has a defect)",
+                j + 1
+            )
+        } else {
+            format!(
+                "wheel {}'s response (it has no defect) to the irregularity or to the defect of \
+                 wheel {} through the vehicle",
+                j + 1,
+                defective.join(", ")
+            )
+        };
+        let defect = if defective.is_empty() {
+            ""
+        } else {
+            "a shorter or shallower defect (defects[].length_mm, depth_mm), "
+        };
+        format!(
+            "The static compression and the time step were checked before the run, so {cause} \
+             exceeds the contact guard: {defect}a milder irregularity (irregularity.spectrum, or \
+             irregularity.kind = \"none\" to check), a lower run.speed_kmh, or a larger \
+             numerics.max_contact_compression_m"
+        )
+    }
+
     /// Assembles the system.
     pub fn new(
         vehicle: V,
@@ -199,13 +235,7 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
                         compression * 1e3,
                         self.max_compression_m * 1e3
                     ),
-                    advice: format!(
-                        "The static compression and the time step were checked before the run, so \
-                         the impact of wheel {}'s defect or the irregularity exceeds the contact \
-                         guard: a shorter or shallower defect (defects[].length_mm, depth_mm), a \
-                         lower run.speed_kmh, or a larger numerics.max_contact_compression_m",
-                        j + 1
-                    ),
+                    advice: self.contact_guard_advice(j),
                 });
             }
             let force = self.hertz[j].force(compression);
