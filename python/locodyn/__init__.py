@@ -341,7 +341,9 @@ def study(
     path of a study file, or study TOML text. ``set`` holds ``key=value`` overrides of every
     case (e.g. ``"run.duration_s=2"``). Cases run in parallel inside Rust (``jobs`` threads,
     default: every core). With ``out`` the study folder ``locodyn study --out`` writes is
-    written too (``resume=True`` keeps its finished cases).
+    written too (``resume=True`` keeps its finished cases). Ctrl-C stops it with
+    ``KeyboardInterrupt`` within a few hundred steps of the running cases; in ``out`` the
+    finished cases stay for ``resume=True``.
     """
     import io
 

@@ -543,7 +543,8 @@ fn run(
 
 /// Runs a study (a built-in name, a study file path, or study TOML text) with `set`
 /// overrides of its cases, `jobs` cases in parallel; with `out`, into a study folder as
-/// `locodyn study --out` writes it (resumable). Returns the study.csv table text.
+/// `locodyn study --out` writes it (resumable). Returns the study.csv table text. Ctrl-C stops it
+/// with `KeyboardInterrupt` (the finished cases of `out` are kept for `resume`).
 #[pyfunction]
 #[pyo3(signature = (spec, set = Vec::new(), jobs = None, out = None, resume = false))]
 fn study(
@@ -555,7 +556,10 @@ fn study(
     resume: bool,
 ) -> PyResult<String> {
     let spec_text = spec.to_string();
-    py.detach(move || -> anyhow::Result<String> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let worker_stop = stop.clone();
+    let body = move || -> anyhow::Result<String> {
+        let stop = worker_stop;
         let study = if spec_text.contains('\n') || spec_text.contains('=') {
             locodyn::study::parse_study(&spec_text, "(text)", std::path::Path::new("."), &|p| {
                 std::fs::read_to_string(p)
@@ -577,21 +581,29 @@ fn study(
                     shard: None,
                     resume,
                     quiet: true,
+                    stop: Some(stop),
                 };
                 locodyn_io::study::run_study(&plan, &opts, &locodyn_io::study::NoProgress)?.rows
             }
             None => {
                 let base = plan.base_dir.clone();
-                locodyn::study::run(&plan, jobs, &|c: &Case| {
+                let inputs = |c: &Case| {
                     locodyn_io::case_file::external_inputs(c, &base)
                         .map_err(|e| locodyn::Error::Parse(format!("{e:#}")))
-                })
+                };
+                locodyn::study::run_until(&plan, jobs, &inputs, &stop)?
             }
         };
         let csv = locodyn_io::study::table_csv(&plan.manifest, &rows)?;
         Ok(String::from_utf8_lossy(&csv).into_owned())
-    })
-    .map_err(|e| to_py(py, &e))
+    };
+    // On a thread of its own, so that Ctrl-C (polled by `wait_for`) can stop it.
+    let worker = std::thread::Builder::new()
+        .name("locodyn-study".into())
+        .spawn(body)
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the study thread: {e}")))?;
+    let no_progress = AtomicU64::new(0);
+    wait_for(py, worker, &stop, &no_progress, None)?.map_err(|e| to_py(py, &e))
 }
 
 /// Reads a calculator input from JSON (its fields are the keyword arguments of the Python

@@ -224,6 +224,21 @@ def test_ctrl_c_stops_a_run_with_keyboard_interrupt():
     assert time.monotonic() - started < 5.0
 
 
+def test_ctrl_c_stops_a_study_with_keyboard_interrupt(tmp_path):
+    """The paper study (10 cases of 10 s, about 45 s on 2 cores) stopped 1 s in raises
+    KeyboardInterrupt with most cases not run: no table, no case marked failed (stopped cases
+    are not failures), and `resume=True` would run the rest."""
+    out = tmp_path / "paper"
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        locodyn.study("paper", jobs=2, out=out)
+    timer.join()
+    assert not (out / "study.csv").exists()
+    assert not list(out.glob("cases/*/error.txt"))
+    assert len(list(out.glob("cases/*/summary.json"))) < 10
+
+
 def test_progress_callable_sees_the_fraction_grow():
     seen = []
     locodyn.run(short_case(**{"run.duration_s": 0.5, "run.settle_time_s": 0.1}), progress=seen.append)

@@ -482,6 +482,7 @@ pub fn run(args: StudyArgs) -> Result<()> {
             shard,
             resume: args.resume,
             quiet: args.quiet,
+            stop: None,
         },
         &CaseBar::new(args.quiet),
     )?;

@@ -15,7 +15,8 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -77,6 +78,10 @@ pub struct RunOptions {
     pub resume: bool,
     /// No progress bar, no log lines.
     pub quiet: bool,
+    /// When set and raised (by another thread, e.g. on Ctrl-C), the running cases stop within
+    /// a few hundred steps without writing their folders, no further case starts, and the
+    /// study ends with [`locodyn::Error::Interrupted`] before its tables (`--resume` goes on).
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 /// How a study run reports its progress; the command line shows a bar, the Python package
@@ -177,10 +182,15 @@ pub fn check_cases(plan: &Plan) -> Result<()> {
     Ok(())
 }
 
-fn simulate(case: &Case, base_dir: &Path) -> Result<RunOutput> {
+fn simulate(case: &Case, base_dir: &Path, stop: Option<&Arc<AtomicBool>>) -> Result<RunOutput> {
     let inputs = crate::case_file::external_inputs(case, base_dir)?;
     let mut sim = Simulation::from_case(case, &inputs)?;
+    sim.stop = stop.cloned();
     Ok(sim.run(&mut |_| {})?)
+}
+
+fn raised(stop: Option<&Arc<AtomicBool>>) -> bool {
+    stop.is_some_and(|s| s.load(Ordering::Relaxed))
 }
 
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
@@ -195,7 +205,11 @@ fn run_case(
     plan: &Plan,
     info: &CaseInfo,
     out: &Path,
+    stop: Option<&Arc<AtomicBool>>,
 ) -> std::result::Result<String, anyhow::Error> {
+    if raised(stop) {
+        return Err(locodyn::Error::Interrupted { time_s: 0.0 }.into());
+    }
     let started = Instant::now();
     let case = &plan.cases[info.index];
     let total = plan.manifest.cases.len();
@@ -227,7 +241,7 @@ fn run_case(
             .unwrap_or_else(|| "main".into())
     );
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        simulate(case, &plan.base_dir)
+        simulate(case, &plan.base_dir, stop)
     }))
     .unwrap_or_else(|p| {
         Err(anyhow::anyhow!(
@@ -277,6 +291,12 @@ fn run_case(
         staged.commit()?;
         Ok(())
     };
+    // A stopped case leaves no folder: it is not finished, and not a failure to resume.
+    if let Err(e) = &result
+        && crate::kind_of(e) == crate::ErrorKind::Interrupted
+    {
+        return Err(anyhow::anyhow!("case {} interrupted", info.name));
+    }
     let written = write(&result, &mut log);
     let secs = started.elapsed().as_secs_f64();
     match (result, written) {
@@ -391,7 +411,7 @@ pub fn run_study(
             .par_iter()
             .with_max_len(1)
             .map(|info| {
-                let r = run_case(plan, info, out);
+                let r = run_case(plan, info, out, opts.stop.as_ref());
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                 match &r {
                     Ok(t) => say(format!(
@@ -407,6 +427,10 @@ pub fn run_study(
             .collect()
     });
     progress.finish();
+    if raised(opts.stop.as_ref()) {
+        log_line("interrupted: the finished cases are kept; --resume runs the others");
+        return Err(locodyn::Error::Interrupted { time_s: 0.0 }.into());
+    }
     let failed: Vec<(usize, anyhow::Error)> = results
         .into_iter()
         .filter_map(|(i, r)| r.err().map(|e| (i, e)))

@@ -274,3 +274,31 @@ fn summary_only_study_case_equals_a_full_run() {
     };
     assert_eq!(strip(&lean), strip(&full));
 }
+
+/// A study stopped from another thread ends with `Interrupted` instead of a table, whether the
+/// flag was raised before the start (no case runs) or while a case runs (the case stops at its
+/// next check, every 256 steps, and no further case starts).
+#[test]
+fn a_raised_stop_flag_ends_the_study_as_interrupted() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let text = format!(
+        "name = \"stop\"\nset = [{}]\n[grid]\n\"run.speed_kmh\" = [60, 70, 80]\n",
+        set_line()
+    );
+    let plan = study::expand(&spec(&text), &["run.duration_s=5".into()], None).unwrap();
+    let stop = Arc::new(AtomicBool::new(true));
+    let result = study::run_until(&plan, 1, &|_| Ok(Default::default()), &stop);
+    assert!(matches!(result, Err(locodyn::Error::Interrupted { .. })));
+    stop.store(false, Ordering::Relaxed);
+    let raiser = {
+        let stop = stop.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_millis(300));
+            stop.store(true, Ordering::Relaxed);
+        })
+    };
+    let result = study::run_until(&plan, 1, &|_| Ok(Default::default()), &stop);
+    raiser.join().unwrap();
+    assert!(matches!(result, Err(locodyn::Error::Interrupted { .. })));
+}

@@ -29,6 +29,8 @@ pub mod spread;
 pub mod table;
 
 use rayon::prelude::*;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use case_keys::{KeyDoc, case_key_doc, key_unit};
 pub use duty::{DutyProfile, DutyResult, duty_life, miner_life_km, parse_duty};
@@ -68,10 +70,20 @@ pub fn run_case(
     case: &Case,
     inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
 ) -> Result<Summary> {
+    run_case_until(case, inputs, None)
+}
+
+/// [`run_case`] that stops with [`crate::Error::Interrupted`] once `stop` is raised.
+fn run_case_until(
+    case: &Case,
+    inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
+    stop: Option<&Arc<AtomicBool>>,
+) -> Result<Summary> {
     let mut summary_only = case.clone();
     summary_only.output.spectra = false;
     summary_only.output.plots = crate::case::PlotSelection::None;
     let mut sim = Simulation::from_case(&summary_only, &inputs(case)?)?;
+    sim.stop = stop.cloned();
     let out = sim.run_with(&mut NullSink, Vec::new(), &mut |_| {})?;
     Ok(Summary::new(case, &out))
 }
@@ -84,9 +96,27 @@ pub fn run(
     jobs: usize,
     inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
 ) -> Vec<Row> {
+    let never = Arc::new(AtomicBool::new(false));
+    run_until(plan, jobs, inputs, &never).unwrap_or_default()
+}
+
+/// [`run`] that can be stopped from another thread (e.g. on Ctrl-C): once `stop` is raised, the
+/// running cases end within a few hundred steps, no further case starts, and the result is
+/// [`crate::Error::Interrupted`].
+pub fn run_until(
+    plan: &Plan,
+    jobs: usize,
+    inputs: &(dyn Fn(&Case) -> Result<ExternalInputs> + Sync),
+    stop: &Arc<AtomicBool>,
+) -> Result<Vec<Row>> {
     let one = |i: usize| -> Row {
         let info = &plan.manifest.cases[i];
-        match run_case(&plan.cases[i], inputs) {
+        let result = if stop.load(Ordering::Relaxed) {
+            Err(crate::Error::Interrupted { time_s: 0.0 })
+        } else {
+            run_case_until(&plan.cases[i], inputs, Some(stop))
+        };
+        match result {
             Ok(s) => Row {
                 info: info.clone(),
                 status: Status::Ok,
@@ -100,11 +130,16 @@ pub fn run(
         }
     };
     let n = plan.cases.len();
-    if jobs <= 1 {
-        return (0..n).map(one).collect();
+    let rows = if jobs <= 1 {
+        (0..n).map(one).collect()
+    } else {
+        match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
+            Ok(pool) => pool.install(|| (0..n).into_par_iter().with_max_len(1).map(one).collect()),
+            Err(_) => (0..n).map(one).collect(),
+        }
+    };
+    if stop.load(Ordering::Relaxed) {
+        return Err(crate::Error::Interrupted { time_s: 0.0 });
     }
-    match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
-        Ok(pool) => pool.install(|| (0..n).into_par_iter().with_max_len(1).map(one).collect()),
-        Err(_) => (0..n).map(one).collect(),
-    }
+    Ok(rows)
 }
