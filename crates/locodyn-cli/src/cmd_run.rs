@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::exit::user_error;
+use crate::exit::{stop_on_ctrl_c, user_error};
 use locodyn::case::Case;
 use locodyn::channels::Quantity;
 use locodyn::simulation::{RunOutput, Simulation};
@@ -65,12 +65,23 @@ pub fn run(args: RunArgs) -> Result<()> {
     let staged = StagedDir::new(&out_dir)?;
     let started = Instant::now();
     let mut progress = Progress::new(args.quiet, case.run.duration_s);
+    let stop = stop_on_ctrl_c();
     let simulate = || -> Result<_> {
         let mut sim = Simulation::from_case(&case, &inputs)?;
         sim.set_threads(threads);
+        sim.stop = stop;
         run_streaming(&mut sim, &staged, &case, &mut |f| progress.update(f))
     };
-    let (output, duty) = with_run_threads(threads, simulate)?;
+    let (output, duty) = with_run_threads(threads, simulate).map_err(|e| {
+        if locodyn_io::kind_of(&e) == locodyn_io::ErrorKind::Interrupted {
+            e.context(format!(
+                "stopped by Ctrl-C; nothing written, {} is as it was",
+                out_dir.display()
+            ))
+        } else {
+            e
+        }
+    })?;
     progress.finish();
     write_results(&staged, &case, &output)?;
     write_duty_cycles(&staged, &case, &output, &duty)?;

@@ -6,9 +6,11 @@
 //! | 2 | bad input or arguments: a case key out of range, an unknown key, an unusable output path, found before anything is computed or written |
 //! | 3 | a run stopped by a numerical failure (where, when, what to change) |
 //! | 4 | an I/O failure while writing or reading during the run (the path and the OS error) |
+//! | 130 | stopped by Ctrl-C (`run` and `study` stop cleanly: a run writes nothing, a study keeps its finished cases) |
 
 use std::fmt;
 use std::io::Write;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use locodyn_io::user_error;
@@ -19,6 +21,25 @@ pub const BAD_INPUT: i32 = 2;
 pub const NUMERICAL: i32 = 3;
 /// I/O failure during the run.
 pub const IO: i32 = 4;
+/// Stopped by Ctrl-C (128 + SIGINT, as a shell reports it).
+pub const INTERRUPTED: i32 = 130;
+
+/// For the commands that simulate (`run`, `study`): the first Ctrl-C raises the returned flag,
+/// which the running simulations check every 256 steps, so they stop cleanly (a run writes
+/// nothing, a study keeps its finished cases); a second Ctrl-C quits at once. None when the
+/// handler cannot be installed (Ctrl-C then ends the process, as for the other commands).
+pub fn stop_on_ctrl_c() -> Option<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(INTERRUPTED);
+        }
+        eprintln!("\nstopping at the next check (Ctrl-C again quits at once)");
+    })
+    .ok()?;
+    Some(stop)
+}
 
 /// Exit status for an error: 2 for bad input, 3 for a numerical failure, 4 for everything
 /// else, which in this binary is an I/O failure (see [`locodyn_io::kind_of`]).
@@ -27,8 +48,8 @@ pub fn code_for(err: &anyhow::Error) -> i32 {
         locodyn_io::ErrorKind::BadInput => BAD_INPUT,
         locodyn_io::ErrorKind::Numerical => NUMERICAL,
         locodyn_io::ErrorKind::Io => IO,
-        // The command line installs no stop flag; were one raised, 130 is the shell's Ctrl-C.
-        locodyn_io::ErrorKind::Interrupted => 130,
+        // Stopped by Ctrl-C (see [`stop_on_ctrl_c`]): the shell's status for SIGINT.
+        locodyn_io::ErrorKind::Interrupted => INTERRUPTED,
     }
 }
 

@@ -665,3 +665,67 @@ fn exit_statuses_three_and_four() {
         );
     }
 }
+
+/// Starts `locodyn ARGS` in `cwd`, sends it SIGINT (Ctrl-C) after `after_s` seconds, and
+/// returns its exit status and stderr.
+fn interrupted(args: &[&str], cwd: &Path, after_s: f64) -> (Option<i32>, String) {
+    let child = Command::new(env!("CARGO_BIN_EXE_locodyn"))
+        .args(args)
+        .current_dir(cwd)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start locodyn");
+    std::thread::sleep(std::time::Duration::from_secs_f64(after_s));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill -INT");
+    assert!(killed.success());
+    let out = child.wait_with_output().expect("wait for locodyn");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Ctrl-C stops a simulation cleanly: the 10 s reference run, 2 s in, exits 130 saying so and
+/// writes nothing (no result, no staging folder left); the paper study, 3 s in, exits 130,
+/// writes no table and marks no case failed, and says how to go on (`--resume`).
+#[test]
+fn ctrl_c_stops_a_run_and_a_study_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, stderr) = interrupted(&["run", "--out", "res"], dir.path(), 2.0);
+    assert_eq!(code, Some(130), "{stderr}");
+    assert!(
+        stderr.contains("stopped by Ctrl-C; nothing written")
+            && stderr.contains("interrupted at t ="),
+        "{stderr}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+
+    let (code, stderr) = interrupted(
+        &["study", "paper", "--out", "st", "-j", "2"],
+        dir.path(),
+        3.0,
+    );
+    assert_eq!(code, Some(130), "{stderr}");
+    assert!(stderr.contains("--resume for the rest"), "{stderr}");
+    let st = dir.path().join("st");
+    assert!(st.join("manifest.json").is_file());
+    assert!(!st.join("study.csv").exists());
+    let cases: Vec<_> = std::fs::read_dir(st.join("cases"))
+        .unwrap()
+        .flatten()
+        .collect();
+    assert!(
+        cases.iter().all(|c| !c.path().join("error.txt").exists()),
+        "a stopped case is not a failed one"
+    );
+    assert!(
+        cases.len() < 10,
+        "stopped before every case ran: {}",
+        cases.len()
+    );
+}

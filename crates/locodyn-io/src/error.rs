@@ -40,6 +40,19 @@ impl fmt::Display for FailedCases {
 
 impl std::error::Error for FailedCases {}
 
+/// A study stopped from outside (its stop flag raised, e.g. by Ctrl-C) before all its cases
+/// ran; the finished cases are kept.
+#[derive(Debug)]
+pub struct StudyInterrupted;
+
+impl fmt::Display for StudyInterrupted {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("study interrupted")
+    }
+}
+
+impl std::error::Error for StudyInterrupted {}
+
 /// The three kinds of failure of the exit contract.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorKind {
@@ -63,6 +76,9 @@ pub fn kind_of(err: &anyhow::Error) -> ErrorKind {
         }
         if cause.downcast_ref::<FailedCases>().is_some() {
             return ErrorKind::Numerical;
+        }
+        if cause.downcast_ref::<StudyInterrupted>().is_some() {
+            return ErrorKind::Interrupted;
         }
         if let Some(lib) = cause.downcast_ref::<locodyn::Error>() {
             return match lib {

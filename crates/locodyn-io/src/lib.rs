@@ -17,4 +17,4 @@ pub mod run;
 pub mod sinks;
 pub mod study;
 
-pub use error::{ErrorKind, FailedCases, UserError, kind_of, user_error};
+pub use error::{ErrorKind, FailedCases, StudyInterrupted, UserError, kind_of, user_error};

@@ -208,7 +208,7 @@ fn run_case(
     stop: Option<&Arc<AtomicBool>>,
 ) -> std::result::Result<String, anyhow::Error> {
     if raised(stop) {
-        return Err(locodyn::Error::Interrupted { time_s: 0.0 }.into());
+        return Err(crate::StudyInterrupted.into());
     }
     let started = Instant::now();
     let case = &plan.cases[info.index];
@@ -292,11 +292,10 @@ fn run_case(
         Ok(())
     };
     // A stopped case leaves no folder: it is not finished, and not a failure to resume.
-    if let Err(e) = &result
-        && crate::kind_of(e) == crate::ErrorKind::Interrupted
-    {
-        return Err(anyhow::anyhow!("case {} interrupted", info.name));
-    }
+    let result = match result {
+        Err(e) if crate::kind_of(&e) == crate::ErrorKind::Interrupted => return Err(e),
+        r => r,
+    };
     let written = write(&result, &mut log);
     let secs = started.elapsed().as_secs_f64();
     match (result, written) {
@@ -419,6 +418,12 @@ pub fn run_study(
                         info.name,
                         describe(info, keys)
                     )),
+                    Err(e) if e.downcast_ref::<crate::StudyInterrupted>().is_some() => {
+                        say(format!("[{k}/{n_run}] {} not started", info.name))
+                    }
+                    Err(e) if crate::kind_of(e) == crate::ErrorKind::Interrupted => {
+                        say(format!("[{k}/{n_run}] {} stopped: {e:#}", info.name))
+                    }
                     Err(e) => say(format!("[{k}/{n_run}] {} FAILED: {e:#}", info.name)),
                 }
                 progress.case_done();
@@ -429,7 +434,7 @@ pub fn run_study(
     progress.finish();
     if raised(opts.stop.as_ref()) {
         log_line("interrupted: the finished cases are kept; --resume runs the others");
-        return Err(locodyn::Error::Interrupted { time_s: 0.0 }.into());
+        return Err(crate::StudyInterrupted.into());
     }
     let failed: Vec<(usize, anyhow::Error)> = results
         .into_iter()
