@@ -1060,7 +1060,6 @@ impl Vehicle for Locomotive {
     }
 }
 
-/// Names the bearing in a numerical failure of its roller model.
 /// Advances `bearings` (motors `first`, `first + 1`, …) over the step to `motions`, split in
 /// halves on `groups` threads by `rayon::join` (serially for one group).
 fn advance_bearings(
@@ -1095,6 +1094,7 @@ fn advance_bearings(
 /// (rad/s, rotor sense).
 type BearingMotion = ([f64; 2], [f64; 2], [f64; 2]);
 
+/// Names the bearing in a numerical failure of its roller model.
 fn locate_bearing_error(err: Error, motor: usize, end: usize) -> Error {
     match err {
         Error::Numerical {
