@@ -56,10 +56,13 @@ fn mode_shapes(c: &mut Criterion) {
 fn single_wheel_run_10s(c: &mut Criterion) {
     let mut group = c.benchmark_group("runs");
     group.sample_size(10);
+    // The README's single-wheel row: the default case (30 mm flat, FRA class-6 rail) with
+    // `vehicle.model = "single-wheel"`.
+    let mut case = Case::default();
+    case.vehicle.model = locodyn::case::VehicleModel::SingleWheel;
     group.bench_function("single_wheel_10s_80kmh_30mm_flat", |b| {
         b.iter(|| {
-            let mut sim =
-                Simulation::from_case(&Case::default(), &ExternalInputs::default()).unwrap();
+            let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
             sim.run(&mut |_| {}).unwrap()
         })
     });
