@@ -315,11 +315,13 @@ pub fn write_columns(path: &Path, header: &[String], columns: &[&[f64]]) -> Resu
     let at = || format!("writing {}", path.display());
     w.write_record(header).with_context(at)?;
     let rows = columns.iter().map(|c| c.len()).max().unwrap_or(0);
-    let mut record = Vec::with_capacity(columns.len());
+    let mut record = vec![String::new(); columns.len()];
     for i in 0..rows {
-        record.clear();
-        for c in columns {
-            record.push(c.get(i).map(|v| format!("{v:.7e}")).unwrap_or_default());
+        for (field, c) in record.iter_mut().zip(columns) {
+            field.clear();
+            if let Some(&v) = c.get(i) {
+                crate::float_text::push_sci7(field, v);
+            }
         }
         w.write_record(&record).with_context(at)?;
     }

@@ -10,6 +10,7 @@
 
 pub mod case_file;
 pub mod error;
+pub mod float_text;
 pub mod folder;
 pub mod plot;
 pub mod report;

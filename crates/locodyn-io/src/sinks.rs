@@ -8,6 +8,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use crate::float_text::push_sci7;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use locodyn::channels::ChannelDesc;
@@ -22,7 +23,7 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> locodyn::Error {
 }
 
 /// `timeseries.csv`: one header line (`time_s` and the channel names, units in the names),
-/// one row per sample, values as `{:.7e}`.
+/// one row per sample, values as `{:.7e}` ([`push_sci7`]).
 pub struct CsvSink {
     path: PathBuf,
     out: Option<BufWriter<File>>,
@@ -57,15 +58,15 @@ impl SampleSink for CsvSink {
     }
 
     fn write_chunk(&mut self, time_s: &[f64], columns: &[Vec<f64>]) -> locodyn::Result<()> {
-        use std::fmt::Write as _;
         let Some(w) = self.out.as_mut() else {
             return Err(io_err(&self.path, "not started"));
         };
-        for (i, t) in time_s.iter().enumerate() {
+        for (i, &t) in time_s.iter().enumerate() {
             self.line.clear();
-            let _ = write!(self.line, "{t:.7e}");
+            push_sci7(&mut self.line, t);
             for c in columns {
-                let _ = write!(self.line, ",{:.7e}", c[i]);
+                self.line.push(',');
+                push_sci7(&mut self.line, c[i]);
             }
             self.line.push('\n');
             w.write_all(self.line.as_bytes())
