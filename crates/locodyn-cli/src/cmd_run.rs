@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::exit::{stop_on_ctrl_c, user_error};
+use crate::exit::{explain_interrupt, stop_on_ctrl_c, user_error};
 use locodyn::case::Case;
 use locodyn::channels::Quantity;
 use locodyn::simulation::{RunOutput, Simulation};
@@ -73,14 +73,12 @@ pub fn run(args: RunArgs) -> Result<()> {
         run_streaming(&mut sim, &staged, &case, &mut |f| progress.update(f))
     };
     let (output, duty) = with_run_threads(threads, simulate).map_err(|e| {
-        if locodyn_io::kind_of(&e) == locodyn_io::ErrorKind::Interrupted {
-            e.context(format!(
+        explain_interrupt(e, || {
+            format!(
                 "stopped by Ctrl-C; nothing written, {} is as it was",
                 out_dir.display()
-            ))
-        } else {
-            e
-        }
+            )
+        })
     })?;
     progress.finish();
     write_results(&staged, &case, &output)?;

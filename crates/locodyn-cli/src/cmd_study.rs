@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
-use crate::exit::{stop_on_ctrl_c, user_error};
+use crate::exit::{explain_interrupt, stop_on_ctrl_c, user_error};
 use locodyn::study::{
     DutyResult, FlatLimitSpec, PAPER_FLAT_LIMIT_MM, Row, Shard, Status, duty_life,
     find_flat_limits, fmt_num, opt, point_bearings,
@@ -487,15 +487,13 @@ pub fn run(args: StudyArgs) -> Result<()> {
         &CaseBar::new(args.quiet),
     )
     .map_err(|e| {
-        if locodyn_io::kind_of(&e) == locodyn_io::ErrorKind::Interrupted {
-            e.context(format!(
+        explain_interrupt(e, || {
+            format!(
                 "stopped by Ctrl-C; the finished cases are kept in {}: run the same command \
                  with --resume for the rest",
                 out.display()
-            ))
-        } else {
-            e
-        }
+            )
+        })
     })?;
     if !args.quiet {
         outln!(

@@ -41,6 +41,16 @@ pub fn stop_on_ctrl_c() -> Option<Arc<AtomicBool>> {
     Some(stop)
 }
 
+/// `err` with `message` in front when it is a stop by Ctrl-C (what the stop left behind and
+/// what to do next), unchanged otherwise.
+pub fn explain_interrupt(err: anyhow::Error, message: impl FnOnce() -> String) -> anyhow::Error {
+    if locodyn_io::kind_of(&err) == locodyn_io::ErrorKind::Interrupted {
+        err.context(message())
+    } else {
+        err
+    }
+}
+
 /// Exit status for an error: 2 for bad input, 3 for a numerical failure, 4 for everything
 /// else, which in this binary is an I/O failure (see [`locodyn_io::kind_of`]).
 pub fn code_for(err: &anyhow::Error) -> i32 {
