@@ -102,10 +102,14 @@ class Case:
 
     @classmethod
     def from_toml(cls, path_or_text: Union[str, os.PathLike]) -> "Case":
-        """A case from a TOML file (a path) or from TOML text. Relative paths inside a file
-        (a measured irregularity) start from the file's folder."""
+        """A case from a TOML file (a path) or from TOML text. A string is a path when it
+        names an existing file or has neither a line break nor an ``=``; otherwise it is TOML
+        text. Relative paths inside a file (a measured irregularity) start from the file's
+        folder."""
         if isinstance(path_or_text, os.PathLike) or (
-            isinstance(path_or_text, str) and "\n" not in path_or_text and "=" not in path_or_text
+            isinstance(path_or_text, str)
+            and "\n" not in path_or_text
+            and ("=" not in path_or_text or os.path.isfile(path_or_text))
         ):
             path = Path(path_or_text)
             try:

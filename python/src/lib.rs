@@ -560,7 +560,10 @@ fn study(
     let worker_stop = stop.clone();
     let body = move || -> anyhow::Result<String> {
         let stop = worker_stop;
-        let study = if spec_text.contains('\n') || spec_text.contains('=') {
+        // Text when it has a line break, or an `=` and names no file; else a name or a path.
+        let is_text = spec_text.contains('\n')
+            || (spec_text.contains('=') && !std::path::Path::new(&spec_text).is_file());
+        let study = if is_text {
             locodyn::study::parse_study(&spec_text, "(text)", std::path::Path::new("."), &|p| {
                 std::fs::read_to_string(p)
             })?

@@ -179,6 +179,11 @@ def test_case_round_trips_and_matches_init(cli, tmp_path):
     path = tmp_path / "c.toml"
     path.write_text(case.to_toml())
     assert locodyn.Case.from_toml(path) == case
+    # A path given as a string is a path even when it holds an '=' (a folder per setting).
+    folder = tmp_path / "speed_kmh=60"
+    folder.mkdir()
+    (folder / "c.toml").write_text(case.to_toml())
+    assert locodyn.Case.from_toml(str(folder / "c.toml")) == case
     p = run_cli(cli, "init", cwd=tmp_path)
     assert p.returncode == 0
     assert p.stdout == locodyn.Case.reference().to_toml()
@@ -255,7 +260,9 @@ grid."run.speed_kmh" = [60, 80]
 
 def test_study_dataframe_equals_the_cli_study_csv(cli, tmp_path):
     sets = ["run.duration_s=0.5", "run.settle_time_s=0.1"]
-    spec = tmp_path / "study.toml"
+    # The study file in a folder whose name holds an '=': still read as a path.
+    spec = tmp_path / "duration=0.5" / "study.toml"
+    spec.parent.mkdir()
     spec.write_text(STUDY)
     p = run_cli(cli, "study", str(spec), "-q", "--out", str(tmp_path / "cli"),
                 *[f"--set={s}" for s in sets], cwd=tmp_path)
