@@ -19,6 +19,7 @@ pub mod contact;
 pub mod error;
 pub(crate) mod fast_math;
 pub mod gear;
+pub(crate) mod lanes;
 pub mod life;
 pub mod params;
 pub mod signal;

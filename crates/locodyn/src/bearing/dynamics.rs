@@ -88,7 +88,7 @@
 
 use super::geometry::BearingGeometry;
 use super::traction::TractionCurve;
-use crate::fast_math::{exp_fast, ln_fast};
+use crate::lanes::{self, F, LANES, load, select, splat, store};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -443,7 +443,8 @@ struct Consts {
 /// Declares the per-roller arrays (struct of arrays, each of length Z) of the model.
 macro_rules! roller_arrays {
     ($($(#[$doc:meta])* $name:ident),* $(,)?) => {
-        /// Per-roller arrays of the model (struct of arrays, each of length Z): outputs of the
+        /// Per-roller arrays of the model (struct of arrays, each Z long padded to whole SIMD
+        /// vectors, `lanes::padded_len`): the rollers' state, outputs of the
         /// last evaluation, intermediates shared by the passes of an evaluation, the factors of
         /// the prepared W and the pieces of ∂f/∂t.
         #[derive(Debug, Clone)]
@@ -453,13 +454,17 @@ macro_rules! roller_arrays {
 
         impl Rollers {
             fn new(z: usize) -> Self {
-                Self { $($name: vec![0.0; z],)* }
+                let n = lanes::padded_len(z);
+                Self { $($name: vec![0.0; n],)* }
             }
         }
     };
 }
 
 roller_arrays! {
+    /// The rollers' state: offsets φ (rad), orbital speeds σ̇ (rad/s), spins ω_r (rad/s); and
+    /// their rates (rad/s, rad/s², rad/s²).
+    phi, vel, spin, acc_phi, acc_vel, acc_spin,
     /// cos and sin of the pocket angles 2πj/Z.
     pocket_cos, pocket_sin,
     /// Inner and outer normal loads N_i, N_o, N.
@@ -534,12 +539,17 @@ fn lerp(a: f64, b: f64, tau: f64) -> f64 {
 /// Offsets below which [`sin_cos_series`] is exact to double precision, rad.
 const SMALL_ANGLE: f64 = 0.02;
 
-/// sin and cos by their Taylor series to φ⁷ (truncation < 10⁻¹⁸ for |φ| < 0.02 rad).
+/// sin and cos by their Taylor series to φ⁷ (truncation < 10⁻¹⁸ for |φ| < 0.02 rad), lane by
+/// lane.
 #[inline(always)]
-fn sin_cos_series(phi: f64) -> (f64, f64) {
+fn sin_cos_series(phi: F) -> (F, F) {
     let p2 = phi * phi;
-    let s = phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0) * (1.0 - p2 * (1.0 / 42.0))));
-    let c = 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0) * (1.0 - p2 * (1.0 / 30.0)));
+    let one = splat(1.0);
+    let s = phi
+        * (one
+            - p2 * splat(1.0 / 6.0)
+                * (one - p2 * splat(1.0 / 20.0) * (one - p2 * splat(1.0 / 42.0))));
+    let c = one - p2 * splat(0.5) * (one - p2 * splat(1.0 / 12.0) * (one - p2 * splat(1.0 / 30.0)));
     (s, c)
 }
 
@@ -547,16 +557,18 @@ fn sin_cos_series(phi: f64) -> (f64, f64) {
 #[inline(always)]
 fn sin_cos_small(phi: f64) -> (f64, f64) {
     if phi.abs() < SMALL_ANGLE {
-        sin_cos_series(phi)
+        let (s, c) = sin_cos_series(splat(phi));
+        (s.to_array()[0], c.to_array()[0])
     } else {
         phi.sin_cos()
     }
 }
 
-/// δ^(10/9) for δ > 0 by the inlined exp and ln (a few ulp; tested against `powf`).
+/// δ^(10/9) lane by lane by the inlined exp and ln (a few ulp; tested against `powf`); lanes
+/// with δ ≤ 0 give unspecified values.
 #[inline(always)]
-fn pow_10_9(delta: f64) -> f64 {
-    exp_fast(LINE_CONTACT_EXPONENT * ln_fast(delta))
+fn pow_10_9(delta: F) -> F {
+    lanes::exp_fast(splat(LINE_CONTACT_EXPONENT) * lanes::ln_fast(delta))
 }
 
 impl Model {
@@ -645,11 +657,11 @@ impl Model {
 
     /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller at the point just
     /// evaluated (see the module docs for the equations), then the cage Schur complement.
-    fn prepare(&mut self, g: f64, y: &[f64], motion: &RingMotion) {
+    fn prepare(&mut self, g: f64, motion: &RingMotion) {
         let c = self.c;
         let z = c.z;
-        let vel = &y[2 + z..2 + 2 * z];
         let r = &mut self.r;
+        let zp = r.vel.len();
         let [dx, dz] = motion.displacement_m;
         let [vx, vz] = motion.velocity_m_s;
         let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
@@ -658,141 +670,120 @@ impl Model {
         let cage = c.rows * c.inv_ic;
         let g2 = g * g;
         let secant = self.secant_jacobian;
-        let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
-        let (s_i, s_o) = (&r.slip_inner[..z], &r.slip_outer[..z]);
-        let (ni, no, fb) = (&r.q_inner[..z], &r.q_outer[..z], &r.fb[..z]);
-        let (mu_i, dmu_i, mu_o, dmu_o) = (&r.mu_i[..z], &r.dmu_i[..z], &r.mu_o[..z], &r.dmu_o[..z]);
-        let (nc, rho, inv_den, sgn, contact) = (
-            &r.nc[..z],
-            &r.rho[..z],
-            &r.inv_den[..z],
-            &r.sgn[..z],
-            &r.contact[..z],
-        );
-        let lin_dq = &r.lin_dq[..z];
-        let (p11, p12, p21, p22) = (
-            &mut r.p11[..z],
-            &mut r.p12[..z],
-            &mut r.p21[..z],
-            &mut r.p22[..z],
-        );
-        let (ga1, gb1) = (&mut r.ga1[..z], &mut r.gb1[..z]);
-        let (a_phi, a_v, a_w) = (&mut r.a_phi[..z], &mut r.a_v[..z], &mut r.a_w[..z]);
-        let (gk1, gk2, gk3) = (&mut r.gk1[..z], &mut r.gk2[..z], &mut r.gk3[..z]);
-        let (tli, tlo, tsi, tso) = (
-            &mut r.tc_load_i[..z],
-            &mut r.tc_load_o[..z],
-            &mut r.tc_slip_i[..z],
-            &mut r.tc_slip_o[..z],
-        );
-        let (tcs, tsn, tbv, tbs) = (
-            &mut r.tc_cos[..z],
-            &mut r.tc_sin[..z],
-            &mut r.tc_base_vel[..z],
-            &mut r.tc_base_spin[..z],
-        );
-        for j in 0..z {
-            let v = vel[j];
+        // Splatted constants; products of constants are formed in scalar first, exactly as the
+        // scalar expressions associate, so every lane repeats the scalar arithmetic.
+        let zero = splat(0.0);
+        let one = splat(1.0);
+        let (gv, g2v, gzv, gxv) = (splat(g), splat(g2), splat(gz), splat(gx));
+        let (dxv, dzv, vxv, vzv) = (splat(dx), splat(dz), splat(vx), splat(vz));
+        let (rm, rr, neg_rr) = (splat(r_m), splat(r_r), splat(-r_r));
+        let (frv, cagev) = (splat(fric), splat(cage));
+        let (kc, cc, drag) = (splat(c.k_c), splat(c.c_c), splat(c.roller_drag));
+        let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
+        let two_mass = splat(2.0 * c.mass);
+        let (slope0, tiny, vreg2) = (splat(c.mu_slope0), splat(1e-12), splat(c.v_reg2));
+        for i in (0..zp).step_by(LANES) {
+            let v = load(&r.vel, i);
+            let (mu_i, mu_o) = (load(&r.mu_i, i), load(&r.mu_o, i));
+            let inv_den = load(&r.inv_den, i);
             // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
             let (slope_i, slope_o, drho) = if secant {
-                let si = if s_i[j].abs() > 1e-12 {
-                    mu_i[j] / s_i[j]
-                } else {
-                    c.mu_slope0
-                };
-                let so = if s_o[j].abs() > 1e-12 {
-                    mu_o[j] / s_o[j]
-                } else {
-                    c.mu_slope0
-                };
-                (si, so, r_r * inv_den[j])
+                let (s_i, s_o) = (load(&r.slip_inner, i), load(&r.slip_outer, i));
+                (
+                    select(s_i.abs().simd_gt(tiny), mu_i / s_i, slope0),
+                    select(s_o.abs().simd_gt(tiny), mu_o / s_o, slope0),
+                    rr * inv_den,
+                )
             } else {
-                let d = inv_den[j];
-                (dmu_i[j], dmu_o[j], r_r * c.v_reg2 * d * d * d)
+                let d = inv_den;
+                (
+                    load(&r.dmu_i, i),
+                    load(&r.dmu_o, i),
+                    rr * vreg2 * d * d * d,
+                )
             };
-            let dfi_ds = slope_i * ni[j];
-            let dfo_ds = slope_o * no[j];
+            let dfi_ds = slope_i * load(&r.q_inner, i);
+            let dfo_ds = slope_o * load(&r.q_outer, i);
             // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
-            let dfb_dv = 2.0 * c.mass * v * r_m;
-            let outward = fb[j] >= 0.0;
-            let (dni_dv, dno_dv) = if outward {
-                (0.0, dfb_dv)
-            } else {
-                (-dfb_dv, 0.0)
-            };
-            let dfi_dv = mu_i[j] * dni_dv - r_m * dfi_ds;
-            let dfo_dv = mu_o[j] * dno_dv - r_m * dfo_ds;
-            let (dfi_dw, dfo_dw) = (r_r * dfi_ds, -r_r * dfo_ds);
-            let kc_eff = contact[j] * c.k_c;
-            let cc_eff = contact[j] * c.c_c;
-            let pf = fric * rho[j] * sgn[j]; // ∂(pocket friction torque)/∂N_c, with sign
-            let fn_ = fric * nc[j] * drho;
-            let a1 = -kc_eff * r_m * c.inv_m_rm;
-            let a2 = (dfi_dv + dfo_dv - (cc_eff + c.roller_drag) * r_m) * c.inv_m_rm;
-            let a3 = (dfi_dw + dfo_dw) * c.inv_m_rm;
-            let a4 = cc_eff * r_m * c.inv_m_rm;
-            let b1 = -pf * kc_eff * r_m * c.inv_ir;
-            let b2 = (r_r * (dfo_dv - dfi_dv) - pf * cc_eff * r_m) * c.inv_ir;
-            let b3 = (r_r * (dfo_dw - dfi_dw) - fn_) * c.inv_ir;
-            let b4 = (pf * cc_eff * r_m + fn_) * c.inv_ir;
-            let k1 = cage * kc_eff * r_m * (r_m + pf);
-            let k2 = cage * cc_eff * r_m * (r_m + pf);
-            let k3 = cage * fn_;
+            let dfb_dv = two_mass * v * rm;
+            let outward = load(&r.fb, i).simd_ge(zero);
+            let dni_dv = select(outward, zero, -dfb_dv);
+            let dno_dv = select(outward, dfb_dv, zero);
+            let dfi_dv = mu_i * dni_dv - rm * dfi_ds;
+            let dfo_dv = mu_o * dno_dv - rm * dfo_ds;
+            let (dfi_dw, dfo_dw) = (rr * dfi_ds, neg_rr * dfo_ds);
+            let contact = load(&r.contact, i);
+            let kc_eff = contact * kc;
+            let cc_eff = contact * cc;
+            let pf = frv * load(&r.rho, i) * load(&r.sgn, i); // ∂(pocket friction torque)/∂N_c, with sign
+            let fn_ = frv * load(&r.nc, i) * drho;
+            let a1 = -kc_eff * rm * inv_mrm;
+            let a2 = (dfi_dv + dfo_dv - (cc_eff + drag) * rm) * inv_mrm;
+            let a3 = (dfi_dw + dfo_dw) * inv_mrm;
+            let a4 = cc_eff * rm * inv_mrm;
+            let b1 = -pf * kc_eff * rm * inv_ir;
+            let b2 = (rr * (dfo_dv - dfi_dv) - pf * cc_eff * rm) * inv_ir;
+            let b3 = (rr * (dfo_dw - dfi_dw) - fn_) * inv_ir;
+            let b4 = (pf * cc_eff * rm + fn_) * inv_ir;
+            let k1 = cagev * kc_eff * rm * (rm + pf);
+            let k2 = cagev * cc_eff * rm * (rm + pf);
+            let k3 = cagev * fn_;
 
-            let m11 = 1.0 - g * a2 - g2 * a1;
-            let m12 = -g * a3;
-            let m21 = -g * b2 - g2 * b1;
-            let m22 = 1.0 - g * b3;
-            let inv_det = 1.0 / (m11 * m22 - m12 * m21);
-            let (q11, q12, q21, q22) =
-                (m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det);
-            let ev = g * a4 - g2 * a1;
-            let ew = g * b4 - g2 * b1;
+            let m11 = one - gv * a2 - g2v * a1;
+            let m12 = -gv * a3;
+            let m21 = -gv * b2 - g2v * b1;
+            let m22 = one - gv * b3;
+            let inv_det = one / (m11 * m22 - m12 * m21);
+            let (q11, q12, q21, q22) = (
+                m22 * inv_det,
+                -m12 * inv_det,
+                -m21 * inv_det,
+                m11 * inv_det,
+            );
+            let ev = gv * a4 - g2v * a1;
+            let ew = gv * b4 - g2v * b1;
             let av = q11 * ev + q12 * ew;
             let aw = q21 * ev + q22 * ew;
-            p11[j] = q11;
-            p12[j] = q12;
-            p21[j] = q21;
-            p22[j] = q22;
-            ga1[j] = g * a1;
-            gb1[j] = g * b1;
-            a_v[j] = av;
-            a_w[j] = aw;
-            a_phi[j] = g * av - g;
-            gk1[j] = g * k1;
-            gk2[j] = g * k2;
-            gk3[j] = g * k3;
-            tsi[j] = dfi_ds;
-            tso[j] = dfo_ds;
-        }
-        // ∂f/∂t, split into the roller moving through the load field at its orbital speed (the
-        // position dependence J leaves out; "base") and terms linear in the rates of the ring
-        // motion, applied by `refresh_time_derivative`.
-        for j in 0..z {
-            let v = vel[j];
-            let outward = fb[j] >= 0.0;
-            let dfi_ds = tsi[j];
-            let (cj, sj) = (cs[j], sn[j]);
-            let dq_pos = lin_dq[j] * (dz * cj - dx * sj) * v;
-            let dfb = (gz * cj - gx * sj) * v;
-            let (dni, dno) = if outward {
-                (dq_pos, dq_pos + dfb)
-            } else {
-                (dq_pos - dfb, dq_pos)
-            };
-            let dsi_pos = -(vx * cj + vz * sj) * v;
-            let dfi = mu_i[j] * dni + dfi_ds * dsi_pos;
-            let dfo = mu_o[j] * dno;
-            let dgrav = -(gx * cj + gz * sj) * v;
-            tli[j] = mu_i[j] * lin_dq[j];
-            tlo[j] = mu_o[j] * lin_dq[j];
-            tcs[j] = cj;
-            tsn[j] = sj;
-            tbv[j] = (dfi + dfo + dgrav) * c.inv_m_rm;
-            tbs[j] = r_r * (dfo - dfi) * c.inv_ir;
+            store(&mut r.p11, i, q11);
+            store(&mut r.p12, i, q12);
+            store(&mut r.p21, i, q21);
+            store(&mut r.p22, i, q22);
+            store(&mut r.ga1, i, gv * a1);
+            store(&mut r.gb1, i, gv * b1);
+            store(&mut r.a_v, i, av);
+            store(&mut r.a_w, i, aw);
+            store(&mut r.a_phi, i, gv * av - gv);
+            store(&mut r.gk1, i, gv * k1);
+            store(&mut r.gk2, i, gv * k2);
+            store(&mut r.gk3, i, gv * k3);
+
+            // ∂f/∂t, split into the roller moving through the load field at its orbital speed
+            // (the position dependence J leaves out; "base") and terms linear in the rates of
+            // the ring motion, applied by `refresh_time_derivative`.
+            let (cj, sj) = (load(&r.cos, i), load(&r.sin, i));
+            let lin_dq = load(&r.lin_dq, i);
+            let dq_pos = lin_dq * (dzv * cj - dxv * sj) * v;
+            let dfb = (gzv * cj - gxv * sj) * v;
+            let dni = select(outward, dq_pos, dq_pos - dfb);
+            let dno = select(outward, dq_pos + dfb, dq_pos);
+            let dsi_pos = -(vxv * cj + vzv * sj) * v;
+            let dfi = mu_i * dni + dfi_ds * dsi_pos;
+            let dfo = mu_o * dno;
+            let dgrav = -(gxv * cj + gzv * sj) * v;
+            store(&mut r.tc_load_i, i, mu_i * lin_dq);
+            store(&mut r.tc_load_o, i, mu_o * lin_dq);
+            store(&mut r.tc_slip_i, i, dfi_ds);
+            store(&mut r.tc_slip_o, i, dfo_ds);
+            store(&mut r.tc_cos, i, cj);
+            store(&mut r.tc_sin, i, sj);
+            store(&mut r.tc_base_vel, i, (dfi + dfo + dgrav) * inv_mrm);
+            store(&mut r.tc_base_spin, i, rr * (dfo - dfi) * inv_ir);
         }
         // Cage Schur complement 1 − γh·∂(cage acc.)/∂σ̇_c − Σ γh·κ_j·a_j, with
-        // γh·∂(cage acc.)/∂σ̇_c = −γh c_cd/I_c − Σ (gk2 + gk3) (reductions out of the loop above).
+        // γh·∂(cage acc.)/∂σ̇_c = −γh c_cd/I_c − Σ (gk2 + gk3); a scalar reduction in roller
+        // order.
+        let (gk1, gk2, gk3) = (&r.gk1[..z], &r.gk2[..z], &r.gk3[..z]);
+        let (a_phi, a_v, a_w) = (&r.a_phi[..z], &r.a_v[..z], &r.a_w[..z]);
         let mut schur = 1.0 + g * c.cage_drag * c.inv_ic;
         for j in 0..z {
             schur += gk2[j] + gk3[j] - (gk1[j] * a_phi[j] + gk2[j] * a_v[j] + gk3[j] * a_w[j]);
@@ -831,23 +822,31 @@ impl ros2::LinearlyImplicit for Model {
         let cc = self.ref_cos * cd - self.ref_sin * sd;
         let [dx, dz] = m.displacement_m;
 
+        // The rollers' state in padded lanes (the arrays are a whole number of vectors long;
+        // the padding lanes compute values nothing reads).
+        r.phi[..z].copy_from_slice(phi);
+        r.vel[..z].copy_from_slice(vel);
+        r.spin[..z].copy_from_slice(spin);
+        let zp = r.phi.len();
+
         // Pass 1 — azimuths σ_j = σ_c + 2πj/Z + φ_j by rotations, and radial approaches.
-        let mut large_offset = false;
         {
-            let (pc, ps) = (&r.pocket_cos[..z], &r.pocket_sin[..z]);
-            let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
-            for j in 0..z {
-                let cb = cc * pc[j] - sc * ps[j];
-                let sb = sc * pc[j] + cc * ps[j];
-                let (sf, cf) = sin_cos_series(phi[j]);
+            let (scv, ccv) = (splat(sc), splat(cc));
+            let (dxv, dzv, half_cl) = (splat(dx), splat(dz), splat(c.half_clearance));
+            for i in (0..zp).step_by(LANES) {
+                let (pc, ps) = (load(&r.pocket_cos, i), load(&r.pocket_sin, i));
+                let cb = ccv * pc - scv * ps;
+                let sb = scv * pc + ccv * ps;
+                let (sf, cf) = sin_cos_series(load(&r.phi, i));
                 let (cj, sj) = (cb * cf - sb * sf, sb * cf + cb * sf);
-                cs[j] = cj;
-                sn[j] = sj;
-                de[j] = dx * cj + dz * sj - c.half_clearance;
-                large_offset |= phi[j].abs() >= SMALL_ANGLE;
+                store(&mut r.cos, i, cj);
+                store(&mut r.sin, i, sj);
+                store(&mut r.delta, i, dxv * cj + dzv * sj - half_cl);
             }
-            if large_offset {
+            if phi.iter().any(|p| p.abs() >= SMALL_ANGLE) {
                 // Never in normal running (the pocket holds φ to ~10⁻³ rad): exact fallback.
+                let (pc, ps) = (&r.pocket_cos[..z], &r.pocket_sin[..z]);
+                let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
                 for j in 0..z {
                     let (s, co) = (sc * pc[j] + cc * ps[j], cc * pc[j] - sc * ps[j]);
                     let (sf, cf) = phi[j].sin_cos();
@@ -860,121 +859,111 @@ impl ros2::LinearlyImplicit for Model {
 
         // Pass 2 — elastic loads K_e δ^(10/9); in the second stage their expansion about the
         // prepared point, exact whenever a roller enters or leaves the load zone in between.
-        let mut max_approach = f64::NEG_INFINITY;
         {
-            let (de, q) = (&r.delta[..z], &mut r.q[..z]);
-            let (ld, lq, ldq) = (&mut r.lin_delta[..z], &mut r.lin_q[..z], &mut r.lin_dq[..z]);
-            for j in 0..z {
-                let d = de[j];
-                max_approach = max_approach.max(d);
-                let qj = if d <= 0.0 {
-                    0.0
-                } else if second && ld[j] > 0.0 {
-                    lq[j] + ldq[j] * (d - ld[j])
-                } else {
-                    c.k_e * pow_10_9(d)
-                };
-                q[j] = qj;
-                if prepare.is_some() {
-                    ld[j] = d;
-                    lq[j] = qj;
-                    ldq[j] = if d > 0.0 {
-                        LINE_CONTACT_EXPONENT * qj / d
+            let zero = splat(0.0);
+            let (k_e, n) = (splat(c.k_e), splat(LINE_CONTACT_EXPONENT));
+            for i in (0..zp).step_by(LANES) {
+                let d = load(&r.delta, i);
+                let loaded = d.simd_gt(zero);
+                let q = if second {
+                    let ld = load(&r.lin_delta, i);
+                    let expanded = ld.simd_gt(zero);
+                    let lin = load(&r.lin_q, i) + load(&r.lin_dq, i) * (d - ld);
+                    // The power only where a roller has entered the load zone since.
+                    let fresh = if (loaded & !expanded).any() {
+                        k_e * pow_10_9(d)
                     } else {
-                        0.0
+                        zero
                     };
+                    select(loaded, select(expanded, lin, fresh), zero)
+                } else {
+                    select(loaded, k_e * pow_10_9(d), zero)
+                };
+                store(&mut r.q, i, q);
+                if prepare.is_some() {
+                    store(&mut r.lin_delta, i, d);
+                    store(&mut r.lin_q, i, q);
+                    store(&mut r.lin_dq, i, select(loaded, n * q / d, zero));
                 }
             }
         }
+        let max_approach = r.delta[..z]
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, &d| m.max(d));
 
-        // Pass 3 — normal loads and slips; then the traction curve on each contact in its own
-        // small loop (vectorised), then pocket forces and the accelerations.
+        // Pass 3 — normal loads and slips, the traction curve at both contacts, pocket forces
+        // and the accelerations.
         {
+            let zero = splat(0.0);
             let [vx, vz] = m.velocity_m_s;
-            let wi_ri = m.inner_speed_rad_s * c.r_i;
-            let wo_ro = m.outer_speed_rad_s * c.r_o;
+            let (vxv, vzv) = (splat(vx), splat(vz));
+            let wi_ri = splat(m.inner_speed_rad_s * c.r_i);
+            let wo_ro = splat(m.outer_speed_rad_s * c.r_o);
+            let wo = splat(m.outer_speed_rad_s);
+            let om = splat(om_c);
             let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
-            let (r_m, r_r) = (c.r_m, c.r_r);
-            let (cs, sn, q) = (&r.cos[..z], &r.sin[..z], &r.q[..z]);
-            let (qi, qo, fbv) = (&mut r.q_inner[..z], &mut r.q_outer[..z], &mut r.fb[..z]);
-            let (sli, slo) = (&mut r.slip_inner[..z], &mut r.slip_outer[..z]);
-            for j in 0..z {
-                let (cj, sj) = (cs[j], sn[j]);
-                let v = vel[j];
-                let w = spin[j];
-                let fb = c.mass * v * v * r_m + gx * cj + gz * sj;
-                fbv[j] = fb;
-                qi[j] = q[j] + (-fb).max(0.0);
-                qo[j] = q[j] + fb.max(0.0);
-                sli[j] = wi_ri + vz * cj - vx * sj - v * r_m + w * r_r;
-                slo[j] = wo_ro - v * r_m - w * r_r;
-            }
-        }
-        {
+            let (gxv, gzv) = (splat(gx), splat(gz));
+            let (mass, rm, rr) = (splat(c.mass), splat(c.r_m), splat(c.r_r));
+            let neg_fric = splat(-(c.r_r * c.mu_c));
+            let (pocket_half, kc, cc) = (splat(c.pocket_half), splat(c.k_c), splat(c.c_c));
+            let (one, vreg2) = (splat(1.0), splat(c.v_reg2));
+            let neg_drag = splat(-c.roller_drag);
+            let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
             let traction = c.traction;
-            for (s, mu, dmu) in [
-                (&r.slip_inner, &mut r.mu_i, &mut r.dmu_i),
-                (&r.slip_outer, &mut r.mu_o, &mut r.dmu_o),
-            ] {
-                let (s, mu, dmu) = (&s[..z], &mut mu[..z], &mut dmu[..z]);
-                for j in 0..z {
-                    let (m, d) = traction.coefficient_and_slope(s[j]);
-                    mu[j] = m;
-                    dmu[j] = d;
-                }
-            }
-        }
-        {
-            let wo = m.outer_speed_rad_s;
-            let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
-            let (r_m, r_r) = (c.r_m, c.r_r);
-            let fric = r_r * c.mu_c;
-            let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
-            let (qi, qo, mui, muo) = (&r.q_inner[..z], &r.q_outer[..z], &r.mu_i[..z], &r.mu_o[..z]);
-            let (fin, fout, pk) = (&mut r.f_inner[..z], &mut r.f_outer[..z], &mut r.pocket[..z]);
-            let (ncv, rhov, idv, sgv, ctv) = (
-                &mut r.nc[..z],
-                &mut r.rho[..z],
-                &mut r.inv_den[..z],
-                &mut r.sgn[..z],
-                &mut r.contact[..z],
-            );
-            for j in 0..z {
-                let v = vel[j];
-                let w = spin[j];
-                let fi = mui[j] * qi[j];
-                let fo = muo[j] * qo[j];
+            for i in (0..zp).step_by(LANES) {
+                let (cj, sj, q) = (load(&r.cos, i), load(&r.sin, i), load(&r.q, i));
+                let (v, w, ph) = (load(&r.vel, i), load(&r.spin, i), load(&r.phi, i));
+                let fb = mass * v * v * rm + gxv * cj + gzv * sj;
+                let qi = q + (-fb).max(zero);
+                let qo = q + fb.max(zero);
+                let sli = wi_ri + vzv * cj - vxv * sj - v * rm + w * rr;
+                let slo = wo_ro - v * rm - w * rr;
+                let (mui, dmui) = traction.coefficient_and_slope_lanes(sli);
+                let (muo, dmuo) = traction.coefficient_and_slope_lanes(slo);
+                let fi = mui * qi;
+                let fo = muo * qo;
 
                 // Pocket contact (linear spring–damper beyond half the pocket clearance).
-                let u = r_m * phi[j];
-                let sgn = 1.0f64.copysign(u);
-                let pen = u.abs() - c.pocket_half;
-                let nc_raw = c.k_c * pen + c.c_c * sgn * r_m * (v - om_c);
-                let contact = if pen > 0.0 && nc_raw > 0.0 { 1.0 } else { 0.0 };
+                let u = rm * ph;
+                let sgn = one.copysign(u);
+                let pen = u.abs() - pocket_half;
+                let nc_raw = kc * pen + cc * sgn * rm * (v - om);
+                let contact = select(pen.simd_gt(zero) & nc_raw.simd_gt(zero), one, zero);
                 let nc = contact * nc_raw;
-                let rel = r_r * (w - om_c);
-                let inv_den = 1.0 / (rel * rel + c.v_reg2).sqrt();
+                let rel = rr * (w - om);
+                let inv_den = one / (rel * rel + vreg2).sqrt();
                 let rho = rel * inv_den;
                 let p = -sgn * nc;
-                let t_pf = -fric * nc * rho;
+                let t_pf = neg_fric * nc * rho;
 
-                let ft_grav = gz * cs[j] - gx * sn[j];
-                let f_drag = -c.roller_drag * r_m * (v - wo);
-                f_phi[j] = v - om_c;
-                f_vel[j] = (fi + fo + p + ft_grav + f_drag) * c.inv_m_rm;
-                f_spin[j] = (r_r * (fo - fi) + t_pf) * c.inv_ir;
+                let ft_grav = gzv * cj - gxv * sj;
+                let f_drag = neg_drag * rm * (v - wo);
+                store(&mut r.acc_phi, i, v - om);
+                store(&mut r.acc_vel, i, (fi + fo + p + ft_grav + f_drag) * inv_mrm);
+                store(&mut r.acc_spin, i, (rr * (fo - fi) + t_pf) * inv_ir);
 
-                fin[j] = fi;
-                fout[j] = fo;
-                pk[j] = p;
-                ncv[j] = nc;
-                rhov[j] = rho;
-                idv[j] = inv_den;
-                sgv[j] = sgn;
-                ctv[j] = contact;
+                store(&mut r.fb, i, fb);
+                store(&mut r.q_inner, i, qi);
+                store(&mut r.q_outer, i, qo);
+                store(&mut r.slip_inner, i, sli);
+                store(&mut r.slip_outer, i, slo);
+                store(&mut r.mu_i, i, mui);
+                store(&mut r.dmu_i, i, dmui);
+                store(&mut r.mu_o, i, muo);
+                store(&mut r.dmu_o, i, dmuo);
+                store(&mut r.f_inner, i, fi);
+                store(&mut r.f_outer, i, fo);
+                store(&mut r.pocket, i, p);
+                store(&mut r.nc, i, nc);
+                store(&mut r.rho, i, rho);
+                store(&mut r.inv_den, i, inv_den);
+                store(&mut r.sgn, i, sgn);
+                store(&mut r.contact, i, contact);
             }
+            f_phi.copy_from_slice(&r.acc_phi[..z]);
+            f_vel.copy_from_slice(&r.acc_vel[..z]);
+            f_spin.copy_from_slice(&r.acc_spin[..z]);
         }
-
         // Pass 4 — cage torque (scalar reduction); the ring resultants only where they are
         // outputs (not in the second stage, whose values are intermediate).
         {
@@ -1021,7 +1010,7 @@ impl ros2::LinearlyImplicit for Model {
             }
         }
         if let Some(g) = prepare {
-            self.prepare(g, y, &m);
+            self.prepare(g, &m);
         }
     }
 
@@ -1144,8 +1133,8 @@ impl RollerBearing {
         };
         let n = 2 + 3 * z;
         let mut model = Model::new(c);
-        model.r.pocket_cos = pocket_cos;
-        model.r.pocket_sin = pocket_sin;
+        model.r.pocket_cos[..z].copy_from_slice(&pocket_cos);
+        model.r.pocket_sin[..z].copy_from_slice(&pocket_sin);
         Ok(Self {
             model,
             state: vec![0.0; n],
@@ -1355,38 +1344,38 @@ impl RollerBearing {
 
     /// Inner-race normal load of each roller (one roller of a row), N.
     pub fn inner_loads_n(&self) -> &[f64] {
-        &self.model.r.q_inner
+        &self.model.r.q_inner[..self.model.c.z]
     }
 
     /// Outer-race normal load of each roller, N (inner load plus centrifugal force and the radial
     /// part of the weight).
     pub fn outer_loads_n(&self) -> &[f64] {
-        &self.model.r.q_outer
+        &self.model.r.q_outer[..self.model.c.z]
     }
 
     /// Traction force of the inner race on each roller along t (positive in the σ sense), N.
     pub fn inner_friction_n(&self) -> &[f64] {
-        &self.model.r.f_inner
+        &self.model.r.f_inner[..self.model.c.z]
     }
 
     /// Traction force of the outer race on each roller along t, N.
     pub fn outer_friction_n(&self) -> &[f64] {
-        &self.model.r.f_outer
+        &self.model.r.f_outer[..self.model.c.z]
     }
 
     /// Slip velocity at each inner contact, race surface minus roller surface along t, m/s.
     pub fn inner_slip_m_s(&self) -> &[f64] {
-        &self.model.r.slip_inner
+        &self.model.r.slip_inner[..self.model.c.z]
     }
 
     /// Slip velocity at each outer contact, race surface minus roller surface along t, m/s.
     pub fn outer_slip_m_s(&self) -> &[f64] {
-        &self.model.r.slip_outer
+        &self.model.r.slip_outer[..self.model.c.z]
     }
 
     /// Tangential pocket force on each roller (positive in the σ sense), N.
     pub fn pocket_forces_n(&self) -> &[f64] {
-        &self.model.r.pocket
+        &self.model.r.pocket[..self.model.c.z]
     }
 
     /// Orbital speed σ̇_j of each roller, rad/s.

@@ -9,6 +9,7 @@
 //! e^(−c|ΔV|) is even and continuous, which the linearly implicit roller step relies on.
 
 use crate::fast_math::exp_fast;
+use crate::lanes::{self, F, splat};
 use crate::{Error, Result};
 
 /// Traction coefficient as a function of the slip velocity, with its analytic derivative.
@@ -138,6 +139,18 @@ impl TractionCurve {
         let mu = (lin * e + self.d).copysign(slip_m_s);
         // Exactly zero slip: copysign keeps μ = ±0, which is 0 either way.
         let slope = (self.b - self.c * lin) * e;
+        (mu, slope)
+    }
+
+    /// [`TractionCurve::coefficient_and_slope`] for several slips at once (SIMD lanes), with the
+    /// scalar version's arithmetic in each lane.
+    #[inline(always)]
+    pub(crate) fn coefficient_and_slope_lanes(&self, slip_m_s: F) -> (F, F) {
+        let s = slip_m_s.abs();
+        let e = lanes::exp_fast(splat(-self.c) * s);
+        let lin = splat(self.a) + splat(self.b) * s;
+        let mu = (lin * e + splat(self.d)).copysign(slip_m_s);
+        let slope = (splat(self.b) - splat(self.c) * lin) * e;
         (mu, slope)
     }
 
