@@ -8,28 +8,179 @@
 //! stay scalar loops in roller order. The bearing model gives the same bits as its scalar form
 //! on every x86-64 (tested in `fast_math` and `bearing::dynamics`).
 
-#[cfg(target_feature = "avx")]
-mod width {
-    pub(crate) type F = wide::f64x4;
-    pub(crate) type U = wide::u64x4;
-}
-#[cfg(not(target_feature = "avx"))]
-mod width {
-    pub(crate) type F = wide::f64x2;
-    pub(crate) type U = wide::u64x2;
-}
-pub(crate) use width::{F, U};
+/// Four f64 lanes. The operations are written lane by lane on plain arrays: the compiler turns
+/// them into two SSE2 instructions each in the baseline build, and into one AVX instruction in
+/// the kernels compiled for AVX2 (`multiversion`, chosen at run time).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub(crate) struct F(pub(crate) [f64; LANES]);
+
+/// Four u64 lanes (bit patterns of [`F`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub(crate) struct U(pub(crate) [u64; LANES]);
+
+/// Four lane masks: all ones (true) or all zeros (false), as the comparisons give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub(crate) struct Mask(pub(crate) [u64; LANES]);
 
 /// Rollers per vector.
-pub(crate) const LANES: usize = std::mem::size_of::<F>() / std::mem::size_of::<f64>();
+pub(crate) const LANES: usize = 4;
 
-/// The widest lane count of any build. Per-roller arrays are padded to a multiple of it, so
-/// every build reads and writes whole vectors.
-pub(crate) const MAX_LANES: usize = 4;
-
-/// Length of a per-roller array for `z` rollers: z rounded up to a multiple of [`MAX_LANES`].
+/// Length of a per-roller array for `z` rollers: z rounded up to whole vectors.
 pub(crate) fn padded_len(z: usize) -> usize {
-    z.div_ceil(MAX_LANES) * MAX_LANES
+    z.div_ceil(LANES) * LANES
+}
+
+/// Lane-wise map of one or two arrays (written out, so nothing depends on the optimiser seeing
+/// through a closure).
+macro_rules! lanewise {
+    (|$a:ident| $e:expr) => {
+        [
+            { let $a = 0; $e },
+            { let $a = 1; $e },
+            { let $a = 2; $e },
+            { let $a = 3; $e },
+        ]
+    };
+}
+
+macro_rules! binary_op {
+    ($t:ident, $trait:ident, $method:ident, $op:tt) => {
+        impl std::ops::$trait for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn $method(self, rhs: $t) -> $t {
+                $t(lanewise!(|l| self.0[l] $op rhs.0[l]))
+            }
+        }
+    };
+}
+binary_op!(F, Add, add, +);
+binary_op!(F, Sub, sub, -);
+binary_op!(F, Mul, mul, *);
+binary_op!(F, Div, div, /);
+binary_op!(U, Add, add, +);
+binary_op!(U, BitAnd, bitand, &);
+binary_op!(U, BitOr, bitor, |);
+binary_op!(Mask, BitAnd, bitand, &);
+
+impl std::ops::Sub for U {
+    type Output = U;
+    #[inline(always)]
+    fn sub(self, rhs: U) -> U {
+        U(lanewise!(|l| self.0[l].wrapping_sub(rhs.0[l])))
+    }
+}
+
+impl std::ops::Neg for F {
+    type Output = F;
+    #[inline(always)]
+    fn neg(self) -> F {
+        F(lanewise!(|l| -self.0[l]))
+    }
+}
+
+impl std::ops::Not for Mask {
+    type Output = Mask;
+    #[inline(always)]
+    fn not(self) -> Mask {
+        Mask(lanewise!(|l| !self.0[l]))
+    }
+}
+
+impl std::ops::Shl<u32> for U {
+    type Output = U;
+    #[inline(always)]
+    fn shl(self, n: u32) -> U {
+        U(lanewise!(|l| self.0[l] << n))
+    }
+}
+
+impl std::ops::Shr<u32> for U {
+    type Output = U;
+    #[inline(always)]
+    fn shr(self, n: u32) -> U {
+        U(lanewise!(|l| self.0[l] >> n))
+    }
+}
+
+#[inline(always)]
+fn mask(b: bool) -> u64 {
+    if b { u64::MAX } else { 0 }
+}
+
+impl F {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub(crate) fn splat(x: f64) -> F {
+        F([x; LANES])
+    }
+    #[inline(always)]
+    pub(crate) fn to_array(self) -> [f64; LANES] {
+        self.0
+    }
+    #[inline(always)]
+    pub(crate) fn to_bits(self) -> U {
+        U(lanewise!(|l| self.0[l].to_bits()))
+    }
+    #[inline(always)]
+    pub(crate) fn from_bits(u: U) -> F {
+        F(lanewise!(|l| f64::from_bits(u.0[l])))
+    }
+    #[inline(always)]
+    pub(crate) fn abs(self) -> F {
+        F(lanewise!(|l| self.0[l].abs()))
+    }
+    #[inline(always)]
+    pub(crate) fn sqrt(self) -> F {
+        F(lanewise!(|l| self.0[l].sqrt()))
+    }
+    /// `self` with the sign of `sign`, lane by lane.
+    #[inline(always)]
+    pub(crate) fn copysign(self, sign: F) -> F {
+        F(lanewise!(|l| self.0[l].copysign(sign.0[l])))
+    }
+    /// Lane-wise `if self > rhs { self } else { rhs }`: f64::max for numbers. (A NaN in `self`
+    /// gives `rhs`; the kernels never see one in a result that is used: a non-finite state
+    /// stops the run.)
+    #[inline(always)]
+    pub(crate) fn max(self, rhs: F) -> F {
+        F(lanewise!(|l| if self.0[l] > rhs.0[l] { self.0[l] } else { rhs.0[l] }))
+    }
+    /// Lane-wise `if self < rhs { self } else { rhs }` (see [`F::max`]).
+    #[inline(always)]
+    pub(crate) fn min(self, rhs: F) -> F {
+        F(lanewise!(|l| if self.0[l] < rhs.0[l] { self.0[l] } else { rhs.0[l] }))
+    }
+    #[inline(always)]
+    pub(crate) fn simd_gt(self, rhs: F) -> Mask {
+        Mask(lanewise!(|l| mask(self.0[l] > rhs.0[l])))
+    }
+    #[inline(always)]
+    pub(crate) fn simd_ge(self, rhs: F) -> Mask {
+        Mask(lanewise!(|l| mask(self.0[l] >= rhs.0[l])))
+    }
+    #[inline(always)]
+    pub(crate) fn simd_lt(self, rhs: F) -> Mask {
+        Mask(lanewise!(|l| mask(self.0[l] < rhs.0[l])))
+    }
+}
+
+impl U {
+    #[inline(always)]
+    pub(crate) fn splat(x: u64) -> U {
+        U([x; LANES])
+    }
+}
+
+impl Mask {
+    /// Whether any lane is true.
+    #[inline(always)]
+    pub(crate) fn any(self) -> bool {
+        (self.0[0] | self.0[1] | self.0[2] | self.0[3]) != 0
+    }
 }
 
 /// The vector at `s[i..i + LANES]`.
@@ -37,13 +188,13 @@ pub(crate) fn padded_len(z: usize) -> usize {
 pub(crate) fn load(s: &[f64], i: usize) -> F {
     let mut a = [0.0; LANES];
     a.copy_from_slice(&s[i..i + LANES]);
-    F::new(a)
+    F(a)
 }
 
 /// Writes `v` to `s[i..i + LANES]`.
 #[inline(always)]
 pub(crate) fn store(s: &mut [f64], i: usize, v: F) {
-    s[i..i + LANES].copy_from_slice(&v.to_array());
+    s[i..i + LANES].copy_from_slice(&v.0);
 }
 
 /// A vector with every lane `x`.
@@ -52,11 +203,10 @@ pub(crate) fn splat(x: f64) -> F {
     F::splat(x)
 }
 
-/// Lane-wise `if mask { a } else { b }` (mask lanes all ones or all zeros, as the comparisons
-/// give).
+/// Lane-wise `if mask { a } else { b }`.
 #[inline(always)]
-pub(crate) fn select(mask: F, a: F, b: F) -> F {
-    mask.select(a, b)
+pub(crate) fn select(m: Mask, a: F, b: F) -> F {
+    F::from_bits(U(lanewise!(|l| (m.0[l] & a.0[l].to_bits()) | (!m.0[l] & b.0[l].to_bits()))))
 }
 
 /// e^x lane by lane: the operations of [`crate::fast_math::exp_fast`], in its order.
@@ -133,7 +283,7 @@ mod tests {
             .flat_map(|c| {
                 let mut a = [1.0; LANES];
                 a[..c.len()].copy_from_slice(c);
-                f(F::new(a)).to_array()[..c.len()].to_vec()
+                f(F(a)).to_array()[..c.len()].to_vec()
             })
             .collect()
     }

@@ -89,6 +89,7 @@
 use super::geometry::BearingGeometry;
 use super::traction::TractionCurve;
 use crate::lanes::{self, F, LANES, load, select, splat, store};
+use multiversion::multiversion;
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -660,125 +661,8 @@ impl Model {
     fn prepare(&mut self, g: f64, motion: &RingMotion) {
         let c = self.c;
         let z = c.z;
-        let r = &mut self.r;
-        let zp = r.vel.len();
-        let [dx, dz] = motion.displacement_m;
-        let [vx, vz] = motion.velocity_m_s;
-        let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
-        let (r_m, r_r) = (c.r_m, c.r_r);
-        let fric = r_r * c.mu_c;
-        let cage = c.rows * c.inv_ic;
-        let g2 = g * g;
-        let secant = self.secant_jacobian;
-        // Splatted constants; products of constants are formed in scalar first, exactly as the
-        // scalar expressions associate, so every lane repeats the scalar arithmetic.
-        let zero = splat(0.0);
-        let one = splat(1.0);
-        let (gv, g2v, gzv, gxv) = (splat(g), splat(g2), splat(gz), splat(gx));
-        let (dxv, dzv, vxv, vzv) = (splat(dx), splat(dz), splat(vx), splat(vz));
-        let (rm, rr, neg_rr) = (splat(r_m), splat(r_r), splat(-r_r));
-        let (frv, cagev) = (splat(fric), splat(cage));
-        let (kc, cc, drag) = (splat(c.k_c), splat(c.c_c), splat(c.roller_drag));
-        let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
-        let two_mass = splat(2.0 * c.mass);
-        let (slope0, tiny, vreg2) = (splat(c.mu_slope0), splat(1e-12), splat(c.v_reg2));
-        for i in (0..zp).step_by(LANES) {
-            let v = load(&r.vel, i);
-            let (mu_i, mu_o) = (load(&r.mu_i, i), load(&r.mu_o, i));
-            let inv_den = load(&r.inv_den, i);
-            // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
-            let (slope_i, slope_o, drho) = if secant {
-                let (s_i, s_o) = (load(&r.slip_inner, i), load(&r.slip_outer, i));
-                (
-                    select(s_i.abs().simd_gt(tiny), mu_i / s_i, slope0),
-                    select(s_o.abs().simd_gt(tiny), mu_o / s_o, slope0),
-                    rr * inv_den,
-                )
-            } else {
-                let d = inv_den;
-                (
-                    load(&r.dmu_i, i),
-                    load(&r.dmu_o, i),
-                    rr * vreg2 * d * d * d,
-                )
-            };
-            let dfi_ds = slope_i * load(&r.q_inner, i);
-            let dfo_ds = slope_o * load(&r.q_outer, i);
-            // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
-            let dfb_dv = two_mass * v * rm;
-            let outward = load(&r.fb, i).simd_ge(zero);
-            let dni_dv = select(outward, zero, -dfb_dv);
-            let dno_dv = select(outward, dfb_dv, zero);
-            let dfi_dv = mu_i * dni_dv - rm * dfi_ds;
-            let dfo_dv = mu_o * dno_dv - rm * dfo_ds;
-            let (dfi_dw, dfo_dw) = (rr * dfi_ds, neg_rr * dfo_ds);
-            let contact = load(&r.contact, i);
-            let kc_eff = contact * kc;
-            let cc_eff = contact * cc;
-            let pf = frv * load(&r.rho, i) * load(&r.sgn, i); // ∂(pocket friction torque)/∂N_c, with sign
-            let fn_ = frv * load(&r.nc, i) * drho;
-            let a1 = -kc_eff * rm * inv_mrm;
-            let a2 = (dfi_dv + dfo_dv - (cc_eff + drag) * rm) * inv_mrm;
-            let a3 = (dfi_dw + dfo_dw) * inv_mrm;
-            let a4 = cc_eff * rm * inv_mrm;
-            let b1 = -pf * kc_eff * rm * inv_ir;
-            let b2 = (rr * (dfo_dv - dfi_dv) - pf * cc_eff * rm) * inv_ir;
-            let b3 = (rr * (dfo_dw - dfi_dw) - fn_) * inv_ir;
-            let b4 = (pf * cc_eff * rm + fn_) * inv_ir;
-            let k1 = cagev * kc_eff * rm * (rm + pf);
-            let k2 = cagev * cc_eff * rm * (rm + pf);
-            let k3 = cagev * fn_;
-
-            let m11 = one - gv * a2 - g2v * a1;
-            let m12 = -gv * a3;
-            let m21 = -gv * b2 - g2v * b1;
-            let m22 = one - gv * b3;
-            let inv_det = one / (m11 * m22 - m12 * m21);
-            let (q11, q12, q21, q22) = (
-                m22 * inv_det,
-                -m12 * inv_det,
-                -m21 * inv_det,
-                m11 * inv_det,
-            );
-            let ev = gv * a4 - g2v * a1;
-            let ew = gv * b4 - g2v * b1;
-            let av = q11 * ev + q12 * ew;
-            let aw = q21 * ev + q22 * ew;
-            store(&mut r.p11, i, q11);
-            store(&mut r.p12, i, q12);
-            store(&mut r.p21, i, q21);
-            store(&mut r.p22, i, q22);
-            store(&mut r.ga1, i, gv * a1);
-            store(&mut r.gb1, i, gv * b1);
-            store(&mut r.a_v, i, av);
-            store(&mut r.a_w, i, aw);
-            store(&mut r.a_phi, i, gv * av - gv);
-            store(&mut r.gk1, i, gv * k1);
-            store(&mut r.gk2, i, gv * k2);
-            store(&mut r.gk3, i, gv * k3);
-
-            // ∂f/∂t, split into the roller moving through the load field at its orbital speed
-            // (the position dependence J leaves out; "base") and terms linear in the rates of
-            // the ring motion, applied by `refresh_time_derivative`.
-            let (cj, sj) = (load(&r.cos, i), load(&r.sin, i));
-            let lin_dq = load(&r.lin_dq, i);
-            let dq_pos = lin_dq * (dzv * cj - dxv * sj) * v;
-            let dfb = (gzv * cj - gxv * sj) * v;
-            let dni = select(outward, dq_pos, dq_pos - dfb);
-            let dno = select(outward, dq_pos + dfb, dq_pos);
-            let dsi_pos = -(vxv * cj + vzv * sj) * v;
-            let dfi = mu_i * dni + dfi_ds * dsi_pos;
-            let dfo = mu_o * dno;
-            let dgrav = -(gxv * cj + gzv * sj) * v;
-            store(&mut r.tc_load_i, i, mu_i * lin_dq);
-            store(&mut r.tc_load_o, i, mu_o * lin_dq);
-            store(&mut r.tc_slip_i, i, dfi_ds);
-            store(&mut r.tc_slip_o, i, dfo_ds);
-            store(&mut r.tc_cos, i, cj);
-            store(&mut r.tc_sin, i, sj);
-            store(&mut r.tc_base_vel, i, (dfi + dfo + dgrav) * inv_mrm);
-            store(&mut r.tc_base_spin, i, rr * (dfo - dfi) * inv_ir);
-        }
+        prepare_rollers(&c, &mut self.r, g, motion, self.secant_jacobian);
+        let r = &self.r;
         // Cage Schur complement 1 − γh·∂(cage acc.)/∂σ̇_c − Σ γh·κ_j·a_j, with
         // γh·∂(cage acc.)/∂σ̇_c = −γh c_cd/I_c − Σ (gk2 + gk3); a scalar reduction in roller
         // order.
@@ -792,6 +676,287 @@ impl Model {
         self.schur = schur;
         if !self.defer_time_derivative {
             self.refresh_time_derivative();
+        }
+    }
+}
+
+/// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller in SIMD lanes (see
+/// `Model::prepare`): compiled for baseline x86-64 and for AVX2, chosen at run time; both give
+/// the same bits.
+#[multiversion(targets("x86_64+avx2"))]
+fn prepare_rollers(c: &Consts, r: &mut Rollers, g: f64, motion: &RingMotion, secant: bool) {
+    let zp = r.vel.len();
+    let [dx, dz] = motion.displacement_m;
+    let [vx, vz] = motion.velocity_m_s;
+    let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
+    let (r_m, r_r) = (c.r_m, c.r_r);
+    let fric = r_r * c.mu_c;
+    let cage = c.rows * c.inv_ic;
+    let g2 = g * g;
+    // Splatted constants; products of constants are formed in scalar first, exactly as the
+    // scalar expressions associate, so every lane repeats the scalar arithmetic.
+    let zero = splat(0.0);
+    let one = splat(1.0);
+    let (gv, g2v, gzv, gxv) = (splat(g), splat(g2), splat(gz), splat(gx));
+    let (dxv, dzv, vxv, vzv) = (splat(dx), splat(dz), splat(vx), splat(vz));
+    let (rm, rr, neg_rr) = (splat(r_m), splat(r_r), splat(-r_r));
+    let (frv, cagev) = (splat(fric), splat(cage));
+    let (kc, cc, drag) = (splat(c.k_c), splat(c.c_c), splat(c.roller_drag));
+    let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
+    let two_mass = splat(2.0 * c.mass);
+    let (slope0, tiny, vreg2) = (splat(c.mu_slope0), splat(1e-12), splat(c.v_reg2));
+    for i in (0..zp).step_by(LANES) {
+        let v = load(&r.vel, i);
+        let (mu_i, mu_o) = (load(&r.mu_i, i), load(&r.mu_o, i));
+        let inv_den = load(&r.inv_den, i);
+        // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
+        let (slope_i, slope_o, drho) = if secant {
+            let (s_i, s_o) = (load(&r.slip_inner, i), load(&r.slip_outer, i));
+            (
+                select(s_i.abs().simd_gt(tiny), mu_i / s_i, slope0),
+                select(s_o.abs().simd_gt(tiny), mu_o / s_o, slope0),
+                rr * inv_den,
+            )
+        } else {
+            let d = inv_den;
+            (
+                load(&r.dmu_i, i),
+                load(&r.dmu_o, i),
+                rr * vreg2 * d * d * d,
+            )
+        };
+        let dfi_ds = slope_i * load(&r.q_inner, i);
+        let dfo_ds = slope_o * load(&r.q_outer, i);
+        // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
+        let dfb_dv = two_mass * v * rm;
+        let outward = load(&r.fb, i).simd_ge(zero);
+        let dni_dv = select(outward, zero, -dfb_dv);
+        let dno_dv = select(outward, dfb_dv, zero);
+        let dfi_dv = mu_i * dni_dv - rm * dfi_ds;
+        let dfo_dv = mu_o * dno_dv - rm * dfo_ds;
+        let (dfi_dw, dfo_dw) = (rr * dfi_ds, neg_rr * dfo_ds);
+        let contact = load(&r.contact, i);
+        let kc_eff = contact * kc;
+        let cc_eff = contact * cc;
+        let pf = frv * load(&r.rho, i) * load(&r.sgn, i); // ∂(pocket friction torque)/∂N_c, with sign
+        let fn_ = frv * load(&r.nc, i) * drho;
+        let a1 = -kc_eff * rm * inv_mrm;
+        let a2 = (dfi_dv + dfo_dv - (cc_eff + drag) * rm) * inv_mrm;
+        let a3 = (dfi_dw + dfo_dw) * inv_mrm;
+        let a4 = cc_eff * rm * inv_mrm;
+        let b1 = -pf * kc_eff * rm * inv_ir;
+        let b2 = (rr * (dfo_dv - dfi_dv) - pf * cc_eff * rm) * inv_ir;
+        let b3 = (rr * (dfo_dw - dfi_dw) - fn_) * inv_ir;
+        let b4 = (pf * cc_eff * rm + fn_) * inv_ir;
+        let k1 = cagev * kc_eff * rm * (rm + pf);
+        let k2 = cagev * cc_eff * rm * (rm + pf);
+        let k3 = cagev * fn_;
+
+        let m11 = one - gv * a2 - g2v * a1;
+        let m12 = -gv * a3;
+        let m21 = -gv * b2 - g2v * b1;
+        let m22 = one - gv * b3;
+        let inv_det = one / (m11 * m22 - m12 * m21);
+        let (q11, q12, q21, q22) = (
+            m22 * inv_det,
+            -m12 * inv_det,
+            -m21 * inv_det,
+            m11 * inv_det,
+        );
+        let ev = gv * a4 - g2v * a1;
+        let ew = gv * b4 - g2v * b1;
+        let av = q11 * ev + q12 * ew;
+        let aw = q21 * ev + q22 * ew;
+        store(&mut r.p11, i, q11);
+        store(&mut r.p12, i, q12);
+        store(&mut r.p21, i, q21);
+        store(&mut r.p22, i, q22);
+        store(&mut r.ga1, i, gv * a1);
+        store(&mut r.gb1, i, gv * b1);
+        store(&mut r.a_v, i, av);
+        store(&mut r.a_w, i, aw);
+        store(&mut r.a_phi, i, gv * av - gv);
+        store(&mut r.gk1, i, gv * k1);
+        store(&mut r.gk2, i, gv * k2);
+        store(&mut r.gk3, i, gv * k3);
+
+        // ∂f/∂t, split into the roller moving through the load field at its orbital speed
+        // (the position dependence J leaves out; "base") and terms linear in the rates of
+        // the ring motion, applied by `refresh_time_derivative`.
+        let (cj, sj) = (load(&r.cos, i), load(&r.sin, i));
+        let lin_dq = load(&r.lin_dq, i);
+        let dq_pos = lin_dq * (dzv * cj - dxv * sj) * v;
+        let dfb = (gzv * cj - gxv * sj) * v;
+        let dni = select(outward, dq_pos, dq_pos - dfb);
+        let dno = select(outward, dq_pos + dfb, dq_pos);
+        let dsi_pos = -(vxv * cj + vzv * sj) * v;
+        let dfi = mu_i * dni + dfi_ds * dsi_pos;
+        let dfo = mu_o * dno;
+        let dgrav = -(gxv * cj + gzv * sj) * v;
+        store(&mut r.tc_load_i, i, mu_i * lin_dq);
+        store(&mut r.tc_load_o, i, mu_o * lin_dq);
+        store(&mut r.tc_slip_i, i, dfi_ds);
+        store(&mut r.tc_slip_o, i, dfo_ds);
+        store(&mut r.tc_cos, i, cj);
+        store(&mut r.tc_sin, i, sj);
+        store(&mut r.tc_base_vel, i, (dfi + dfo + dgrav) * inv_mrm);
+        store(&mut r.tc_base_spin, i, rr * (dfo - dfi) * inv_ir);
+    }
+}
+
+/// What the lane kernel of an evaluation needs besides the constants and the arrays.
+struct EvalPoint<'a> {
+    /// Roller offsets in their pockets, rad (Z values, not padded).
+    phi: &'a [f64],
+    /// sin and cos of the cage angle.
+    sin_cage: f64,
+    cos_cage: f64,
+    /// Cage speed, rad/s.
+    cage_speed: f64,
+    motion: RingMotion,
+    /// Second ROS2 stage (loads expanded about the prepared point).
+    second: bool,
+    /// Store the expansion point of the loads for the coming second stage.
+    prepare: bool,
+}
+
+/// Passes 1–3 of an evaluation over all rollers in SIMD lanes (see [`Model`]'s `eval`): compiled
+/// for baseline x86-64 and for AVX2, chosen at run time; both give the same bits.
+#[multiversion(targets("x86_64+avx2"))]
+fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint) {
+    let z = c.z;
+    let zp = r.phi.len();
+    let phi = &p.phi[..z];
+    let (sc, cc, om_c, second) = (p.sin_cage, p.cos_cage, p.cage_speed, p.second);
+    let prepare = p.prepare;
+    let m = &p.motion;
+    let [dx, dz] = m.displacement_m;
+    // Pass 1 — azimuths σ_j = σ_c + 2πj/Z + φ_j by rotations, and radial approaches.
+    {
+        let (scv, ccv) = (splat(sc), splat(cc));
+        let (dxv, dzv, half_cl) = (splat(dx), splat(dz), splat(c.half_clearance));
+        for i in (0..zp).step_by(LANES) {
+            let (pc, ps) = (load(&r.pocket_cos, i), load(&r.pocket_sin, i));
+            let cb = ccv * pc - scv * ps;
+            let sb = scv * pc + ccv * ps;
+            let (sf, cf) = sin_cos_series(load(&r.phi, i));
+            let (cj, sj) = (cb * cf - sb * sf, sb * cf + cb * sf);
+            store(&mut r.cos, i, cj);
+            store(&mut r.sin, i, sj);
+            store(&mut r.delta, i, dxv * cj + dzv * sj - half_cl);
+        }
+        if phi.iter().any(|p| p.abs() >= SMALL_ANGLE) {
+            // Never in normal running (the pocket holds φ to ~10⁻³ rad): exact fallback.
+            let (pc, ps) = (&r.pocket_cos[..z], &r.pocket_sin[..z]);
+            let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
+            for j in 0..z {
+                let (s, co) = (sc * pc[j] + cc * ps[j], cc * pc[j] - sc * ps[j]);
+                let (sf, cf) = phi[j].sin_cos();
+                cs[j] = co * cf - s * sf;
+                sn[j] = s * cf + co * sf;
+                de[j] = dx * cs[j] + dz * sn[j] - c.half_clearance;
+            }
+        }
+    }
+
+    // Pass 2 — elastic loads K_e δ^(10/9); in the second stage their expansion about the
+    // prepared point, exact whenever a roller enters or leaves the load zone in between.
+    {
+        let zero = splat(0.0);
+        let (k_e, n) = (splat(c.k_e), splat(LINE_CONTACT_EXPONENT));
+        for i in (0..zp).step_by(LANES) {
+            let d = load(&r.delta, i);
+            let loaded = d.simd_gt(zero);
+            let q = if second {
+                let ld = load(&r.lin_delta, i);
+                let expanded = ld.simd_gt(zero);
+                let lin = load(&r.lin_q, i) + load(&r.lin_dq, i) * (d - ld);
+                // The power only where a roller has entered the load zone since.
+                let fresh = if (loaded & !expanded).any() {
+                    k_e * pow_10_9(d)
+                } else {
+                    zero
+                };
+                select(loaded, select(expanded, lin, fresh), zero)
+            } else {
+                select(loaded, k_e * pow_10_9(d), zero)
+            };
+            store(&mut r.q, i, q);
+            if prepare {
+                store(&mut r.lin_delta, i, d);
+                store(&mut r.lin_q, i, q);
+                store(&mut r.lin_dq, i, select(loaded, n * q / d, zero));
+            }
+        }
+    }
+    // Pass 3 — normal loads and slips, the traction curve at both contacts, pocket forces
+    // and the accelerations.
+    {
+        let zero = splat(0.0);
+        let [vx, vz] = m.velocity_m_s;
+        let (vxv, vzv) = (splat(vx), splat(vz));
+        let wi_ri = splat(m.inner_speed_rad_s * c.r_i);
+        let wo_ro = splat(m.outer_speed_rad_s * c.r_o);
+        let wo = splat(m.outer_speed_rad_s);
+        let om = splat(om_c);
+        let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
+        let (gxv, gzv) = (splat(gx), splat(gz));
+        let (mass, rm, rr) = (splat(c.mass), splat(c.r_m), splat(c.r_r));
+        let neg_fric = splat(-(c.r_r * c.mu_c));
+        let (pocket_half, kc, cc) = (splat(c.pocket_half), splat(c.k_c), splat(c.c_c));
+        let (one, vreg2) = (splat(1.0), splat(c.v_reg2));
+        let neg_drag = splat(-c.roller_drag);
+        let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
+        let traction = c.traction;
+        for i in (0..zp).step_by(LANES) {
+            let (cj, sj, q) = (load(&r.cos, i), load(&r.sin, i), load(&r.q, i));
+            let (v, w, ph) = (load(&r.vel, i), load(&r.spin, i), load(&r.phi, i));
+            let fb = mass * v * v * rm + gxv * cj + gzv * sj;
+            let qi = q + (-fb).max(zero);
+            let qo = q + fb.max(zero);
+            let sli = wi_ri + vzv * cj - vxv * sj - v * rm + w * rr;
+            let slo = wo_ro - v * rm - w * rr;
+            let (mui, dmui) = traction.coefficient_and_slope_lanes(sli);
+            let (muo, dmuo) = traction.coefficient_and_slope_lanes(slo);
+            let fi = mui * qi;
+            let fo = muo * qo;
+
+            // Pocket contact (linear spring–damper beyond half the pocket clearance).
+            let u = rm * ph;
+            let sgn = one.copysign(u);
+            let pen = u.abs() - pocket_half;
+            let nc_raw = kc * pen + cc * sgn * rm * (v - om);
+            let contact = select(pen.simd_gt(zero) & nc_raw.simd_gt(zero), one, zero);
+            let nc = contact * nc_raw;
+            let rel = rr * (w - om);
+            let inv_den = one / (rel * rel + vreg2).sqrt();
+            let rho = rel * inv_den;
+            let p = -sgn * nc;
+            let t_pf = neg_fric * nc * rho;
+
+            let ft_grav = gzv * cj - gxv * sj;
+            let f_drag = neg_drag * rm * (v - wo);
+            store(&mut r.acc_phi, i, v - om);
+            store(&mut r.acc_vel, i, (fi + fo + p + ft_grav + f_drag) * inv_mrm);
+            store(&mut r.acc_spin, i, (rr * (fo - fi) + t_pf) * inv_ir);
+
+            store(&mut r.fb, i, fb);
+            store(&mut r.q_inner, i, qi);
+            store(&mut r.q_outer, i, qo);
+            store(&mut r.slip_inner, i, sli);
+            store(&mut r.slip_outer, i, slo);
+            store(&mut r.mu_i, i, mui);
+            store(&mut r.dmu_i, i, dmui);
+            store(&mut r.mu_o, i, muo);
+            store(&mut r.dmu_o, i, dmuo);
+            store(&mut r.f_inner, i, fi);
+            store(&mut r.f_outer, i, fo);
+            store(&mut r.pocket, i, p);
+            store(&mut r.nc, i, nc);
+            store(&mut r.rho, i, rho);
+            store(&mut r.inv_den, i, inv_den);
+            store(&mut r.sgn, i, sgn);
+            store(&mut r.contact, i, contact);
         }
     }
 }
@@ -820,150 +985,34 @@ impl ros2::LinearlyImplicit for Model {
         let (sd, cd) = sin_cos_small(y[0] - self.ref_angle);
         let sc = self.ref_sin * cd + self.ref_cos * sd;
         let cc = self.ref_cos * cd - self.ref_sin * sd;
-        let [dx, dz] = m.displacement_m;
 
         // The rollers' state in padded lanes (the arrays are a whole number of vectors long;
         // the padding lanes compute values nothing reads).
         r.phi[..z].copy_from_slice(phi);
         r.vel[..z].copy_from_slice(vel);
         r.spin[..z].copy_from_slice(spin);
-        let zp = r.phi.len();
 
-        // Pass 1 — azimuths σ_j = σ_c + 2πj/Z + φ_j by rotations, and radial approaches.
-        {
-            let (scv, ccv) = (splat(sc), splat(cc));
-            let (dxv, dzv, half_cl) = (splat(dx), splat(dz), splat(c.half_clearance));
-            for i in (0..zp).step_by(LANES) {
-                let (pc, ps) = (load(&r.pocket_cos, i), load(&r.pocket_sin, i));
-                let cb = ccv * pc - scv * ps;
-                let sb = scv * pc + ccv * ps;
-                let (sf, cf) = sin_cos_series(load(&r.phi, i));
-                let (cj, sj) = (cb * cf - sb * sf, sb * cf + cb * sf);
-                store(&mut r.cos, i, cj);
-                store(&mut r.sin, i, sj);
-                store(&mut r.delta, i, dxv * cj + dzv * sj - half_cl);
-            }
-            if phi.iter().any(|p| p.abs() >= SMALL_ANGLE) {
-                // Never in normal running (the pocket holds φ to ~10⁻³ rad): exact fallback.
-                let (pc, ps) = (&r.pocket_cos[..z], &r.pocket_sin[..z]);
-                let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
-                for j in 0..z {
-                    let (s, co) = (sc * pc[j] + cc * ps[j], cc * pc[j] - sc * ps[j]);
-                    let (sf, cf) = phi[j].sin_cos();
-                    cs[j] = co * cf - s * sf;
-                    sn[j] = s * cf + co * sf;
-                    de[j] = dx * cs[j] + dz * sn[j] - c.half_clearance;
-                }
-            }
-        }
-
-        // Pass 2 — elastic loads K_e δ^(10/9); in the second stage their expansion about the
-        // prepared point, exact whenever a roller enters or leaves the load zone in between.
-        {
-            let zero = splat(0.0);
-            let (k_e, n) = (splat(c.k_e), splat(LINE_CONTACT_EXPONENT));
-            for i in (0..zp).step_by(LANES) {
-                let d = load(&r.delta, i);
-                let loaded = d.simd_gt(zero);
-                let q = if second {
-                    let ld = load(&r.lin_delta, i);
-                    let expanded = ld.simd_gt(zero);
-                    let lin = load(&r.lin_q, i) + load(&r.lin_dq, i) * (d - ld);
-                    // The power only where a roller has entered the load zone since.
-                    let fresh = if (loaded & !expanded).any() {
-                        k_e * pow_10_9(d)
-                    } else {
-                        zero
-                    };
-                    select(loaded, select(expanded, lin, fresh), zero)
-                } else {
-                    select(loaded, k_e * pow_10_9(d), zero)
-                };
-                store(&mut r.q, i, q);
-                if prepare.is_some() {
-                    store(&mut r.lin_delta, i, d);
-                    store(&mut r.lin_q, i, q);
-                    store(&mut r.lin_dq, i, select(loaded, n * q / d, zero));
-                }
-            }
-        }
+        eval_rollers(
+            &c,
+            r,
+            &EvalPoint {
+                phi,
+                sin_cage: sc,
+                cos_cage: cc,
+                cage_speed: om_c,
+                motion: m,
+                second,
+                prepare: prepare.is_some(),
+            },
+        );
         let max_approach = r.delta[..z]
             .iter()
             .fold(f64::NEG_INFINITY, |m, &d| m.max(d));
 
-        // Pass 3 — normal loads and slips, the traction curve at both contacts, pocket forces
-        // and the accelerations.
-        {
-            let zero = splat(0.0);
-            let [vx, vz] = m.velocity_m_s;
-            let (vxv, vzv) = (splat(vx), splat(vz));
-            let wi_ri = splat(m.inner_speed_rad_s * c.r_i);
-            let wo_ro = splat(m.outer_speed_rad_s * c.r_o);
-            let wo = splat(m.outer_speed_rad_s);
-            let om = splat(om_c);
-            let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
-            let (gxv, gzv) = (splat(gx), splat(gz));
-            let (mass, rm, rr) = (splat(c.mass), splat(c.r_m), splat(c.r_r));
-            let neg_fric = splat(-(c.r_r * c.mu_c));
-            let (pocket_half, kc, cc) = (splat(c.pocket_half), splat(c.k_c), splat(c.c_c));
-            let (one, vreg2) = (splat(1.0), splat(c.v_reg2));
-            let neg_drag = splat(-c.roller_drag);
-            let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
-            let traction = c.traction;
-            for i in (0..zp).step_by(LANES) {
-                let (cj, sj, q) = (load(&r.cos, i), load(&r.sin, i), load(&r.q, i));
-                let (v, w, ph) = (load(&r.vel, i), load(&r.spin, i), load(&r.phi, i));
-                let fb = mass * v * v * rm + gxv * cj + gzv * sj;
-                let qi = q + (-fb).max(zero);
-                let qo = q + fb.max(zero);
-                let sli = wi_ri + vzv * cj - vxv * sj - v * rm + w * rr;
-                let slo = wo_ro - v * rm - w * rr;
-                let (mui, dmui) = traction.coefficient_and_slope_lanes(sli);
-                let (muo, dmuo) = traction.coefficient_and_slope_lanes(slo);
-                let fi = mui * qi;
-                let fo = muo * qo;
-
-                // Pocket contact (linear spring–damper beyond half the pocket clearance).
-                let u = rm * ph;
-                let sgn = one.copysign(u);
-                let pen = u.abs() - pocket_half;
-                let nc_raw = kc * pen + cc * sgn * rm * (v - om);
-                let contact = select(pen.simd_gt(zero) & nc_raw.simd_gt(zero), one, zero);
-                let nc = contact * nc_raw;
-                let rel = rr * (w - om);
-                let inv_den = one / (rel * rel + vreg2).sqrt();
-                let rho = rel * inv_den;
-                let p = -sgn * nc;
-                let t_pf = neg_fric * nc * rho;
-
-                let ft_grav = gzv * cj - gxv * sj;
-                let f_drag = neg_drag * rm * (v - wo);
-                store(&mut r.acc_phi, i, v - om);
-                store(&mut r.acc_vel, i, (fi + fo + p + ft_grav + f_drag) * inv_mrm);
-                store(&mut r.acc_spin, i, (rr * (fo - fi) + t_pf) * inv_ir);
-
-                store(&mut r.fb, i, fb);
-                store(&mut r.q_inner, i, qi);
-                store(&mut r.q_outer, i, qo);
-                store(&mut r.slip_inner, i, sli);
-                store(&mut r.slip_outer, i, slo);
-                store(&mut r.mu_i, i, mui);
-                store(&mut r.dmu_i, i, dmui);
-                store(&mut r.mu_o, i, muo);
-                store(&mut r.dmu_o, i, dmuo);
-                store(&mut r.f_inner, i, fi);
-                store(&mut r.f_outer, i, fo);
-                store(&mut r.pocket, i, p);
-                store(&mut r.nc, i, nc);
-                store(&mut r.rho, i, rho);
-                store(&mut r.inv_den, i, inv_den);
-                store(&mut r.sgn, i, sgn);
-                store(&mut r.contact, i, contact);
-            }
             f_phi.copy_from_slice(&r.acc_phi[..z]);
             f_vel.copy_from_slice(&r.acc_vel[..z]);
             f_spin.copy_from_slice(&r.acc_spin[..z]);
-        }
+
         // Pass 4 — cage torque (scalar reduction); the ring resultants only where they are
         // outputs (not in the second stage, whose values are intermediate).
         {
