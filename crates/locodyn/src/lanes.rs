@@ -197,6 +197,32 @@ pub(crate) fn store(s: &mut [f64], i: usize, v: F) {
     s[i..i + LANES].copy_from_slice(&v.0);
 }
 
+/// The vector at `s[i..]`, lanes beyond the end of `s` zero (for arrays that are not padded).
+#[inline(always)]
+pub(crate) fn load_padded(s: &[f64], i: usize) -> F {
+    if i + LANES <= s.len() {
+        load(s, i)
+    } else {
+        let mut a = [0.0; LANES];
+        for (a, &v) in a.iter_mut().zip(&s[i..]) {
+            *a = v;
+        }
+        F(a)
+    }
+}
+
+/// Writes the lanes of `v` that fall within `s`, from `s[i]` on.
+#[inline(always)]
+pub(crate) fn store_padded(s: &mut [f64], i: usize, v: F) {
+    if i + LANES <= s.len() {
+        store(s, i, v)
+    } else {
+        for (d, &v) in s[i..].iter_mut().zip(&v.0) {
+            *d = v;
+        }
+    }
+}
+
 /// A vector with every lane `x`.
 #[inline(always)]
 pub(crate) fn splat(x: f64) -> F {

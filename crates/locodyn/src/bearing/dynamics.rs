@@ -88,7 +88,7 @@
 
 use super::geometry::BearingGeometry;
 use super::traction::TractionCurve;
-use crate::lanes::{self, F, LANES, load, select, splat, store};
+use crate::lanes::{self, F, LANES, load, load_padded, select, splat, store, store_padded};
 use multiversion::multiversion;
 use crate::{Error, Result};
 use std::f64::consts::TAU;
@@ -463,9 +463,6 @@ macro_rules! roller_arrays {
 }
 
 roller_arrays! {
-    /// The rollers' state: offsets φ (rad), orbital speeds σ̇ (rad/s), spins ω_r (rad/s); and
-    /// their rates (rad/s, rad/s², rad/s²).
-    phi, vel, spin, acc_phi, acc_vel, acc_spin,
     /// cos and sin of the pocket angles 2πj/Z.
     pocket_cos, pocket_sin,
     /// Inner and outer normal loads N_i, N_o, N.
@@ -658,10 +655,10 @@ impl Model {
 
     /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller at the point just
     /// evaluated (see the module docs for the equations), then the cage Schur complement.
-    fn prepare(&mut self, g: f64, motion: &RingMotion) {
+    fn prepare(&mut self, g: f64, vel: &[f64], motion: &RingMotion) {
         let c = self.c;
         let z = c.z;
-        prepare_rollers(&c, &mut self.r, g, motion, self.secant_jacobian);
+        prepare_rollers(&c, &mut self.r, g, vel, motion, self.secant_jacobian);
         let r = &self.r;
         // Cage Schur complement 1 − γh·∂(cage acc.)/∂σ̇_c − Σ γh·κ_j·a_j, with
         // γh·∂(cage acc.)/∂σ̇_c = −γh c_cd/I_c − Σ (gk2 + gk3); a scalar reduction in roller
@@ -683,9 +680,16 @@ impl Model {
 /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller in SIMD lanes (see
 /// `Model::prepare`): compiled for baseline x86-64 and for AVX2, chosen at run time; both give
 /// the same bits.
-#[multiversion(targets("x86_64+avx2"))]
-fn prepare_rollers(c: &Consts, r: &mut Rollers, g: f64, motion: &RingMotion, secant: bool) {
-    let zp = r.vel.len();
+#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+fn prepare_rollers(
+    c: &Consts,
+    r: &mut Rollers,
+    g: f64,
+    vel: &[f64],
+    motion: &RingMotion,
+    secant: bool,
+) {
+    let zp = r.cos.len();
     let [dx, dz] = motion.displacement_m;
     let [vx, vz] = motion.velocity_m_s;
     let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
@@ -706,7 +710,7 @@ fn prepare_rollers(c: &Consts, r: &mut Rollers, g: f64, motion: &RingMotion, sec
     let two_mass = splat(2.0 * c.mass);
     let (slope0, tiny, vreg2) = (splat(c.mu_slope0), splat(1e-12), splat(c.v_reg2));
     for i in (0..zp).step_by(LANES) {
-        let v = load(&r.vel, i);
+        let v = load_padded(vel, i);
         let (mu_i, mu_o) = (load(&r.mu_i, i), load(&r.mu_o, i));
         let inv_den = load(&r.inv_den, i);
         // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
@@ -804,10 +808,57 @@ fn prepare_rollers(c: &Consts, r: &mut Rollers, g: f64, motion: &RingMotion, sec
     }
 }
 
+/// x ← W⁻¹x by block elimination (see [`Model`]'s `solve`): compiled for baseline x86-64 and
+/// for AVX2, chosen at run time; the reduction over rollers stays in roller order.
+#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+fn solve_rollers(r: &Rollers, z: usize, g: f64, schur: f64, x: &mut [f64]) {
+    let (head, rest) = x.split_at_mut(2);
+    let (xp, rest) = rest.split_at_mut(z);
+    let (xv, xw) = rest.split_at_mut(z);
+    let xw = &mut xw[..z];
+    let (p11, p12, p21, p22) = (&r.p11[..z], &r.p12[..z], &r.p21[..z], &r.p22[..z]);
+    let (ga1, gb1) = (&r.ga1[..z], &r.gb1[..z]);
+    let (a_phi, a_v, a_w) = (&r.a_phi[..z], &r.a_v[..z], &r.a_w[..z]);
+    let (gk1, gk2, gk3) = (&r.gk1[..z], &r.gk2[..z], &r.gk3[..z]);
+    // Forward: per-roller solution with the cage-speed unknown set to zero.
+    for j in 0..z {
+        let rv = xv[j] + ga1[j] * xp[j];
+        let rw = xw[j] + gb1[j] * xp[j];
+        let zv = p11[j] * rv + p12[j] * rw;
+        let zw = p21[j] * rv + p22[j] * rw;
+        xp[j] += g * zv;
+        xv[j] = zv;
+        xw[j] = zw;
+    }
+    let mut rhs_c = head[1];
+    for j in 0..z {
+        rhs_c += gk1[j] * xp[j] + gk2[j] * xv[j] + gk3[j] * xw[j];
+    }
+    let x_c = rhs_c / schur;
+    head[1] = x_c;
+    head[0] += g * x_c;
+    for j in 0..z {
+        xp[j] += a_phi[j] * x_c;
+        xv[j] += a_v[j] * x_c;
+        xw[j] += a_w[j] * x_c;
+    }
+}
+
+/// The rates the lane kernel of an evaluation writes (Z values each): dφ/dt (rad/s), σ̈ and
+/// ω̇_r (rad/s²).
+struct Rates<'a> {
+    phi: &'a mut [f64],
+    vel: &'a mut [f64],
+    spin: &'a mut [f64],
+}
+
 /// What the lane kernel of an evaluation needs besides the constants and the arrays.
 struct EvalPoint<'a> {
-    /// Roller offsets in their pockets, rad (Z values, not padded).
+    /// The rollers' state (Z values each, not padded): offsets in their pockets (rad), orbital
+    /// speeds (rad/s), spins (rad/s).
     phi: &'a [f64],
+    vel: &'a [f64],
+    spin: &'a [f64],
     /// sin and cos of the cage angle.
     sin_cage: f64,
     cos_cage: f64,
@@ -822,10 +873,10 @@ struct EvalPoint<'a> {
 
 /// Passes 1–3 of an evaluation over all rollers in SIMD lanes (see [`Model`]'s `eval`): compiled
 /// for baseline x86-64 and for AVX2, chosen at run time; both give the same bits.
-#[multiversion(targets("x86_64+avx2"))]
-fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint) {
+#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
     let z = c.z;
-    let zp = r.phi.len();
+    let zp = r.cos.len();
     let phi = &p.phi[..z];
     let (sc, cc, om_c, second) = (p.sin_cage, p.cos_cage, p.cage_speed, p.second);
     let prepare = p.prepare;
@@ -839,7 +890,7 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint) {
             let (pc, ps) = (load(&r.pocket_cos, i), load(&r.pocket_sin, i));
             let cb = ccv * pc - scv * ps;
             let sb = scv * pc + ccv * ps;
-            let (sf, cf) = sin_cos_series(load(&r.phi, i));
+            let (sf, cf) = sin_cos_series(load_padded(phi, i));
             let (cj, sj) = (cb * cf - sb * sf, sb * cf + cb * sf);
             store(&mut r.cos, i, cj);
             store(&mut r.sin, i, sj);
@@ -910,7 +961,8 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint) {
         let traction = c.traction;
         for i in (0..zp).step_by(LANES) {
             let (cj, sj, q) = (load(&r.cos, i), load(&r.sin, i), load(&r.q, i));
-            let (v, w, ph) = (load(&r.vel, i), load(&r.spin, i), load(&r.phi, i));
+            let (v, w) = (load_padded(p.vel, i), load_padded(p.spin, i));
+            let ph = load_padded(phi, i);
             let fb = mass * v * v * rm + gxv * cj + gzv * sj;
             let qi = q + (-fb).max(zero);
             let qo = q + fb.max(zero);
@@ -936,9 +988,9 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint) {
 
             let ft_grav = gzv * cj - gxv * sj;
             let f_drag = neg_drag * rm * (v - wo);
-            store(&mut r.acc_phi, i, v - om);
-            store(&mut r.acc_vel, i, (fi + fo + p + ft_grav + f_drag) * inv_mrm);
-            store(&mut r.acc_spin, i, (rr * (fo - fi) + t_pf) * inv_ir);
+            store_padded(out.phi, i, v - om);
+            store_padded(out.vel, i, (fi + fo + p + ft_grav + f_drag) * inv_mrm);
+            store_padded(out.spin, i, (rr * (fo - fi) + t_pf) * inv_ir);
 
             store(&mut r.fb, i, fb);
             store(&mut r.q_inner, i, qi);
@@ -986,17 +1038,13 @@ impl ros2::LinearlyImplicit for Model {
         let sc = self.ref_sin * cd + self.ref_cos * sd;
         let cc = self.ref_cos * cd - self.ref_sin * sd;
 
-        // The rollers' state in padded lanes (the arrays are a whole number of vectors long;
-        // the padding lanes compute values nothing reads).
-        r.phi[..z].copy_from_slice(phi);
-        r.vel[..z].copy_from_slice(vel);
-        r.spin[..z].copy_from_slice(spin);
-
         eval_rollers(
             &c,
             r,
             &EvalPoint {
                 phi,
+                vel,
+                spin,
                 sin_cage: sc,
                 cos_cage: cc,
                 cage_speed: om_c,
@@ -1004,14 +1052,15 @@ impl ros2::LinearlyImplicit for Model {
                 second,
                 prepare: prepare.is_some(),
             },
+            Rates {
+                phi: f_phi,
+                vel: f_vel,
+                spin: f_spin,
+            },
         );
         let max_approach = r.delta[..z]
             .iter()
             .fold(f64::NEG_INFINITY, |m, &d| m.max(d));
-
-            f_phi.copy_from_slice(&r.acc_phi[..z]);
-            f_vel.copy_from_slice(&r.acc_vel[..z]);
-            f_spin.copy_from_slice(&r.acc_spin[..z]);
 
         // Pass 4 — cage torque (scalar reduction); the ring resultants only where they are
         // outputs (not in the second stage, whose values are intermediate).
@@ -1059,7 +1108,7 @@ impl ros2::LinearlyImplicit for Model {
             }
         }
         if let Some(g) = prepare {
-            self.prepare(g, &m);
+            self.prepare(g, vel, &m);
         }
     }
 
@@ -1075,39 +1124,7 @@ impl ros2::LinearlyImplicit for Model {
     }
 
     fn solve(&self, x: &mut [f64]) {
-        let z = self.c.z;
-        let g = self.g;
-        let r = &self.r;
-        let (head, rest) = x.split_at_mut(2);
-        let (xp, rest) = rest.split_at_mut(z);
-        let (xv, xw) = rest.split_at_mut(z);
-        let xw = &mut xw[..z];
-        let (p11, p12, p21, p22) = (&r.p11[..z], &r.p12[..z], &r.p21[..z], &r.p22[..z]);
-        let (ga1, gb1) = (&r.ga1[..z], &r.gb1[..z]);
-        let (a_phi, a_v, a_w) = (&r.a_phi[..z], &r.a_v[..z], &r.a_w[..z]);
-        let (gk1, gk2, gk3) = (&r.gk1[..z], &r.gk2[..z], &r.gk3[..z]);
-        // Forward: per-roller solution with the cage-speed unknown set to zero.
-        for j in 0..z {
-            let rv = xv[j] + ga1[j] * xp[j];
-            let rw = xw[j] + gb1[j] * xp[j];
-            let zv = p11[j] * rv + p12[j] * rw;
-            let zw = p21[j] * rv + p22[j] * rw;
-            xp[j] += g * zv;
-            xv[j] = zv;
-            xw[j] = zw;
-        }
-        let mut rhs_c = head[1];
-        for j in 0..z {
-            rhs_c += gk1[j] * xp[j] + gk2[j] * xv[j] + gk3[j] * xw[j];
-        }
-        let x_c = rhs_c / self.schur;
-        head[1] = x_c;
-        head[0] += g * x_c;
-        for j in 0..z {
-            xp[j] += a_phi[j] * x_c;
-            xv[j] += a_v[j] * x_c;
-            xw[j] += a_w[j] * x_c;
-        }
+        solve_rollers(&self.r, self.c.z, self.g, self.schur, x);
     }
 }
 
