@@ -1,12 +1,16 @@
 //! SIMD lanes for the roller-bearing kernel: the per-roller loops of the roller model work on
-//! several rollers at once through the `wide` crate's portable vectors.
+//! four rollers at once.
 //!
-//! The lane type is `f64x2` (SSE2, on every x86-64 and as two scalars elsewhere). A build for
-//! AVX (e.g. `RUSTFLAGS="-C target-cpu=native"` on a machine that has it) uses `f64x4`. Each
-//! lane performs the scalar code's IEEE operations in the same order, with no fused
-//! multiply–add. So a result does not depend on the lane width, and reductions over rollers
-//! stay scalar loops in roller order. The bearing model gives the same bits as its scalar form
-//! on every x86-64 (tested in `fast_math` and `bearing::dynamics`).
+//! [`F`] holds four f64 lanes in a plain array and its operations are written lane by lane. The
+//! compiler turns each into two SSE2 instructions in the baseline x86-64 build. The kernels of
+//! `bearing::dynamics` are also compiled for AVX2 and AVX-512 (the `multiversion` crate picks
+//! one at run time), where each becomes one 256-bit instruction.
+//!
+//! Every lane performs the scalar code's IEEE operations in the same order, with no fused
+//! multiply–add (Rust never contracts a multiply and an add). Reductions over rollers stay scalar
+//! loops in roller order. So the results do not depend on the instruction set: every build
+//! gives the bits of the scalar code (the exp and ln lanes are tested here against the scalar
+//! ones, and the reference pins of `tests/reference_pins.rs` date from the scalar code).
 
 /// Four f64 lanes. The operations are written lane by lane on plain arrays: the compiler turns
 /// them into two SSE2 instructions each in the baseline build, and into one AVX instruction in
@@ -38,10 +42,22 @@ pub(crate) fn padded_len(z: usize) -> usize {
 macro_rules! lanewise {
     (|$a:ident| $e:expr) => {
         [
-            { let $a = 0; $e },
-            { let $a = 1; $e },
-            { let $a = 2; $e },
-            { let $a = 3; $e },
+            {
+                let $a = 0;
+                $e
+            },
+            {
+                let $a = 1;
+                $e
+            },
+            {
+                let $a = 2;
+                $e
+            },
+            {
+                let $a = 3;
+                $e
+            },
         ]
     };
 }
@@ -147,12 +163,20 @@ impl F {
     /// stops the run.)
     #[inline(always)]
     pub(crate) fn max(self, rhs: F) -> F {
-        F(lanewise!(|l| if self.0[l] > rhs.0[l] { self.0[l] } else { rhs.0[l] }))
+        F(lanewise!(|l| if self.0[l] > rhs.0[l] {
+            self.0[l]
+        } else {
+            rhs.0[l]
+        }))
     }
     /// Lane-wise `if self < rhs { self } else { rhs }` (see [`F::max`]).
     #[inline(always)]
     pub(crate) fn min(self, rhs: F) -> F {
-        F(lanewise!(|l| if self.0[l] < rhs.0[l] { self.0[l] } else { rhs.0[l] }))
+        F(lanewise!(|l| if self.0[l] < rhs.0[l] {
+            self.0[l]
+        } else {
+            rhs.0[l]
+        }))
     }
     #[inline(always)]
     pub(crate) fn simd_gt(self, rhs: F) -> Mask {
@@ -232,7 +256,9 @@ pub(crate) fn splat(x: f64) -> F {
 /// Lane-wise `if mask { a } else { b }`.
 #[inline(always)]
 pub(crate) fn select(m: Mask, a: F, b: F) -> F {
-    F::from_bits(U(lanewise!(|l| (m.0[l] & a.0[l].to_bits()) | (!m.0[l] & b.0[l].to_bits()))))
+    F::from_bits(U(lanewise!(
+        |l| (m.0[l] & a.0[l].to_bits()) | (!m.0[l] & b.0[l].to_bits())
+    )))
 }
 
 /// e^x lane by lane: the operations of [`crate::fast_math::exp_fast`], in its order.
@@ -320,7 +346,16 @@ mod tests {
     #[test]
     fn lanes_give_the_scalar_bits() {
         let mut xs: Vec<f64> = (0..200_000).map(|i| -760.0 + i as f64 * 0.0073).collect();
-        xs.extend([-700.0, -700.0000001, -699.9999, 0.0, -0.0, 1e-300, 700.0, 701.0]);
+        xs.extend([
+            -700.0,
+            -700.0000001,
+            -699.9999,
+            0.0,
+            -0.0,
+            1e-300,
+            700.0,
+            701.0,
+        ]);
         let got = lanes_of(exp_fast, &xs);
         for (x, g) in xs.iter().zip(&got) {
             assert_eq!(g.to_bits(), fast_math::exp_fast(*x).to_bits(), "exp({x:e})");

@@ -81,16 +81,24 @@
 //! convergence tests show that roller loads, the equivalent (damage) load and the mean cage
 //! speed are converged to 10⁻⁴ or better already at 1–2 substeps, and only the short traction
 //! transients of rollers entering the load zone gain from more. The method is stable at one
-//! substep per vehicle step (tested from rest at 30 kN). Cost (criterion bench
-//! `benches/bearing.rs`, NU 214, 17 rollers, one vehicle step): ≈ 1.0·10⁵ instructions with
-//! 5 substeps, 6.6–10 µs on the (shared, 2-core) development machine; 4.5–5 µs with 2 and
-//! 2.0–2.7 µs with 1.
+//! substep per vehicle step (tested from rest at 30 kN).
+//!
+//! # SIMD lanes
+//! The per-roller passes of an evaluation, the preparation of W and the solve work on four
+//! rollers at once (`crate::lanes`; the arrays are padded to whole vectors, the state vector is
+//! not). They are compiled for baseline x86-64 and for AVX2 and AVX-512, chosen at run time
+//! (`multiversion`). Each lane repeats the scalar arithmetic in its order and the sums over
+//! rollers stay scalar loops, so every build gives the same bits as the scalar code did.
+//! Cost (criterion bench `benches/bearing.rs`, NU 214, 17 rollers, one vehicle step, the
+//! shared 2-core development machine, alternated runs of the scalar and the lane code on
+//! 2026-12-20): 9.2–10.5 → 7.8–8.4 µs with 5 substeps, 4.1–4.7 → 2.9–3.2 µs with 2 and
+//! 2.2–2.5 → 1.6–1.8 µs with 1.
 
 use super::geometry::BearingGeometry;
 use super::traction::TractionCurve;
 use crate::lanes::{self, F, LANES, load, load_padded, select, splat, store, store_padded};
-use multiversion::multiversion;
 use crate::{Error, Result};
+use multiversion::multiversion;
 use std::f64::consts::TAU;
 
 /// Load–deflection exponent of a line contact, n = 10/9.
@@ -723,11 +731,7 @@ fn prepare_rollers(
             )
         } else {
             let d = inv_den;
-            (
-                load(&r.dmu_i, i),
-                load(&r.dmu_o, i),
-                rr * vreg2 * d * d * d,
-            )
+            (load(&r.dmu_i, i), load(&r.dmu_o, i), rr * vreg2 * d * d * d)
         };
         let dfi_ds = slope_i * load(&r.q_inner, i);
         let dfo_ds = slope_o * load(&r.q_outer, i);
@@ -761,12 +765,7 @@ fn prepare_rollers(
         let m21 = -gv * b2 - g2v * b1;
         let m22 = one - gv * b3;
         let inv_det = one / (m11 * m22 - m12 * m21);
-        let (q11, q12, q21, q22) = (
-            m22 * inv_det,
-            -m12 * inv_det,
-            -m21 * inv_det,
-            m11 * inv_det,
-        );
+        let (q11, q12, q21, q22) = (m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det);
         let ev = gv * a4 - g2v * a1;
         let ew = gv * b4 - g2v * b1;
         let av = q11 * ev + q12 * ew;
