@@ -1,7 +1,7 @@
 //! Static equilibrium of a second-order model by Newton's method with a finite-difference
 //! Jacobian and a dense LU factorisation (setup time only, never in the time loop).
 
-use nalgebra::{DMatrix, DVector};
+use crate::solver::dense_lu;
 
 use crate::solver::SecondOrderModel;
 use crate::solver::numerics::NumericsParams;
@@ -52,7 +52,8 @@ fn newton<M: SecondOrderModel>(
     model.accelerations(0.0, x, v, &mut a)?;
     let mut r0 = norm(&a);
     for iteration in 1..=numerics.static_max_iterations {
-        let mut jac = DMatrix::<f64>::zeros(m, m);
+        // Column-major m × m.
+        let mut jac = vec![0.0; m * m];
         for (col, &j) in idx.iter().enumerate() {
             // Not too small: contact laws evaluated with fast exp/ln carry ~1e-7 relative noise.
             let h = 1e-7 * x[j].abs().max(1e-2);
@@ -61,30 +62,32 @@ fn newton<M: SecondOrderModel>(
             model.accelerations(0.0, x, v, &mut a_pert)?;
             x[j] = saved;
             for (row, &i) in idx.iter().enumerate() {
-                jac[(row, col)] = (a_pert[i] - a[i]) / h;
+                jac[row + col * m] = (a_pert[i] - a[i]) / h;
             }
         }
-        let rhs = DVector::from_iterator(m, idx.iter().map(|&i| -a[i]));
+        let rhs: Vec<f64> = idx.iter().map(|&i| -a[i]).collect();
         // Newton step; if the Jacobian is singular (a contact with no stiffness yet), regularise
         // it like Levenberg–Marquardt with a growing diagonal until it solves. Guarded, the same
         // damping is applied when a step cannot lower the residual even when shortened
         // ten-thousandfold (a nearly zero column: at 20 km/h the locomotive's undamped step turns
         // a rotor by 428 rad), rather than taking it.
         let diag = (0..m)
-            .map(|k| jac[(k, k)].abs())
+            .map(|k| jac[k + k * m].abs())
             .fold(0.0_f64, f64::max)
             .max(1.0);
         let x0: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
+        let mut work = vec![0.0; m * m];
+        let mut dx_buf = vec![0.0; m];
         let mut mu = 0.0;
         let (dx, scale) = loop {
-            let mut j = jac.clone();
+            work.copy_from_slice(&jac);
             for k in 0..m {
-                j[(k, k)] -= mu * diag;
+                work[k + k * m] -= mu * diag;
             }
-            let solved = j
-                .lu()
-                .solve(&rhs)
-                .filter(|dx| dx.iter().all(|d| d.is_finite()));
+            dx_buf.copy_from_slice(&rhs);
+            let solved = (dense_lu::solve_in_place(&mut work, m, &mut dx_buf)
+                && dx_buf.iter().all(|d| d.is_finite()))
+            .then_some(&dx_buf);
             let Some(dx) = solved else {
                 mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
                 if mu > 1.0 {
@@ -131,7 +134,7 @@ fn newton<M: SecondOrderModel>(
             }
             mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
         };
-        let step = dx.amax() * scale;
+        let step = dx.iter().fold(0.0_f64, |m, d| m.max(d.abs())) * scale;
         if step < numerics.static_step_tolerance_m || r0 < numerics.static_residual_tolerance_m_s2 {
             return Ok(iteration);
         }

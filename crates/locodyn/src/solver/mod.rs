@@ -4,10 +4,12 @@
 //!   diagonal mass matrix (the vehicle–track model).
 //! - [`rk4`]: classical fourth-order Runge–Kutta, for first-order systems `y' = f(t, y)` and,
 //!   through [`rk4::Rk4Second`], for second-order models (a check of Zhai's method).
+//! - [`dense_lu`]: the dense linear solve of the static equilibrium's Newton steps.
 //!
 //! Both second-order integrators drive the sub-models of a [`SecondOrderModel`] through the one
 //! multi-rate mechanism of that trait: once per accepted step.
 
+pub mod dense_lu;
 pub mod numerics;
 pub mod rk4;
 pub mod zhai;
