@@ -368,7 +368,12 @@ mod tests {
         }
         for k in -60..60 {
             let p = 2f64.powi(k);
-            ys.extend([p, p * std::f64::consts::SQRT_2, p * 1.414_213_562_373_095_2]);
+            let root2 = std::f64::consts::SQRT_2;
+            let (below, above) = (
+                f64::from_bits(root2.to_bits() - 1),
+                f64::from_bits(root2.to_bits() + 1),
+            );
+            ys.extend([p, p * root2, p * below, p * above]);
         }
         ys.extend([1.0, 0.999_999_999, 1.000_000_001]);
         let got = lanes_of(ln_fast, &ys);

@@ -4,7 +4,7 @@
 //! first largest |pivot| of the column, the column below it scaled by 1/pivot, one
 //! multiply–add per element of the trailing columns). The forward and back substitutions are
 //! also nalgebra's, operation for operation, so the solution has the same bits (tested against
-//! nalgebra). Unlike nalgebra's generic code, the loops here run over contiguous column slices.
+//! nalgebra; `y += f·x` is nalgebra's `f·x + 1·y`, the same sum). Unlike nalgebra's generic code, the loops here run over contiguous column slices.
 //! They are compiled for baseline x86-64 and for AVX2 and AVX-512, chosen at run time
 //! (`multiversion`). Every element update is independent, so vector lanes change no rounding.
 //! The static solve of a locomotive run (about 390 unknowns, a few Newton steps) spent most of
@@ -61,17 +61,15 @@ fn factor_and_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
             }
             let factor = -col[i];
             for (y, &x) in col[i + 1..].iter_mut().zip(coeffs) {
-                *y = factor * x + *y;
+                *y += factor * x;
             }
         }
     }
     // Forward substitution with the unit lower triangle.
     for i in 0..m - 1 {
         let factor = -b[i];
-        let (head, tail) = b.split_at_mut(i + 1);
-        let _ = head;
-        for (y, &l) in tail.iter_mut().zip(&a[i * m + i + 1..(i + 1) * m]) {
-            *y = factor * l + *y;
+        for (y, &l) in b[i + 1..].iter_mut().zip(&a[i * m + i + 1..(i + 1) * m]) {
+            *y += factor * l;
         }
     }
     // Back substitution with the upper triangle.
@@ -84,7 +82,7 @@ fn factor_and_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
         b[i] = coeff;
         let factor = -coeff;
         for (y, &u) in b[..i].iter_mut().zip(&a[i * m..i * m + i]) {
-            *y = factor * u + *y;
+            *y += factor * u;
         }
     }
     true
