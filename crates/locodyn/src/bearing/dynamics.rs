@@ -98,7 +98,6 @@ use super::geometry::BearingGeometry;
 use super::traction::TractionCurve;
 use crate::lanes::{self, F, LANES, load, load_padded, select, splat, store, store_padded};
 use crate::{Error, Result};
-use multiversion::multiversion;
 use std::f64::consts::TAU;
 
 /// Load–deflection exponent of a line contact, n = 10/9.
@@ -688,7 +687,10 @@ impl Model {
 /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller in SIMD lanes (see
 /// `Model::prepare`): compiled for baseline x86-64 and for AVX2, chosen at run time; both give
 /// the same bits.
-#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
 fn prepare_rollers(
     c: &Consts,
     r: &mut Rollers,
@@ -809,7 +811,10 @@ fn prepare_rollers(
 
 /// x ← W⁻¹x by block elimination (see [`Model`]'s `solve`): compiled for baseline x86-64 and
 /// for AVX2, chosen at run time; the reduction over rollers stays in roller order.
-#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
 fn solve_rollers(r: &Rollers, z: usize, g: f64, schur: f64, x: &mut [f64]) {
     let (head, rest) = x.split_at_mut(2);
     let (xp, rest) = rest.split_at_mut(z);
@@ -872,7 +877,10 @@ struct EvalPoint<'a> {
 
 /// Passes 1–3 of an evaluation over all rollers in SIMD lanes (see [`Model`]'s `eval`): compiled
 /// for baseline x86-64 and for AVX2, chosen at run time; both give the same bits.
-#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
 fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
     let z = c.z;
     let zp = r.cos.len();

@@ -10,8 +10,6 @@
 //! The static solve of a locomotive run (about 390 unknowns, a few Newton steps) spent most of
 //! its time in nalgebra's LU.
 
-use multiversion::multiversion;
-
 /// Solves A x = b in place for the m × m matrix `a`, stored column-major (`a[r + c·m]`);
 /// `a` is overwritten by its LU factors and `b` by x. Returns false when A is singular (a zero
 /// pivot), like nalgebra's `LU::solve` returning `None`; `b` is then garbage.
@@ -24,7 +22,10 @@ pub fn solve_in_place(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
     factor_and_solve(a, m, b)
 }
 
-#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))]
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
 fn factor_and_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
     // Factor, recording the row swaps in order, and apply them to b as they happen (nalgebra
     // applies the same swaps to b in the same order before its substitutions).
