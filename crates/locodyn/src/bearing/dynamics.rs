@@ -572,7 +572,7 @@ fn sin_cos_small(phi: f64) -> (f64, f64) {
 /// δ^(10/9) lane by lane by the inlined exp and ln (a few ulp; tested against `powf`); lanes
 /// with δ ≤ 0 give unspecified values.
 #[inline(always)]
-fn pow_10_9(delta: F) -> F {
+pub(crate) fn pow_10_9(delta: F) -> F {
     lanes::exp_fast(splat(LINE_CONTACT_EXPONENT) * lanes::ln_fast(delta))
 }
 

@@ -17,9 +17,9 @@
 //! cage speed σ̇_c = [ω_i(1 − γ) + ω_o(1 + γ)]/2 (docs/bearing.md §4.4).
 
 use super::BearingGeometry;
-use super::dynamics::{LINE_CONTACT_EXPONENT, RingMotion};
+use super::dynamics::{RingMotion, pow_10_9};
 use super::kinematics::cage_speed_rad_s;
-use crate::fast_math::{exp_fast, ln_fast};
+use crate::lanes::{self, LANES, load, select, splat, store};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -30,13 +30,16 @@ pub struct QuasiStaticBearing {
     stiffness: f64,
     /// e/2, m.
     half_clearance_m: f64,
-    /// cos and sin of 2πj/Z.
+    /// cos and sin of 2πj/Z (padded to whole SIMD vectors, `lanes::padded_len`).
     base_cos: Vec<f64>,
     base_sin: Vec<f64>,
+    /// cos ψ_j and sin ψ_j of the last evaluation (padded).
+    cos: Vec<f64>,
+    sin: Vec<f64>,
     geometry: BearingGeometry,
     /// Cage angle ψ_c, rad (in [0, 2π)).
     cage_angle_rad: f64,
-    /// Q_j of the last evaluation (all rows at azimuth j), N.
+    /// Q_j of the last evaluation (all rows at azimuth j), N (padded).
     loads_n: Vec<f64>,
 }
 
@@ -53,17 +56,22 @@ impl QuasiStaticBearing {
             ));
         }
         let z = geometry.roller_count;
-        let (base_sin, base_cos) = (0..z)
+        let zp = lanes::padded_len(z);
+        let (mut base_sin, mut base_cos): (Vec<f64>, Vec<f64>) = (0..z)
             .map(|j| (TAU * j as f64 / z as f64).sin_cos())
             .unzip();
+        base_sin.resize(zp, 0.0);
+        base_cos.resize(zp, 0.0);
         Ok(QuasiStaticBearing {
             stiffness: roller_stiffness * geometry.rows as f64,
             half_clearance_m: 0.5 * geometry.diametral_clearance_m,
             base_cos,
             base_sin,
+            cos: vec![0.0; zp],
+            sin: vec![0.0; zp],
             geometry: geometry.clone(),
             cage_angle_rad: 0.0,
-            loads_n: vec![0.0; z],
+            loads_n: vec![0.0; zp],
         })
     }
 
@@ -74,20 +82,27 @@ impl QuasiStaticBearing {
     pub fn inner_force_n(&mut self, motion: &RingMotion) -> [f64; 2] {
         let [x, z] = motion.displacement_m;
         let (s0, c0) = self.cage_angle_rad.sin_cos();
+        roller_loads(
+            &RollerLoadInputs {
+                base_cos: &self.base_cos,
+                base_sin: &self.base_sin,
+                cage_cos: c0,
+                cage_sin: s0,
+                displacement_m: [x, z],
+                half_clearance_m: self.half_clearance_m,
+                stiffness: self.stiffness,
+            },
+            &mut self.cos,
+            &mut self.sin,
+            &mut self.loads_n,
+        );
+        // The resultant is summed in roller order (the lanes leave rounding unchanged).
+        let zr = self.geometry.roller_count;
         let (mut fx, mut fz) = (0.0, 0.0);
-        for j in 0..self.base_cos.len() {
-            let c = self.base_cos[j] * c0 - self.base_sin[j] * s0;
-            let s = self.base_sin[j] * c0 + self.base_cos[j] * s0;
-            let d = x * c + z * s - self.half_clearance_m;
-            let q = if d > 0.0 {
-                // δ^(10/9) by the inlined exp and ln of the roller model (a few ulp).
-                self.stiffness * exp_fast(LINE_CONTACT_EXPONENT * ln_fast(d))
-            } else {
-                0.0
-            };
-            self.loads_n[j] = q;
-            fx += q * c;
-            fz += q * s;
+        for j in 0..zr {
+            let q = self.loads_n[j];
+            fx += q * self.cos[j];
+            fz += q * self.sin[j];
         }
         [-fx, -fz]
     }
@@ -110,7 +125,7 @@ impl QuasiStaticBearing {
 
     /// Roller loads Q_j of the last evaluation (all rows at azimuth j), N.
     pub fn loads_n(&self) -> &[f64] {
-        &self.loads_n
+        &self.loads_n[..self.geometry.roller_count]
     }
 
     /// Cage angle ψ_c, rad.
@@ -121,6 +136,42 @@ impl QuasiStaticBearing {
     /// Sets the cage angle ψ_c, rad.
     pub fn set_cage_angle(&mut self, angle_rad: f64) {
         self.cage_angle_rad = angle_rad.rem_euclid(TAU);
+    }
+}
+
+/// What [`roller_loads`] needs: the pocket directions (padded), the cage angle's cos and sin,
+/// the ring displacement (m), e/2 (m) and i·K_e (N/m^(10/9)).
+struct RollerLoadInputs<'a> {
+    base_cos: &'a [f64],
+    base_sin: &'a [f64],
+    cage_cos: f64,
+    cage_sin: f64,
+    displacement_m: [f64; 2],
+    half_clearance_m: f64,
+    stiffness: f64,
+}
+
+/// The rollers' directions and loads Q_j = i·K_e·δ_j^(10/9) (0 where δ_j ≤ 0), four rollers at
+/// a time; compiled for baseline x86-64 and for AVX2 and AVX-512, chosen at run time, each lane
+/// with the scalar operations in their order.
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
+fn roller_loads(p: &RollerLoadInputs, cos: &mut [f64], sin: &mut [f64], loads: &mut [f64]) {
+    let (c0, s0) = (splat(p.cage_cos), splat(p.cage_sin));
+    let (x, z) = (splat(p.displacement_m[0]), splat(p.displacement_m[1]));
+    let (half, k, zero) = (splat(p.half_clearance_m), splat(p.stiffness), splat(0.0));
+    for i in (0..loads.len()).step_by(LANES) {
+        let (bc, bs) = (load(p.base_cos, i), load(p.base_sin, i));
+        let c = bc * c0 - bs * s0;
+        let s = bs * c0 + bc * s0;
+        let d = x * c + z * s - half;
+        // δ^(10/9) by the inlined exp and ln of the roller model (a few ulp).
+        let q = select(d.simd_gt(zero), k * pow_10_9(d), zero);
+        store(cos, i, c);
+        store(sin, i, s);
+        store(loads, i, q);
     }
 }
 
