@@ -77,10 +77,18 @@ binary_op!(F, Add, add, +);
 binary_op!(F, Sub, sub, -);
 binary_op!(F, Mul, mul, *);
 binary_op!(F, Div, div, /);
-binary_op!(U, Add, add, +);
 binary_op!(U, BitAnd, bitand, &);
 binary_op!(U, BitOr, bitor, |);
 binary_op!(Mask, BitAnd, bitand, &);
+
+// Integer lanes wrap, as the bit manipulation of exp and ln needs (k + 1023 with k < 0).
+impl std::ops::Add for U {
+    type Output = U;
+    #[inline(always)]
+    fn add(self, rhs: U) -> U {
+        U(lanewise!(|l| self.0[l].wrapping_add(rhs.0[l])))
+    }
+}
 
 impl std::ops::Sub for U {
     type Output = U;

@@ -178,7 +178,7 @@ fn roller_loads(p: &RollerLoadInputs, cos: &mut [f64], sin: &mut [f64], loads: &
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bearing::dynamics::BearingDynamicsParams;
+    use crate::bearing::dynamics::{BearingDynamicsParams, LINE_CONTACT_EXPONENT};
     use crate::bearing::kinematics::KinematicFactors;
     use crate::bearing::load_distribution::StaticLoadDistribution;
     use crate::bearing::presets::preset;
