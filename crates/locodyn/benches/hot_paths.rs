@@ -1,5 +1,7 @@
 //! Criterion benchmarks of the vehicle–track hot paths: one coupled step, the track forces
-//! alone, and a whole 10 s single-wheel run at 80 km/h (the real-time factor of README).
+//! alone, a whole 10 s single-wheel run at 80 km/h (the real-time factor of README), and the
+//! dense solve of the static equilibrium's Newton step (390 unknowns, as for the locomotive on
+//! the default track) with locodyn's LU beside nalgebra's.
 
 use std::hint::black_box;
 
@@ -69,11 +71,52 @@ fn single_wheel_run_10s(c: &mut Criterion) {
     group.finish();
 }
 
+/// A well-conditioned dense 390 × 390 system that needs pivoting, column-major.
+fn dense_system(m: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        // xorshift64*: deterministic pseudo-random values in (−1, 1).
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    };
+    let a: Vec<f64> = (0..m * m)
+        .map(|k| next() + if k % (m + 1) == 0 { 4.0 } else { 0.0 })
+        .collect();
+    let b: Vec<f64> = (0..m).map(|_| next()).collect();
+    (a, b)
+}
+
+fn static_solve_lu(c: &mut Criterion) {
+    let m = 390;
+    let (a, b) = dense_system(m);
+    let mut group = c.benchmark_group("static_solve");
+    group.sample_size(20);
+    group.bench_function("dense_lu_solve_390", |bench| {
+        let (mut work, mut x) = (a.clone(), b.clone());
+        bench.iter(|| {
+            work.copy_from_slice(&a);
+            x.copy_from_slice(&b);
+            black_box(locodyn::solver::dense_lu::solve_in_place(
+                &mut work, m, &mut x,
+            ))
+        })
+    });
+    group.bench_function("nalgebra_lu_solve_390", |bench| {
+        let am = nalgebra::DMatrix::from_column_slice(m, m, &a);
+        let bv = nalgebra::DVector::from_column_slice(&b);
+        bench.iter(|| black_box(am.clone().lu().solve(&bv)))
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
     vehicle_track_step,
     track_forces,
     mode_shapes,
-    single_wheel_run_10s
+    single_wheel_run_10s,
+    static_solve_lu
 );
 criterion_main!(benches);
