@@ -452,8 +452,7 @@ struct Consts {
 macro_rules! roller_arrays {
     ($($(#[$doc:meta])* $name:ident),* $(,)?) => {
         /// Per-roller arrays of the model (struct of arrays, each Z long padded to whole SIMD
-        /// vectors, `lanes::padded_len`): the rollers' state, outputs of the
-        /// last evaluation, intermediates shared by the passes of an evaluation, the factors of
+        /// vectors, `lanes::padded_len`): outputs of the last evaluation, intermediates shared by the passes of an evaluation, the factors of
         /// the prepared W and the pieces of ∂f/∂t.
         #[derive(Debug, Clone)]
         struct Rollers {
@@ -685,8 +684,8 @@ impl Model {
 }
 
 /// Jacobian entries, factors of W and pieces of ∂f/∂t of every roller in SIMD lanes (see
-/// `Model::prepare`): compiled for baseline x86-64 and for AVX2, chosen at run time; both give
-/// the same bits.
+/// `Model::prepare`): compiled for baseline x86-64, AVX2 and AVX-512, chosen at run time; all
+/// give the same bits.
 #[cfg_attr(
     not(feature = "baseline-kernels"),
     multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
@@ -809,8 +808,8 @@ fn prepare_rollers(
     }
 }
 
-/// x ← W⁻¹x by block elimination (see [`Model`]'s `solve`): compiled for baseline x86-64 and
-/// for AVX2, chosen at run time; the reduction over rollers stays in roller order.
+/// x ← W⁻¹x by block elimination (see [`Model`]'s `solve`): compiled for baseline x86-64, AVX2
+/// and AVX-512, chosen at run time; the reduction over rollers stays in roller order.
 #[cfg_attr(
     not(feature = "baseline-kernels"),
     multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
@@ -876,7 +875,7 @@ struct EvalPoint<'a> {
 }
 
 /// Passes 1–3 of an evaluation over all rollers in SIMD lanes (see [`Model`]'s `eval`): compiled
-/// for baseline x86-64 and for AVX2, chosen at run time; both give the same bits.
+/// for baseline x86-64, AVX2 and AVX-512, chosen at run time; all give the same bits.
 #[cfg_attr(
     not(feature = "baseline-kernels"),
     multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
@@ -1578,6 +1577,20 @@ fn validate_geometry(g: &BearingGeometry) -> Result<()> {
 mod tests {
     use super::ros2::{self, LinearlyImplicit};
     use super::*;
+
+    /// The lane δ^(10/9) against libm's `powf` over the approaches the model sees
+    /// (10⁻¹² m to 1 mm; the run stops beyond D_we/50 = 0.3 mm).
+    #[test]
+    fn pow_10_9_lanes_match_powf() {
+        let mut worst: f64 = 0.0;
+        let mut d = 1e-12;
+        while d < 1e-3 {
+            let got = pow_10_9(splat(d)).to_array()[0];
+            worst = worst.max((got / d.powf(LINE_CONTACT_EXPONENT) - 1.0).abs());
+            d *= 1.000_91;
+        }
+        assert!(worst < 4e-15, "worst relative difference {worst:e}");
+    }
 
     /// Scalar Prothero–Robinson problem y' = λ(y − φ(t)) + φ'(t), φ = sin t: exact solution
     /// y = sin t for y(0) = 0, whatever λ (Prothero & Robinson 1974). `jac` is the Jacobian the
