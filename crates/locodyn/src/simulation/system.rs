@@ -2,10 +2,11 @@
 
 use crate::channels::{ChannelDesc, ChannelWriter, Entity, Quantity};
 use crate::contact::{HertzContact, WheelProfile};
+use crate::lanes::{F, LANES, splat};
 use crate::solver::SecondOrderModel;
 use crate::track::BallastedTrack;
 use crate::track::irregularity::IrregularityProfile;
-use crate::vehicle::{Vehicle, WheelForce};
+use crate::vehicle::{Vehicle, WheelForce, WheelKinematics};
 use crate::{Error, Result};
 
 /// Ranges of the blocks in the global state vector.
@@ -51,7 +52,10 @@ pub struct System<V: Vehicle> {
     /// the step is too large or the case unphysical).
     pub max_compression_m: f64,
     layout: SystemLayout,
-    shapes: Vec<Vec<f64>>,
+    /// Mode shapes at the wheels, four wheels per group (lane l of group g is wheel 4g + l).
+    shapes: Vec<Vec<F>>,
+    kinematics: Vec<WheelKinematics>,
+    rails: Vec<f64>,
     forces: Vec<WheelForce>,
     contacts: Vec<ContactState>,
 }
@@ -119,7 +123,9 @@ impl<V: Vehicle> System<V> {
             max_compression_m: crate::solver::numerics::NumericsParams::default()
                 .max_contact_compression_m,
             layout,
-            shapes: vec![vec![0.0; modes]; nw],
+            shapes: vec![vec![splat(0.0); modes]; nw.div_ceil(LANES)],
+            kinematics: vec![WheelKinematics::default(); nw],
+            rails: vec![0.0; nw],
             forces: vec![WheelForce::default(); nw],
             contacts: vec![ContactState::default(); nw],
             track,
@@ -211,11 +217,24 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
         let modes = self.track.mode_count();
         let (xv, xt) = (&x[rv.clone()], &x[rt.clone()]);
         let (vv, vt) = (&v[rv.clone()], &v[rt.clone()]);
-        // Contact forces from the current state.
-        for j in 0..self.vehicle.wheel_count() {
-            let k = self.vehicle.wheel_kinematics(t_s, xv, vv, j);
-            self.track.mode_shapes_at(k.position_m, &mut self.shapes[j]);
-            let rail = BallastedTrack::rail_at(&self.shapes[j], &xt[..modes]);
+        // Contact forces from the current state; the mode shapes and rail displacements of
+        // four wheels at a time.
+        let nw = self.vehicle.wheel_count();
+        for j in 0..nw {
+            self.kinematics[j] = self.vehicle.wheel_kinematics(t_s, xv, vv, j);
+        }
+        for (g, shapes) in self.shapes.iter_mut().enumerate() {
+            let first = g * LANES;
+            let positions =
+                std::array::from_fn(|l| self.kinematics[(first + l).min(nw - 1)].position_m);
+            let rails = self
+                .track
+                .shapes_and_rail_at(positions, &xt[..modes], shapes);
+            let wheels = LANES.min(nw - first);
+            self.rails[first..first + wheels].copy_from_slice(&rails[..wheels]);
+        }
+        for j in 0..nw {
+            let (k, rail) = (self.kinematics[j], self.rails[j]);
             let (irr, defect) = if self.excitations {
                 let irr = self
                     .irregularity
@@ -252,10 +271,13 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
         self.vehicle
             .accelerations(t_s, xv, vv, &self.forces, &mut av[rv])?;
         self.track.accelerations(xt, vt, at);
-        for j in 0..self.vehicle.wheel_count() {
-            BallastedTrack::add_point_force(
-                &self.shapes[j],
-                self.forces[j].normal_n,
+        for (g, shapes) in self.shapes.iter().enumerate() {
+            let first = g * LANES;
+            let forces = std::array::from_fn(|l| self.forces[(first + l).min(nw - 1)].normal_n);
+            BallastedTrack::add_point_forces(
+                shapes,
+                forces,
+                LANES.min(nw - first),
                 &mut at[..modes],
             );
         }

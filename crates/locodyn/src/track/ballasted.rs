@@ -28,6 +28,7 @@ use std::sync::Arc;
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
+use crate::lanes::{F, LANES, splat};
 use crate::{Error, Result};
 
 const ZHAI2004: &str = "Zhai, Wang & Lin (2004) J. Sound Vib. 270:673-683, Table 1, per rail seat (docs/dynamics.md §2.1) [C]";
@@ -302,6 +303,73 @@ impl BallastedTrack {
         }
     }
 
+    /// The mode shapes of [`Self::mode_shapes_at`] at up to four positions at once (one per
+    /// lane, e.g. the wheels of a vehicle; `shapes[m]` holds mode m at the four positions, length
+    /// [`Self::mode_count`]) and the rail displacement Σ_m Y_m q_m at each (m).
+    ///
+    /// Lane l gives the bits of `mode_shapes_at(x_m[l])` and of [`Self::rail_at`] on them: the
+    /// same operations in the same order, so the wheels' latency-bound recurrences and sums run
+    /// side by side instead of one after another.
+    pub(crate) fn shapes_and_rail_at(
+        &self,
+        x_m: [f64; LANES],
+        q: &[f64],
+        shapes: &mut [F],
+    ) -> [f64; LANES] {
+        let modes = self.mode_count();
+        let (shapes, q) = (&mut shapes[..modes], &q[..modes]);
+        let mut theta = [0.0; LANES];
+        let (mut step_re, mut step_im) = ([0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            theta[l] =
+                2.0 * std::f64::consts::PI * x_m[l].rem_euclid(self.length_m) / self.length_m;
+            (step_re[l], step_im[l]) = (theta[l].cos(), theta[l].sin());
+        }
+        let (step_re, step_im, c) = (F(step_re), F(step_im), splat(self.c));
+        let (mut re, mut im) = (splat(1.0), splat(0.0));
+        shapes[0] = splat(self.c0);
+        // Iterator sums of f64 start from −0.0.
+        let mut rail = splat(-0.0) + shapes[0] * splat(q[0]);
+        let (pairs, q_pairs) = (&mut shapes[1..], &q[1..]);
+        for (k0, (pair, qp)) in pairs
+            .chunks_exact_mut(2)
+            .zip(q_pairs.chunks_exact(2))
+            .enumerate()
+        {
+            let k = k0 + 1;
+            (re, im) = (re * step_re - im * step_im, re * step_im + im * step_re);
+            if k % 64 == 0 {
+                for l in 0..LANES {
+                    let a = theta[l] * k as f64;
+                    (re.0[l], im.0[l]) = (a.cos(), a.sin());
+                }
+            }
+            pair[0] = c * re;
+            pair[1] = c * im;
+            rail = rail + pair[0] * splat(qp[0]);
+            rail = rail + pair[1] * splat(qp[1]);
+        }
+        rail.to_array()
+    }
+
+    /// Adds the vertical point forces `forces_n` (N, positive downward on the rail; one per lane
+    /// of `shapes`, from [`Self::shapes_and_rail_at`]) to the modal accelerations `a_modes`, lane
+    /// after lane: the bits of [`Self::add_point_force`] called for lane 0, then 1, ….
+    pub(crate) fn add_point_forces(
+        shapes: &[F],
+        forces_n: [f64; LANES],
+        lanes: usize,
+        a_modes: &mut [f64],
+    ) {
+        let f = F(forces_n);
+        for (a, y) in a_modes.iter_mut().zip(shapes) {
+            let p = f * *y;
+            for l in 0..lanes {
+                *a += p.0[l];
+            }
+        }
+    }
+
     /// Adds the track's internal forces (rail bending, pads, sleepers, ballast, subgrade) as
     /// accelerations of the track block; `x`, `v`, `a` are the track block of the state.
     /// Wheel forces are added by the caller with [`Self::add_point_force`].
@@ -319,13 +387,30 @@ impl BallastedTrack {
         self.spectrum[0].re = self.c0 * (kp * q[0] + cp * qd[0]);
         // Bins 0 and N/2 take the cosine part at full weight, the others at half weight.
         let (c, half_c) = (self.c, 0.5 * self.c);
-        for (k, &(bin, sign)) in self.fold.iter().enumerate() {
+        let to_bin = |k: usize, sign: f64| {
             let (ic, is) = (2 * k + 1, 2 * k + 2);
             let uc = kp * q[ic] + cp * qd[ic];
             let us = kp * q[is] + cp * qd[is];
             let wc = if sign == 0.0 { c } else { half_c };
-            self.spectrum[bin].re += wc * uc;
-            self.spectrum[bin].im += half_c * sign * us;
+            (wc * uc, half_c * sign * us)
+        };
+        if self.harmonics <= n / 2 {
+            // No two modes share a bin (harmonic k is bin k): plain stores, which vectorise,
+            // of the same sums (each bin starts from zero).
+            for (k, (bin, &(_, sign))) in self.spectrum[1..=self.harmonics]
+                .iter_mut()
+                .zip(&self.fold)
+                .enumerate()
+            {
+                let (re, im) = to_bin(k, sign);
+                *bin = Complex::new(0.0 + re, 0.0 + im);
+            }
+        } else {
+            for (k, &(bin, sign)) in self.fold.iter().enumerate() {
+                let (re, im) = to_bin(k, sign);
+                self.spectrum[bin].re += re;
+                self.spectrum[bin].im += im;
+            }
         }
         self.spectrum[0].im = 0.0;
         self.spectrum[n / 2].im = 0.0;
@@ -349,15 +434,34 @@ impl BallastedTrack {
         let (kf, cf) = (self.p.subgrade_stiffness_n_m, self.p.subgrade_damping_ns_m);
         let (a_modes, rest) = a.split_at_mut(modes);
         let (a_s, a_b) = rest.split_at_mut(n);
-        for i in 0..n {
-            let ballast = kb * (zs[i] - zb[i]) + cb * (vs[i] - vb[i]);
-            a_s[i] = (self.real[i] - ballast) / ms;
-            let prev = if i == 0 { n - 1 } else { i - 1 };
-            let next = if i + 1 == n { 0 } else { i + 1 };
-            let shear =
-                kw * (2.0 * zb[i] - zb[prev] - zb[next]) + cw * (2.0 * vb[i] - vb[prev] - vb[next]);
-            a_b[i] = (ballast - kf * zb[i] - cf * vb[i] - shear) / mb;
+        let (pad, zs, vs, zb, vb) = (&self.real[..n], &zs[..n], &vs[..n], &zb[..n], &vb[..n]);
+        let (a_s, a_b) = (&mut a_s[..n], &mut a_b[..n]);
+        // Sleeper i and its ballast block, whose shear neighbours are `prev` and `next`.
+        #[inline(always)]
+        fn block(
+            [kb, cb, kw, cw, kf, cf, ms, mb]: [f64; 8],
+            [pad, zs, vs, zb, vb]: [f64; 5],
+            [zb_prev, zb_next, vb_prev, vb_next]: [f64; 4],
+        ) -> (f64, f64) {
+            let ballast = kb * (zs - zb) + cb * (vs - vb);
+            let shear = kw * (2.0 * zb - zb_prev - zb_next) + cw * (2.0 * vb - vb_prev - vb_next);
+            (
+                (pad - ballast) / ms,
+                (ballast - kf * zb - cf * vb - shear) / mb,
+            )
         }
+        let k = [kb, cb, kw, cw, kf, cf, ms, mb];
+        let at = |i: usize| [pad[i], zs[i], vs[i], zb[i], vb[i]];
+        // The ring's two ends apart, so the interior loop has no wrap-around.
+        (a_s[0], a_b[0]) = block(k, at(0), [zb[n - 1], zb[1], vb[n - 1], vb[1]]);
+        for i in 1..n - 1 {
+            (a_s[i], a_b[i]) = block(
+                k,
+                [pad[i], zs[i], vs[i], zb[i], vb[i]],
+                [zb[i - 1], zb[i + 1], vb[i - 1], vb[i + 1]],
+            );
+        }
+        (a_s[n - 1], a_b[n - 1]) = block(k, at(n - 1), [zb[n - 2], zb[0], vb[n - 2], vb[0]]);
 
         // 4. Modal projection of the pad forces by one forward real FFT.
         let _ =
@@ -366,8 +470,8 @@ impl BallastedTrack {
         a_modes[0] = -self.c0 * self.spectrum[0].re;
         for (k, &(bin, sign)) in self.fold.iter().enumerate() {
             let (ic, is) = (2 * k + 1, 2 * k + 2);
-            let cos_sum = self.spectrum[bin].re;
-            let sin_sum = sign * self.spectrum[bin].im;
+            let Complex { re: cos_sum, im } = self.spectrum[bin];
+            let sin_sum = sign * im;
             a_modes[ic] = -c * cos_sum - self.omega2[ic] * q[ic] - self.two_zeta_omega[ic] * qd[ic];
             a_modes[is] = -c * sin_sum - self.omega2[is] * q[is] - self.two_zeta_omega[is] * qd[is];
         }
@@ -434,6 +538,58 @@ mod tests {
             }
             assert!(t.harmonics >= 64, "the re-anchoring must be exercised");
             assert!(worst < 1e-12, "largest deviation {worst:e}");
+        }
+    }
+
+    /// The four-lane shapes, rail displacements and point forces give the bits of the scalar
+    /// `mode_shapes_at`, `rail_at` and `add_point_force` (wheel after wheel), on the default
+    /// track and a finer one (past the re-anchoring), positions on and off the sleepers,
+    /// negative and beyond one lap.
+    #[test]
+    fn lanes_give_the_scalar_bits() {
+        for min_wavelength in [TrackParams::default().rail_min_wavelength_m, 0.271] {
+            let t = BallastedTrack::new(TrackParams {
+                rail_min_wavelength_m: min_wavelength,
+                ..TrackParams::default()
+            })
+            .unwrap();
+            let modes = t.mode_count();
+            let l = t.length_m();
+            let q: Vec<f64> = (0..modes)
+                .map(|m| ((m * 7919 % 113) as f64 - 56.0) * 1.3e-6)
+                .collect();
+            let positions = [
+                [0.0, 0.3, 12.345_678, 0.5 * l],
+                [l - 1e-9, 3.7 * l, -5.2, 41.0],
+            ];
+            let forces = [1.1e5, -3.0e4, 0.0, 7.7e4];
+            let mut shapes = vec![splat(0.0); modes];
+            let mut scalar = vec![0.0; modes];
+            for x in positions {
+                let rails = t.shapes_and_rail_at(x, &q, &mut shapes);
+                for lane in 0..LANES {
+                    t.mode_shapes_at(x[lane], &mut scalar);
+                    let rail = BallastedTrack::rail_at(&scalar, &q);
+                    assert_eq!(rails[lane].to_bits(), rail.to_bits(), "x {}", x[lane]);
+                    for m in 0..modes {
+                        assert_eq!(shapes[m].0[lane].to_bits(), scalar[m].to_bits());
+                    }
+                }
+                for wheels in 1..=LANES {
+                    let (mut a_lanes, mut a_scalar) = (q.clone(), q.clone());
+                    BallastedTrack::add_point_forces(&shapes, forces, wheels, &mut a_lanes);
+                    for lane in 0..wheels {
+                        t.mode_shapes_at(x[lane], &mut scalar);
+                        BallastedTrack::add_point_force(&scalar, forces[lane], &mut a_scalar);
+                    }
+                    assert!(
+                        a_lanes
+                            .iter()
+                            .zip(&a_scalar)
+                            .all(|(a, b)| a.to_bits() == b.to_bits())
+                    );
+                }
+            }
         }
     }
 
