@@ -1,4 +1,6 @@
-//! Criterion benchmarks of the vehicle–track hot paths: one coupled step, the track forces
+//! Criterion benchmarks of the vehicle–track hot paths: one coupled step (single wheel, and the
+//! locomotive with linear motor bearings), the Miner damage step of the locomotive's twelve
+//! bearings, the track forces
 //! alone, a whole 10 s single-wheel run at 80 km/h (the real-time factor of README), and the
 //! dense solve of the static equilibrium's Newton step (390 unknowns, as for the locomotive on
 //! the default track) with locodyn's LU beside nalgebra's.
@@ -7,7 +9,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use locodyn::case::Case;
-use locodyn::simulation::{ExternalInputs, Simulation};
+use locodyn::simulation::{ExternalInputs, MinerObserver, Simulation};
 use locodyn::solver::zhai::Zhai;
 use locodyn::track::{BallastedTrack, TrackParams};
 
@@ -28,6 +30,28 @@ fn vehicle_track_step(c: &mut Criterion) {
             zhai.step(&mut sim.system, &mut sim.state, black_box(dt))
                 .unwrap()
         })
+    });
+}
+
+/// One step of the locomotive with linear motor bearings (six wheels on the track, no roller
+/// model), and the Miner observer's damage step of its twelve bearings after it.
+fn locomotive_linear_step(c: &mut Criterion) {
+    let mut case = Case::default();
+    case.vehicle.locomotive.motor_bearings.model =
+        locodyn::vehicle::motor_bearings::MotorBearingModel::Linear;
+    let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+    let mut zhai = Zhai::new(sim.state.x.len());
+    let dt = case.numerics.time_step_s;
+    c.bench_function("locomotive_linear_vehicle_track_step", |b| {
+        b.iter(|| {
+            zhai.step(&mut sim.system, &mut sim.state, black_box(dt))
+                .unwrap()
+        })
+    });
+    let mut miner = MinerObserver::new(&sim.system.vehicle, &sim.bearing_life, 0.0).unwrap();
+    let t = sim.state.t_s;
+    c.bench_function("miner_observer_step_12_bearings", |b| {
+        b.iter(|| miner.observe(black_box(t), black_box(dt), &sim.system.vehicle))
     });
 }
 
@@ -114,6 +138,7 @@ fn static_solve_lu(c: &mut Criterion) {
 criterion_group!(
     benches,
     vehicle_track_step,
+    locomotive_linear_step,
     track_forces,
     mode_shapes,
     single_wheel_run_10s,

@@ -195,6 +195,14 @@ impl F {
         Mask(lanewise!(|l| mask(self.0[l] >= rhs.0[l])))
     }
     #[inline(always)]
+    pub(crate) fn simd_eq(self, rhs: F) -> Mask {
+        Mask(lanewise!(|l| mask(self.0[l] == rhs.0[l])))
+    }
+    #[inline(always)]
+    pub(crate) fn simd_le(self, rhs: F) -> Mask {
+        Mask(lanewise!(|l| mask(self.0[l] <= rhs.0[l])))
+    }
+    #[inline(always)]
     pub(crate) fn simd_lt(self, rhs: F) -> Mask {
         Mask(lanewise!(|l| mask(self.0[l] < rhs.0[l])))
     }

@@ -5,6 +5,7 @@
 //! in mm, lives in 10⁶ revolutions (Mrev) unless a name says otherwise.
 
 use crate::fast_math::{exp_fast, ln_fast};
+use crate::lanes::{self, F, LANES, Mask, select, splat};
 use crate::{Error, Result};
 
 /// Life exponent p of roller bearings, L_10 = (C/P)^p, dimensionless.
@@ -529,6 +530,41 @@ impl Iso281Life {
         };
         exp_fast(ROLLER_LIFE_EXPONENT * ln_r - ln_a_iso) / (1e6 * self.a1)
     }
+
+    /// [`Self::damage_per_rev`] of four bearings at once (lane l: `models[l]` at `p_n[l]`),
+    /// lane l with the bits of `models[l].damage_per_rev(p_n[l])`, and beside it the basic
+    /// damage 1/L_10 = (P/C)^(10/3)·10⁻⁶ per revolution (no a_1, no a_ISO; 0 for P ≤ 0) from
+    /// the same ln(P/C), 1/rev. The exp and ln run in SIMD lanes.
+    #[inline(always)]
+    pub(crate) fn damage_per_rev_lanes(
+        models: [&Self; LANES],
+        p_n: [f64; LANES],
+    ) -> ([f64; LANES], [f64; LANES]) {
+        const LN_0_1: f64 = -std::f64::consts::LN_10;
+        let (p, zero, one) = (F(p_n), splat(0.0), splat(1.0));
+        let unloaded = p.simd_le(zero);
+        // ln of an unloaded lane is unspecified; a ratio of 1 stands in and the lane gives 0.
+        let ratio = select(unloaded, one, p / F(models.map(|m| m.dynamic_rating_n)));
+        let ln_r = lanes::ln_fast(ratio);
+        let curve = Mask(models.map(|m| if m.curve.is_some() { u64::MAX } else { 0 }));
+        let term = F(models.map(|m| m.curve.as_ref().map_or(0.0, |c| c.term)));
+        let ln_cap = F(models.map(|m| m.curve.as_ref().map_or(0.0, |c| c.ln_cap)));
+        let ln_x = F(models.map(|m| m.ln_ec_cu_per_c)) - ln_r;
+        let bracket = one - term * lanes::exp_fast(splat(0.4) * ln_x);
+        let capped = bracket.simd_le(zero);
+        let on_curve = (splat(LN_0_1)
+            - splat(9.185) * lanes::ln_fast(select(capped, one, bracket)))
+        .min(ln_cap);
+        let ln_a_iso = select(curve, select(capped, ln_cap, on_curve), zero);
+        let life_exponent = splat(ROLLER_LIFE_EXPONENT);
+        let modified =
+            lanes::exp_fast(life_exponent * ln_r - ln_a_iso) / F(models.map(|m| 1e6 * m.a1));
+        let basic = lanes::exp_fast(life_exponent * ln_r) / splat(1e6);
+        (
+            select(unloaded, zero, modified).to_array(),
+            select(unloaded, zero, basic).to_array(),
+        )
+    }
 }
 
 #[cfg(test)]
@@ -686,6 +722,65 @@ mod tests {
     /// The per-step damage (inlined exp/ln) is 1/L_nm of the libm path (`powf`, ISO 281
     /// eqs. 34–36) to rounding, over loads from 10 N to 4·C, on every κ branch, in the capped
     /// region, with the EP rule, with C_u = 0 and without lubrication data.
+    /// The four-lane damage gives each model's scalar bits (every κ branch, the capped region,
+    /// the EP rule, C_u = 0, no lubrication data; loads from −1 N and 0 to 4·C), and its basic
+    /// damage is 1/L_10 of ISO 281 eq. 1 ((C/P)^(10/3) Mrev) to rounding.
+    #[test]
+    fn damage_lanes_give_the_scalar_bits() {
+        let lubricated = |nu: f64, ep: bool, cu: f64| Iso281Params {
+            dynamic_rating_n: 119e3,
+            fatigue_limit_n: cu,
+            pitch_diameter_mm: 98.5,
+            reliability_percent: 90.0,
+            lubrication: Some(Lubrication {
+                viscosity_mm2_s: nu,
+                contamination: Contamination::Value(0.5),
+                ep_additives: ep,
+            }),
+        };
+        let mut models = vec![Iso281Params {
+            lubrication: None,
+            ..lubricated(20.0, false, 16.7e3)
+        }];
+        for nu in [2.5, 6.0, 12.0, 40.0, 400.0] {
+            models.push(lubricated(nu, false, 16.7e3));
+            models.push(lubricated(nu, true, 16.7e3));
+        }
+        models.push(lubricated(20.0, false, 0.0));
+        let models: Vec<Iso281Life> = models.iter().map(|p| p.at_speed(2000.0).unwrap()).collect();
+        let (mut worst_basic, mut p, mut k) = (0.0_f64, 1.0_f64, 0);
+        let mut loads = vec![-1.0, 0.0];
+        while p < 4.0 * 119e3 {
+            loads.push(p);
+            p *= 1.07;
+        }
+        for n in 0..loads.len() {
+            let at: [usize; LANES] = std::array::from_fn(|l| (k + l) % models.len());
+            k += 3;
+            let p_n: [f64; LANES] = std::array::from_fn(|l| loads[(n + 5 * l) % loads.len()]);
+            let (modified, basic) = Iso281Life::damage_per_rev_lanes(at.map(|i| &models[i]), p_n);
+            for l in 0..LANES {
+                let m = &models[at[l]];
+                assert_eq!(
+                    modified[l].to_bits(),
+                    m.damage_per_rev(p_n[l]).to_bits(),
+                    "P {}",
+                    p_n[l]
+                );
+                if p_n[l] > 0.0 {
+                    let expected = 1e-6 / m.basic_life_mrev(p_n[l]);
+                    worst_basic = worst_basic.max((basic[l] / expected - 1.0).abs());
+                } else {
+                    assert_eq!(basic[l], 0.0);
+                }
+            }
+        }
+        assert!(
+            worst_basic < 1e-13,
+            "basic damage: worst relative difference {worst_basic:e}"
+        );
+    }
+
     #[test]
     fn damage_per_rev_is_one_over_the_modified_life() {
         let lubricated = |nu: f64, ep: bool, cu: f64| Iso281Params {

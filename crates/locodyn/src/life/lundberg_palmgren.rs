@@ -9,6 +9,7 @@
 
 use crate::bearing::BearingGeometry;
 use crate::fast_math::{exp_fast, ln_fast};
+use crate::lanes::{self, F, LANES, select, splat};
 use crate::{Error, Result};
 
 /// Default capacity factor λ = b_m·λν = 1.1 × 0.83 = 0.913, dimensionless: with it the 552
@@ -191,6 +192,21 @@ impl LundbergPalmgren {
     /// With r = Q_j/Q_c: 1/L_10 = 10⁻⁶·i^(−28/9)·[((1/Z)Σ r_rot⁴)^(9/8) + (1/Z)Σ r_stat^4.5]^(8/9).
     #[inline]
     pub fn damage_per_rev(&self, loads_n: &[f64]) -> f64 {
+        let (s_rot, s_stat) = self.roller_sums(loads_n);
+        if s_rot == 0.0 && s_stat == 0.0 {
+            return 0.0;
+        }
+        let inv_z = 1.0 / self.roller_count as f64;
+        // x^(9/8) = x·x^(1/8) by square roots; y^(8/9) by the inlined exp and ln (the software
+        // cbrt and powf were the per-step damage's main cost).
+        let x = s_rot * inv_z;
+        let y = x * x.sqrt().sqrt().sqrt() + s_stat * inv_z;
+        self.scale * exp_fast((8.0 / 9.0) * ln_fast(y))
+    }
+
+    /// Σ r_rot⁴ and Σ r_stat^4.5 over the loaded rollers, in roller order.
+    #[inline]
+    fn roller_sums(&self, loads_n: &[f64]) -> (f64, f64) {
         let (mut s_rot, mut s_stat) = (0.0, 0.0);
         for &q in loads_n {
             if q > 0.0 {
@@ -202,15 +218,28 @@ impl LundbergPalmgren {
                 s_stat += t2 * t2 * t.sqrt();
             }
         }
-        if s_rot == 0.0 && s_stat == 0.0 {
-            return 0.0;
-        }
-        let inv_z = 1.0 / self.roller_count as f64;
-        // x^(9/8) = x·x^(1/8) by square roots; y^(8/9) by the inlined exp and ln (the software
-        // cbrt and powf were the per-step damage's main cost).
+        (s_rot, s_stat)
+    }
+
+    /// [`Self::damage_per_rev`] of four bearings at once (lane l: `models[l]` under
+    /// `loads_n[l]`), 1/rev: the same operations, so lane l has the bits of
+    /// `models[l].damage_per_rev(loads_n[l])`; the roots, exp and ln run in SIMD lanes.
+    #[inline(always)]
+    pub(crate) fn damage_per_rev_lanes(
+        models: [&Self; LANES],
+        loads_n: [&[f64]; LANES],
+    ) -> [f64; LANES] {
+        let sums: [(f64, f64); LANES] = std::array::from_fn(|l| models[l].roller_sums(loads_n[l]));
+        let (s_rot, s_stat) = (F(sums.map(|s| s.0)), F(sums.map(|s| s.1)));
+        let zero = splat(0.0);
+        let unloaded = s_rot.simd_eq(zero) & s_stat.simd_eq(zero);
+        let inv_z = F(models.map(|m| 1.0 / m.roller_count as f64));
         let x = s_rot * inv_z;
         let y = x * x.sqrt().sqrt().sqrt() + s_stat * inv_z;
-        self.scale * exp_fast((8.0 / 9.0) * ln_fast(y))
+        // ln of an unloaded lane's y = 0 is unspecified; 1 stands in and the lane gives 0.
+        let y = select(unloaded, splat(1.0), y);
+        let d = F(models.map(|m| m.scale)) * lanes::exp_fast(splat(8.0 / 9.0) * lanes::ln_fast(y));
+        select(unloaded, zero, d).to_array()
     }
 }
 
@@ -220,6 +249,59 @@ mod tests {
     use crate::bearing::load_distribution::{StaticLoadDistribution, StiffnessModel};
     use crate::bearing::presets::preset;
     use crate::bearing::rating::dynamic_radial_rating_n;
+
+    /// The four-lane damage gives each bearing's scalar bits: four presets (different Z,
+    /// rows and capacities), both rotating rings, loads unloaded, one roller loaded, a static
+    /// load distribution and heavy impacts.
+    #[test]
+    fn damage_lanes_give_the_scalar_bits() {
+        let names = ["NU214EG15", "NU2214EG15", "NU2316-EST", "NU318-EST"];
+        let mut models = Vec::new();
+        for (k, name) in names.iter().enumerate() {
+            let g = preset(name)
+                .unwrap()
+                .geometry_with_clearance_m(2e-5)
+                .unwrap();
+            let ring = if k % 2 == 0 {
+                RotatingRing::Inner
+            } else {
+                RotatingRing::Outer
+            };
+            models.push((
+                LundbergPalmgren::new(&g, LAMBDA_DEFAULT, ring).unwrap(),
+                g.roller_count,
+            ));
+        }
+        let mut checked = 0;
+        for case in 0..40 {
+            let loads: Vec<Vec<f64>> = models
+                .iter()
+                .enumerate()
+                .map(|(b, (_, z))| {
+                    (0..*z)
+                        .map(|j| match (case + b) % 4 {
+                            0 => 0.0,
+                            1 if j > 0 => 0.0,
+                            _ => {
+                                let phase = (j as f64 * 0.7 + case as f64 * 1.3 + b as f64).sin();
+                                (phase * 3e3 * (1 + case) as f64).max(0.0)
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let lanes = LundbergPalmgren::damage_per_rev_lanes(
+                std::array::from_fn(|l| &models[l].0),
+                std::array::from_fn(|l| loads[l].as_slice()),
+            );
+            for l in 0..LANES {
+                let scalar = models[l].0.damage_per_rev(&loads[l]);
+                assert_eq!(lanes[l].to_bits(), scalar.to_bits(), "case {case} lane {l}");
+                checked += usize::from(scalar > 0.0);
+            }
+        }
+        assert!(checked > 60, "loaded lanes checked: {checked}");
+    }
 
     fn nu214(clearance_m: f64) -> BearingGeometry {
         preset("NU214EG15")

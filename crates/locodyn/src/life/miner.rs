@@ -173,13 +173,24 @@ impl BearingDamage {
         distance_m: f64,
         dt_s: f64,
     ) {
-        self.lundberg_palmgren.add_rate(
+        self.step_rates(
+            [
+                models.lundberg_palmgren.damage_per_rev(roller_loads_n),
+                models.iso281.damage_per_rev(radial_load_n),
+            ],
             revolutions,
-            models.lundberg_palmgren.damage_per_rev(roller_loads_n),
+            distance_m,
+            dt_s,
         );
+    }
+
+    /// Adds one step from the damage per revolution of both methods, [Lundberg–Palmgren,
+    /// ISO 281] (1/rev), the relative revolutions (rev), the distance (m) and the step (s).
+    #[inline]
+    pub fn step_rates(&mut self, per_rev: [f64; 2], revolutions: f64, distance_m: f64, dt_s: f64) {
+        self.lundberg_palmgren.add_rate(revolutions, per_rev[0]);
         self.lundberg_palmgren.add_travel(distance_m, dt_s);
-        self.iso281
-            .add_rate(revolutions, models.iso281.damage_per_rev(radial_load_n));
+        self.iso281.add_rate(revolutions, per_rev[1]);
         self.iso281.add_travel(distance_m, dt_s);
     }
 }

@@ -5,7 +5,11 @@
 //! settings from a stored run.
 
 use crate::Result;
+use crate::lanes::LANES;
+use crate::life::iso281::Iso281Life;
+use crate::life::lundberg_palmgren::LundbergPalmgren;
 use crate::life::miner::{BearingDamage, BearingLifeModels, DamageAccumulator};
+use crate::vehicle::motor_bearings::BearingLoad;
 use crate::vehicle::motor_bearings::{BearingLifeSettings, life_models};
 use crate::vehicle::{BearingReport, BearingSite, Vehicle};
 
@@ -60,32 +64,28 @@ impl MinerObserver {
             return;
         }
         let distance_m = self.speed_m_s * dt_s;
-        for i in 0..self.sites.len() {
-            let load = vehicle.bearing_load(i);
-            let revs = load.relative_speed_rad_s.abs() * dt_s / (2.0 * std::f64::consts::PI);
-            let d = &mut self.damage[i];
-            let before = [d.lundberg_palmgren.damage(), d.iso281.damage()];
-            d.step(
-                &self.models[i],
-                load.roller_loads_n,
-                load.resultant_n,
-                revs,
-                distance_m,
-                dt_s,
-            );
-            // ISO 281:2007 roller bearings: L_10 = (C_r/P)^(10/3) Mrev, no a_1 and no a_ISO.
-            let p = load.resultant_n;
-            let basic_per_rev = if p > 0.0 {
-                1e-6 / self.models[i].iso281.basic_life_mrev(p)
-            } else {
-                0.0
-            };
-            self.basic[i].add_rate(revs, basic_per_rev);
-            self.basic[i].add_travel(distance_m, dt_s);
-            self.last_ratio[i] = [
-                d.lundberg_palmgren.damage() - before[0],
-                d.iso281.damage() - before[1],
-            ];
+        let n = self.sites.len();
+        // Four bearings at a time: the exp and ln of both methods in SIMD lanes (lane l is
+        // bearing first + l; a short last group repeats its last bearing).
+        for first in (0..n).step_by(LANES) {
+            let at: [usize; LANES] = std::array::from_fn(|l| (first + l).min(n - 1));
+            let loads = at.map(|i| vehicle.bearing_load(i));
+            let (lp, iso, basic) = damage_rates(at.map(|i| &self.models[i]), &loads);
+            for l in 0..LANES.min(n - first) {
+                let i = first + l;
+                let revs =
+                    loads[l].relative_speed_rad_s.abs() * dt_s / (2.0 * std::f64::consts::PI);
+                let d = &mut self.damage[i];
+                let before = [d.lundberg_palmgren.damage(), d.iso281.damage()];
+                d.step_rates([lp[l], iso[l]], revs, distance_m, dt_s);
+                // ISO 281:2007 roller bearings: L_10 = (C_r/P)^(10/3) Mrev, no a_1, no a_ISO.
+                self.basic[i].add_rate(revs, basic[l]);
+                self.basic[i].add_travel(distance_m, dt_s);
+                self.last_ratio[i] = [
+                    d.lundberg_palmgren.damage() - before[0],
+                    d.iso281.damage() - before[1],
+                ];
+            }
         }
     }
 
@@ -108,4 +108,24 @@ impl MinerObserver {
             })
             .collect()
     }
+}
+
+/// Damage per revolution of four bearings, 1/rev: [Lundberg–Palmgren, ISO 281 modified, ISO 281
+/// basic], each lane with the bits of the scalar functions (see their `_lanes` forms). Compiled
+/// for baseline x86-64 and for AVX2 and AVX-512, chosen at run time, as the roller kernels.
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
+fn damage_rates(
+    models: [&BearingLifeModels; LANES],
+    loads: &[BearingLoad<'_>; LANES],
+) -> ([f64; LANES], [f64; LANES], [f64; LANES]) {
+    let lp = LundbergPalmgren::damage_per_rev_lanes(
+        models.map(|m| &m.lundberg_palmgren),
+        std::array::from_fn(|l| loads[l].roller_loads_n),
+    );
+    let (iso, basic) =
+        Iso281Life::damage_per_rev_lanes(models.map(|m| &m.iso281), loads.map(|l| l.resultant_n));
+    (lp, iso, basic)
 }

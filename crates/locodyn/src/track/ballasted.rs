@@ -316,40 +316,7 @@ impl BallastedTrack {
         q: &[f64],
         shapes: &mut [F],
     ) -> [f64; LANES] {
-        let modes = self.mode_count();
-        let (shapes, q) = (&mut shapes[..modes], &q[..modes]);
-        let mut theta = [0.0; LANES];
-        let (mut step_re, mut step_im) = ([0.0; LANES], [0.0; LANES]);
-        for l in 0..LANES {
-            theta[l] =
-                2.0 * std::f64::consts::PI * x_m[l].rem_euclid(self.length_m) / self.length_m;
-            (step_re[l], step_im[l]) = (theta[l].cos(), theta[l].sin());
-        }
-        let (step_re, step_im, c) = (F(step_re), F(step_im), splat(self.c));
-        let (mut re, mut im) = (splat(1.0), splat(0.0));
-        shapes[0] = splat(self.c0);
-        // Iterator sums of f64 start from −0.0.
-        let mut rail = splat(-0.0) + shapes[0] * splat(q[0]);
-        let (pairs, q_pairs) = (&mut shapes[1..], &q[1..]);
-        for (k0, (pair, qp)) in pairs
-            .chunks_exact_mut(2)
-            .zip(q_pairs.chunks_exact(2))
-            .enumerate()
-        {
-            let k = k0 + 1;
-            (re, im) = (re * step_re - im * step_im, re * step_im + im * step_re);
-            if k % 64 == 0 {
-                for l in 0..LANES {
-                    let a = theta[l] * k as f64;
-                    (re.0[l], im.0[l]) = (a.cos(), a.sin());
-                }
-            }
-            pair[0] = c * re;
-            pair[1] = c * im;
-            rail = rail + pair[0] * splat(qp[0]);
-            rail = rail + pair[1] * splat(qp[1]);
-        }
-        rail.to_array()
+        shapes_and_rail_kernel(self, x_m, q, shapes)
     }
 
     /// Adds the vertical point forces `forces_n` (N, positive downward on the rail; one per lane
@@ -374,107 +341,7 @@ impl BallastedTrack {
     /// accelerations of the track block; `x`, `v`, `a` are the track block of the state.
     /// Wheel forces are added by the caller with [`Self::add_point_force`].
     pub fn accelerations(&mut self, x: &[f64], v: &[f64], a: &mut [f64]) {
-        let modes = self.mode_count();
-        let n = self.n;
-        let (kp, cp) = (self.p.pad_stiffness_n_m, self.p.pad_damping_ns_m);
-        let (q, zs, zb) = (&x[..modes], &x[modes..modes + n], &x[modes + n..]);
-        let (qd, vs, vb) = (&v[..modes], &v[modes..modes + n], &v[modes + n..]);
-
-        // 1. kp·z_r + cp·ż_r at every sleeper by one inverse real FFT of the folded modes.
-        for s in self.spectrum.iter_mut() {
-            *s = Complex::new(0.0, 0.0);
-        }
-        self.spectrum[0].re = self.c0 * (kp * q[0] + cp * qd[0]);
-        // Bins 0 and N/2 take the cosine part at full weight, the others at half weight.
-        let (c, half_c) = (self.c, 0.5 * self.c);
-        let to_bin = |k: usize, sign: f64| {
-            let (ic, is) = (2 * k + 1, 2 * k + 2);
-            let uc = kp * q[ic] + cp * qd[ic];
-            let us = kp * q[is] + cp * qd[is];
-            let wc = if sign == 0.0 { c } else { half_c };
-            (wc * uc, half_c * sign * us)
-        };
-        if self.harmonics <= n / 2 {
-            // No two modes share a bin (harmonic k is bin k): plain stores, which vectorise,
-            // of the same sums (each bin starts from zero).
-            for (k, (bin, &(_, sign))) in self.spectrum[1..=self.harmonics]
-                .iter_mut()
-                .zip(&self.fold)
-                .enumerate()
-            {
-                let (re, im) = to_bin(k, sign);
-                *bin = Complex::new(0.0 + re, 0.0 + im);
-            }
-        } else {
-            for (k, &(bin, sign)) in self.fold.iter().enumerate() {
-                let (re, im) = to_bin(k, sign);
-                self.spectrum[bin].re += re;
-                self.spectrum[bin].im += im;
-            }
-        }
-        self.spectrum[0].im = 0.0;
-        self.spectrum[n / 2].im = 0.0;
-        // The imaginary parts of the first and last bins are zero, so this cannot fail.
-        let _ =
-            self.c2r
-                .process_with_scratch(&mut self.spectrum, &mut self.real, &mut self.scratch);
-
-        // 2. Pad forces F_i (N, positive pushing the sleeper down) overwrite `real`.
-        for i in 0..n {
-            self.real[i] -= kp * zs[i] + cp * vs[i];
-        }
-
-        // 3. Sleepers and ballast.
-        let (ms, mb) = (self.p.sleeper_mass_kg, self.p.ballast_mass_kg);
-        let (kb, cb) = (self.p.ballast_stiffness_n_m, self.p.ballast_damping_ns_m);
-        let (kw, cw) = (
-            self.p.ballast_shear_stiffness_n_m,
-            self.p.ballast_shear_damping_ns_m,
-        );
-        let (kf, cf) = (self.p.subgrade_stiffness_n_m, self.p.subgrade_damping_ns_m);
-        let (a_modes, rest) = a.split_at_mut(modes);
-        let (a_s, a_b) = rest.split_at_mut(n);
-        let (pad, zs, vs, zb, vb) = (&self.real[..n], &zs[..n], &vs[..n], &zb[..n], &vb[..n]);
-        let (a_s, a_b) = (&mut a_s[..n], &mut a_b[..n]);
-        // Sleeper i and its ballast block, whose shear neighbours are `prev` and `next`.
-        #[inline(always)]
-        fn block(
-            [kb, cb, kw, cw, kf, cf, ms, mb]: [f64; 8],
-            [pad, zs, vs, zb, vb]: [f64; 5],
-            [zb_prev, zb_next, vb_prev, vb_next]: [f64; 4],
-        ) -> (f64, f64) {
-            let ballast = kb * (zs - zb) + cb * (vs - vb);
-            let shear = kw * (2.0 * zb - zb_prev - zb_next) + cw * (2.0 * vb - vb_prev - vb_next);
-            (
-                (pad - ballast) / ms,
-                (ballast - kf * zb - cf * vb - shear) / mb,
-            )
-        }
-        let k = [kb, cb, kw, cw, kf, cf, ms, mb];
-        let at = |i: usize| [pad[i], zs[i], vs[i], zb[i], vb[i]];
-        // The ring's two ends apart, so the interior loop has no wrap-around.
-        (a_s[0], a_b[0]) = block(k, at(0), [zb[n - 1], zb[1], vb[n - 1], vb[1]]);
-        for i in 1..n - 1 {
-            (a_s[i], a_b[i]) = block(
-                k,
-                [pad[i], zs[i], vs[i], zb[i], vb[i]],
-                [zb[i - 1], zb[i + 1], vb[i - 1], vb[i + 1]],
-            );
-        }
-        (a_s[n - 1], a_b[n - 1]) = block(k, at(n - 1), [zb[n - 2], zb[0], vb[n - 2], vb[0]]);
-
-        // 4. Modal projection of the pad forces by one forward real FFT.
-        let _ =
-            self.r2c
-                .process_with_scratch(&mut self.real, &mut self.spectrum, &mut self.scratch);
-        a_modes[0] = -self.c0 * self.spectrum[0].re;
-        for (k, &(bin, sign)) in self.fold.iter().enumerate() {
-            let (ic, is) = (2 * k + 1, 2 * k + 2);
-            let Complex { re: cos_sum, im } = self.spectrum[bin];
-            let sin_sum = sign * im;
-            a_modes[ic] = -c * cos_sum - self.omega2[ic] * q[ic] - self.two_zeta_omega[ic] * qd[ic];
-            a_modes[is] = -c * sin_sum - self.omega2[is] * q[is] - self.two_zeta_omega[is] * qd[is];
-        }
+        accelerations_kernel(self, x, v, a);
     }
 
     /// Coordinate of the uniform (k = 0) rail mode that displaces the whole rail by `z_m` (m).
@@ -502,6 +369,162 @@ impl BallastedTrack {
         let mut shape = vec![0.0; self.mode_count()];
         self.mode_shapes_at(i as f64 * self.p.sleeper_spacing_m, &mut shape);
         Self::rail_at(&shape, q)
+    }
+}
+
+/// [`BallastedTrack::shapes_and_rail_at`]; compiled for baseline x86-64 and for AVX2 and
+/// AVX-512, chosen at run time (the same bits on each: no fused multiply–adds).
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
+fn shapes_and_rail_kernel(
+    t: &BallastedTrack,
+    x_m: [f64; LANES],
+    q: &[f64],
+    shapes: &mut [F],
+) -> [f64; LANES] {
+    let modes = t.mode_count();
+    let (shapes, q) = (&mut shapes[..modes], &q[..modes]);
+    let mut theta = [0.0; LANES];
+    let (mut step_re, mut step_im) = ([0.0; LANES], [0.0; LANES]);
+    for l in 0..LANES {
+        theta[l] = 2.0 * std::f64::consts::PI * x_m[l].rem_euclid(t.length_m) / t.length_m;
+        (step_re[l], step_im[l]) = (theta[l].cos(), theta[l].sin());
+    }
+    let (step_re, step_im, c) = (F(step_re), F(step_im), splat(t.c));
+    let (mut re, mut im) = (splat(1.0), splat(0.0));
+    shapes[0] = splat(t.c0);
+    // Iterator sums of f64 start from −0.0.
+    let mut rail = splat(-0.0) + shapes[0] * splat(q[0]);
+    let (pairs, q_pairs) = (&mut shapes[1..], &q[1..]);
+    for (k0, (pair, qp)) in pairs
+        .chunks_exact_mut(2)
+        .zip(q_pairs.chunks_exact(2))
+        .enumerate()
+    {
+        let k = k0 + 1;
+        (re, im) = (re * step_re - im * step_im, re * step_im + im * step_re);
+        if k % 64 == 0 {
+            for l in 0..LANES {
+                let a = theta[l] * k as f64;
+                (re.0[l], im.0[l]) = (a.cos(), a.sin());
+            }
+        }
+        pair[0] = c * re;
+        pair[1] = c * im;
+        rail = rail + pair[0] * splat(qp[0]);
+        rail = rail + pair[1] * splat(qp[1]);
+    }
+    rail.to_array()
+}
+
+/// [`BallastedTrack::accelerations`]; multiversioned as [`shapes_and_rail_kernel`].
+#[cfg_attr(
+    not(feature = "baseline-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2"))
+)]
+fn accelerations_kernel(t: &mut BallastedTrack, x: &[f64], v: &[f64], a: &mut [f64]) {
+    let modes = t.mode_count();
+    let n = t.n;
+    let (kp, cp) = (t.p.pad_stiffness_n_m, t.p.pad_damping_ns_m);
+    let (q, zs, zb) = (&x[..modes], &x[modes..modes + n], &x[modes + n..]);
+    let (qd, vs, vb) = (&v[..modes], &v[modes..modes + n], &v[modes + n..]);
+
+    // 1. kp·z_r + cp·ż_r at every sleeper by one inverse real FFT of the folded modes.
+    for s in t.spectrum.iter_mut() {
+        *s = Complex::new(0.0, 0.0);
+    }
+    t.spectrum[0].re = t.c0 * (kp * q[0] + cp * qd[0]);
+    // Bins 0 and N/2 take the cosine part at full weight, the others at half weight.
+    let (c, half_c) = (t.c, 0.5 * t.c);
+    let to_bin = |k: usize, sign: f64| {
+        let (ic, is) = (2 * k + 1, 2 * k + 2);
+        let uc = kp * q[ic] + cp * qd[ic];
+        let us = kp * q[is] + cp * qd[is];
+        let wc = if sign == 0.0 { c } else { half_c };
+        (wc * uc, half_c * sign * us)
+    };
+    if t.harmonics <= n / 2 {
+        // No two modes share a bin (harmonic k is bin k): plain stores, which vectorise,
+        // of the same sums (each bin starts from zero).
+        for (k, (bin, &(_, sign))) in t.spectrum[1..=t.harmonics]
+            .iter_mut()
+            .zip(&t.fold)
+            .enumerate()
+        {
+            let (re, im) = to_bin(k, sign);
+            *bin = Complex::new(0.0 + re, 0.0 + im);
+        }
+    } else {
+        for (k, &(bin, sign)) in t.fold.iter().enumerate() {
+            let (re, im) = to_bin(k, sign);
+            t.spectrum[bin].re += re;
+            t.spectrum[bin].im += im;
+        }
+    }
+    t.spectrum[0].im = 0.0;
+    t.spectrum[n / 2].im = 0.0;
+    // The imaginary parts of the first and last bins are zero, so this cannot fail.
+    let _ = t
+        .c2r
+        .process_with_scratch(&mut t.spectrum, &mut t.real, &mut t.scratch);
+
+    // 2. Pad forces F_i (N, positive pushing the sleeper down) overwrite `real`.
+    for i in 0..n {
+        t.real[i] -= kp * zs[i] + cp * vs[i];
+    }
+
+    // 3. Sleepers and ballast.
+    let (ms, mb) = (t.p.sleeper_mass_kg, t.p.ballast_mass_kg);
+    let (kb, cb) = (t.p.ballast_stiffness_n_m, t.p.ballast_damping_ns_m);
+    let (kw, cw) = (
+        t.p.ballast_shear_stiffness_n_m,
+        t.p.ballast_shear_damping_ns_m,
+    );
+    let (kf, cf) = (t.p.subgrade_stiffness_n_m, t.p.subgrade_damping_ns_m);
+    let (a_modes, rest) = a.split_at_mut(modes);
+    let (a_s, a_b) = rest.split_at_mut(n);
+    let (pad, zs, vs, zb, vb) = (&t.real[..n], &zs[..n], &vs[..n], &zb[..n], &vb[..n]);
+    let (a_s, a_b) = (&mut a_s[..n], &mut a_b[..n]);
+    // Sleeper i and its ballast block, whose shear neighbours are `prev` and `next`.
+    #[inline(always)]
+    fn block(
+        [kb, cb, kw, cw, kf, cf, ms, mb]: [f64; 8],
+        [pad, zs, vs, zb, vb]: [f64; 5],
+        [zb_prev, zb_next, vb_prev, vb_next]: [f64; 4],
+    ) -> (f64, f64) {
+        let ballast = kb * (zs - zb) + cb * (vs - vb);
+        let shear = kw * (2.0 * zb - zb_prev - zb_next) + cw * (2.0 * vb - vb_prev - vb_next);
+        (
+            (pad - ballast) / ms,
+            (ballast - kf * zb - cf * vb - shear) / mb,
+        )
+    }
+    let k = [kb, cb, kw, cw, kf, cf, ms, mb];
+    let at = |i: usize| [pad[i], zs[i], vs[i], zb[i], vb[i]];
+    // The ring's two ends apart, so the interior loop has no wrap-around.
+    (a_s[0], a_b[0]) = block(k, at(0), [zb[n - 1], zb[1], vb[n - 1], vb[1]]);
+    for i in 1..n - 1 {
+        (a_s[i], a_b[i]) = block(
+            k,
+            [pad[i], zs[i], vs[i], zb[i], vb[i]],
+            [zb[i - 1], zb[i + 1], vb[i - 1], vb[i + 1]],
+        );
+    }
+    (a_s[n - 1], a_b[n - 1]) = block(k, at(n - 1), [zb[n - 2], zb[0], vb[n - 2], vb[0]]);
+
+    // 4. Modal projection of the pad forces by one forward real FFT.
+    let _ = t
+        .r2c
+        .process_with_scratch(&mut t.real, &mut t.spectrum, &mut t.scratch);
+    a_modes[0] = -t.c0 * t.spectrum[0].re;
+    for (k, &(bin, sign)) in t.fold.iter().enumerate() {
+        let (ic, is) = (2 * k + 1, 2 * k + 2);
+        let Complex { re: cos_sum, im } = t.spectrum[bin];
+        let sin_sum = sign * im;
+        a_modes[ic] = -c * cos_sum - t.omega2[ic] * q[ic] - t.two_zeta_omega[ic] * qd[ic];
+        a_modes[is] = -c * sin_sum - t.omega2[is] * q[is] - t.two_zeta_omega[is] * qd[is];
     }
 }
 
