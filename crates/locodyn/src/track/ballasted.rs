@@ -438,13 +438,22 @@ fn accelerations_kernel(t: &mut BallastedTrack, x: &[f64], v: &[f64], a: &mut [f
     t.spectrum[0].re = t.c0 * (kp * q[0] + cp * qd[0]);
     // Bins 0 and N/2 take the cosine part at full weight, the others at half weight.
     let (c, half_c) = (t.c, 0.5 * t.c);
-    let to_bin = |k: usize, sign: f64| {
+    // The pad-force terms of harmonic k + 1 in its bin (`sign` as in `fold`).
+    #[inline(always)]
+    fn to_bin(
+        [kp, cp, c, half_c]: [f64; 4],
+        q: &[f64],
+        qd: &[f64],
+        k: usize,
+        sign: f64,
+    ) -> (f64, f64) {
         let (ic, is) = (2 * k + 1, 2 * k + 2);
         let uc = kp * q[ic] + cp * qd[ic];
         let us = kp * q[is] + cp * qd[is];
         let wc = if sign == 0.0 { c } else { half_c };
         (wc * uc, half_c * sign * us)
-    };
+    }
+    let weights = [kp, cp, c, half_c];
     if t.harmonics <= n / 2 {
         // No two modes share a bin (harmonic k is bin k): plain stores, which vectorise,
         // of the same sums (each bin starts from zero).
@@ -453,12 +462,12 @@ fn accelerations_kernel(t: &mut BallastedTrack, x: &[f64], v: &[f64], a: &mut [f
             .zip(&t.fold)
             .enumerate()
         {
-            let (re, im) = to_bin(k, sign);
+            let (re, im) = to_bin(weights, q, qd, k, sign);
             *bin = Complex::new(0.0 + re, 0.0 + im);
         }
     } else {
         for (k, &(bin, sign)) in t.fold.iter().enumerate() {
-            let (re, im) = to_bin(k, sign);
+            let (re, im) = to_bin(weights, q, qd, k, sign);
             t.spectrum[bin].re += re;
             t.spectrum[bin].im += im;
         }
@@ -502,9 +511,12 @@ fn accelerations_kernel(t: &mut BallastedTrack, x: &[f64], v: &[f64], a: &mut [f
         )
     }
     let k = [kb, cb, kw, cw, kf, cf, ms, mb];
-    let at = |i: usize| [pad[i], zs[i], vs[i], zb[i], vb[i]];
     // The ring's two ends apart, so the interior loop has no wrap-around.
-    (a_s[0], a_b[0]) = block(k, at(0), [zb[n - 1], zb[1], vb[n - 1], vb[1]]);
+    (a_s[0], a_b[0]) = block(
+        k,
+        [pad[0], zs[0], vs[0], zb[0], vb[0]],
+        [zb[n - 1], zb[1], vb[n - 1], vb[1]],
+    );
     for i in 1..n - 1 {
         (a_s[i], a_b[i]) = block(
             k,
@@ -512,7 +524,11 @@ fn accelerations_kernel(t: &mut BallastedTrack, x: &[f64], v: &[f64], a: &mut [f
             [zb[i - 1], zb[i + 1], vb[i - 1], vb[i + 1]],
         );
     }
-    (a_s[n - 1], a_b[n - 1]) = block(k, at(n - 1), [zb[n - 2], zb[0], vb[n - 2], vb[0]]);
+    (a_s[n - 1], a_b[n - 1]) = block(
+        k,
+        [pad[n - 1], zs[n - 1], vs[n - 1], zb[n - 1], vb[n - 1]],
+        [zb[n - 2], zb[0], vb[n - 2], vb[0]],
+    );
 
     // 4. Modal projection of the pad forces by one forward real FFT.
     let _ = t
