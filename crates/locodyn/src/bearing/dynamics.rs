@@ -1064,9 +1064,6 @@ impl ros2::LinearlyImplicit for Model {
                 spin: f_spin,
             },
         );
-        let max_approach = r.delta[..z]
-            .iter()
-            .fold(f64::NEG_INFINITY, |m, &d| m.max(d));
 
         // Pass 4 — cage torque (scalar reduction); the ring resultants only where they are
         // outputs (not in the second stage, whose values are intermediate).
@@ -1075,21 +1072,24 @@ impl ros2::LinearlyImplicit for Model {
             let fric = c.r_r * c.mu_c;
             let (pk, ncv, rhov) = (&r.pocket[..z], &r.nc[..z], &r.rho[..z]);
             let mut cage_torque = 0.0;
-            for j in 0..z {
-                cage_torque -= pk[j] * c.r_m - fric * ncv[j] * rhov[j];
-            }
             let cage_drag = -c.cage_drag * (om_c - wo);
-            f_head[0] = om_c;
-            f_head[1] = (c.rows * cage_torque + cage_drag) * c.inv_ic;
-            if !second {
+            if second {
+                for j in 0..z {
+                    cage_torque -= pk[j] * c.r_m - fric * ncv[j] * rhov[j];
+                }
+            } else {
+                // One loop for all the sums, so their (independent, latency-bound) chains run
+                // side by side; each keeps its roller order.
                 let r_m = c.r_m;
-                let (cs, sn) = (&r.cos[..z], &r.sin[..z]);
+                let (cs, sn, de) = (&r.cos[..z], &r.sin[..z], &r.delta[..z]);
                 let (qi, qo) = (&r.q_inner[..z], &r.q_outer[..z]);
                 let (fin, fout) = (&r.f_inner[..z], &r.f_outer[..z]);
                 let (mut fxi, mut fzi, mut fxo, mut fzo, mut ti, mut to) =
                     (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-                let mut max_pen = f64::NEG_INFINITY;
+                let (mut max_pen, mut max_approach) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
                 for j in 0..z {
+                    cage_torque -= pk[j] * c.r_m - fric * ncv[j] * rhov[j];
+                    max_approach = max_approach.max(de[j]);
                     let (cj, sj) = (cs[j], sn[j]);
                     let (ni, no, fi, fo) = (qi[j], qo[j], fin[j], fout[j]);
                     let f_drag = -c.roller_drag * r_m * (vel[j] - wo);
@@ -1112,6 +1112,8 @@ impl ros2::LinearlyImplicit for Model {
                 self.max_penetration = max_pen;
                 self.max_approach = max_approach;
             }
+            f_head[0] = om_c;
+            f_head[1] = (c.rows * cage_torque + cage_drag) * c.inv_ic;
         }
         if let Some(g) = prepare {
             self.prepare(g, vel, &m);
