@@ -240,6 +240,67 @@ fn range(values: impl Iterator<Item = f64>, scale: Scale) -> (f64, f64) {
     }
 }
 
+/// The points of a line as drawn at the figure's resolution: of each run of consecutive points
+/// that fall in one pixel column (of [`WIDTH`] across `x_range`, on the axis `scale`), the
+/// first, the lowest, the highest and the last, in their order. This is the M4 aggregation
+/// (Jugel et al. 2014, "M4: a visualization-oriented time series data aggregation", Proc.
+/// VLDB 7(10):797–808): the rasterised line is the same as from every point, while a long
+/// spectrum or history costs at most four points per column to draw and to store in the SVG.
+fn column_envelope(
+    points: impl Iterator<Item = (f64, f64)>,
+    x_range: (f64, f64),
+    scale: Scale,
+) -> Vec<(f64, f64)> {
+    let map = |x: f64| if scale == Scale::Log { x.ln() } else { x };
+    let (x0, x1) = (map(x_range.0), map(x_range.1));
+    let per_column = if x1 > x0 {
+        f64::from(WIDTH) / (x1 - x0)
+    } else {
+        0.0
+    };
+    let column = |x: f64| ((map(x) - x0) * per_column).floor() as i64;
+    let mut out = Vec::new();
+    // The run of the current column: first, lowest, highest and last point.
+    let mut run: Option<(i64, [(f64, f64); 4])> = None;
+    let flush = |out: &mut Vec<(f64, f64)>, r: [(f64, f64); 4]| {
+        let [first, low, high, last] = r;
+        let (a, b) = if low.0 <= high.0 {
+            (low, high)
+        } else {
+            (high, low)
+        };
+        for p in [first, a, b, last] {
+            if out.last() != Some(&p) {
+                out.push(p);
+            }
+        }
+    };
+    for p in points {
+        let c = column(p.0);
+        match &mut run {
+            Some((col, r)) if *col == c => {
+                if p.1 < r[1].1 {
+                    r[1] = p;
+                }
+                if p.1 > r[2].1 {
+                    r[2] = p;
+                }
+                r[3] = p;
+            }
+            _ => {
+                if let Some((_, r)) = run {
+                    flush(&mut out, r);
+                }
+                run = Some((c, [p; 4]));
+            }
+        }
+    }
+    if let Some((_, r)) = run {
+        flush(&mut out, r);
+    }
+    out
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     spec: &PlotSpec,
@@ -390,12 +451,14 @@ where
             }
             for (i, (s, (x, y))) in series.iter().zip(&scaled).enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
-                let points: Vec<(f64, f64)> = x
-                    .iter()
-                    .zip(y.iter())
-                    .filter(|(x, y)| keep(**x, spec.x_scale) && keep(**y, spec.y_scale))
-                    .map(|(x, y)| (*x, *y))
-                    .collect();
+                let points = column_envelope(
+                    x.iter()
+                        .zip(y.iter())
+                        .filter(|(x, y)| keep(**x, spec.x_scale) && keep(**y, spec.y_scale))
+                        .map(|(x, y)| (*x, *y)),
+                    xs,
+                    spec.x_scale,
+                );
                 // In bitmaps segment by segment: the rasteriser's mitre joins of a thick
                 // polyline spike far out of the axes at the sharp turns of a min/max envelope.
                 // SVG viewers limit mitres themselves, and one polyline keeps the file small.
@@ -495,6 +558,50 @@ where
 
 #[cfg(test)]
 mod tests {
+
+    /// M4 decimation: a dense noisy line keeps at most four points per pixel column and, in
+    /// every column, the first, last, lowest and highest point of the full data (so the
+    /// rasterised line is unchanged); sparse data pass unchanged; log axes bin by ln x.
+    #[test]
+    fn column_envelope_keeps_every_column_extreme() {
+        for scale in [Scale::Linear, Scale::Log] {
+            let n = 50_000;
+            let pts: Vec<(f64, f64)> = (1..=n)
+                .map(|i| {
+                    let x = i as f64 * 0.01;
+                    (x, (x * 7.3).sin() + 0.3 * ((i * 7919) % 101) as f64 / 101.0)
+                })
+                .collect();
+            let range = (pts[0].0, pts[n - 1].0);
+            let out = column_envelope(pts.iter().copied(), range, scale);
+            assert!(
+                out.len() <= 4 * (WIDTH as usize + 1),
+                "{} points",
+                out.len()
+            );
+            assert!(out.len() > WIDTH as usize, "{} points", out.len());
+            assert!(out.windows(2).all(|w| w[0].0 <= w[1].0), "order kept");
+            let map = |x: f64| if scale == Scale::Log { x.ln() } else { x };
+            let per_column = f64::from(WIDTH) / (map(range.1) - map(range.0));
+            let col = |x: f64| ((map(x) - map(range.0)) * per_column).floor() as i64;
+            let mut by_col = std::collections::BTreeMap::<i64, Vec<(f64, f64)>>::new();
+            for p in &pts {
+                by_col.entry(col(p.0)).or_default().push(*p);
+            }
+            for (c, full) in by_col {
+                let kept: Vec<_> = out.iter().filter(|p| col(p.0) == c).collect();
+                let lo = full.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+                let hi = full.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+                assert!(kept.iter().any(|p| p.1 == lo) && kept.iter().any(|p| p.1 == hi));
+                assert_eq!(*kept[0], full[0]);
+                assert_eq!(**kept.last().unwrap(), *full.last().unwrap());
+            }
+        }
+        let sparse: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, (i % 7) as f64)).collect();
+        let out = column_envelope(sparse.iter().copied(), (0.0, 99.0), Scale::Linear);
+        assert_eq!(out, sparse);
+    }
+
     use super::*;
 
     #[test]
