@@ -227,10 +227,10 @@ impl<V: Vehicle> SecondOrderModel for System<V> {
             let first = g * LANES;
             let positions =
                 std::array::from_fn(|l| self.kinematics[(first + l).min(nw - 1)].position_m);
+            let wheels = LANES.min(nw - first);
             let rails = self
                 .track
-                .shapes_and_rail_at(positions, &xt[..modes], shapes);
-            let wheels = LANES.min(nw - first);
+                .shapes_and_rail_at(positions, wheels, &xt[..modes], shapes);
             self.rails[first..first + wheels].copy_from_slice(&rails[..wheels]);
         }
         for j in 0..nw {

@@ -310,13 +310,16 @@ impl BallastedTrack {
     /// Lane l gives the bits of `mode_shapes_at(x_m[l])` and of [`Self::rail_at`] on them: the
     /// same operations in the same order, so the wheels' latency-bound recurrences and sums run
     /// side by side instead of one after another.
+    /// Only the first `active` lanes are positions of their own: the others repeat the last of
+    /// them, so their sines and cosines are copied rather than computed.
     pub(crate) fn shapes_and_rail_at(
         &self,
         x_m: [f64; LANES],
+        active: usize,
         q: &[f64],
         shapes: &mut [F],
     ) -> [f64; LANES] {
-        shapes_and_rail_kernel(self, x_m, q, shapes)
+        shapes_and_rail_kernel(self, x_m, active.clamp(1, LANES), q, shapes)
     }
 
     /// Adds the vertical point forces `forces_n` (N, positive downward on the rail; one per lane
@@ -381,6 +384,7 @@ impl BallastedTrack {
 fn shapes_and_rail_kernel(
     t: &BallastedTrack,
     x_m: [f64; LANES],
+    active: usize,
     q: &[f64],
     shapes: &mut [F],
 ) -> [f64; LANES] {
@@ -388,9 +392,12 @@ fn shapes_and_rail_kernel(
     let (shapes, q) = (&mut shapes[..modes], &q[..modes]);
     let mut theta = [0.0; LANES];
     let (mut step_re, mut step_im) = ([0.0; LANES], [0.0; LANES]);
-    for l in 0..LANES {
+    for l in 0..active {
         theta[l] = 2.0 * std::f64::consts::PI * x_m[l].rem_euclid(t.length_m) / t.length_m;
         (step_re[l], step_im[l]) = (theta[l].cos(), theta[l].sin());
+    }
+    for l in active..LANES {
+        (theta[l], step_re[l], step_im[l]) = (theta[l - 1], step_re[l - 1], step_im[l - 1]);
     }
     let (step_re, step_im, c) = (F(step_re), F(step_im), splat(t.c));
     let (mut re, mut im) = (splat(1.0), splat(0.0));
@@ -406,9 +413,12 @@ fn shapes_and_rail_kernel(
         let k = k0 + 1;
         (re, im) = (re * step_re - im * step_im, re * step_im + im * step_re);
         if k % 64 == 0 {
-            for l in 0..LANES {
+            for l in 0..active {
                 let a = theta[l] * k as f64;
                 (re.0[l], im.0[l]) = (a.cos(), a.sin());
+            }
+            for l in active..LANES {
+                (re.0[l], im.0[l]) = (re.0[l - 1], im.0[l - 1]);
             }
         }
         pair[0] = c * re;
@@ -605,7 +615,23 @@ mod tests {
             let mut shapes = vec![splat(0.0); modes];
             let mut scalar = vec![0.0; modes];
             for x in positions {
-                let rails = t.shapes_and_rail_at(x, &q, &mut shapes);
+                let rails = t.shapes_and_rail_at(x, LANES, &q, &mut shapes);
+                // Fewer active lanes: those lanes keep their bits.
+                let mut fewer = vec![splat(0.0); modes];
+                for active in 1..LANES {
+                    let mut padded = x;
+                    for l in active..LANES {
+                        padded[l] = x[active - 1];
+                    }
+                    let r = t.shapes_and_rail_at(padded, active, &q, &mut fewer);
+                    for lane in 0..active {
+                        assert_eq!(r[lane].to_bits(), rails[lane].to_bits());
+                        assert!(
+                            (0..modes)
+                                .all(|m| fewer[m].0[lane].to_bits() == shapes[m].0[lane].to_bits())
+                        );
+                    }
+                }
                 for lane in 0..LANES {
                     t.mode_shapes_at(x[lane], &mut scalar);
                     let rail = BallastedTrack::rail_at(&scalar, &q);
