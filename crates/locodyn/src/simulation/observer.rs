@@ -138,29 +138,66 @@ impl ChannelStats {
 }
 
 /// Running statistics of every channel, from `start_s` on (to skip the start-up transient).
+///
+/// The sums and extremes are kept per quantity across the channels (structure of arrays), so
+/// one step's update is four loops over contiguous arrays that vectorise; each channel gets the
+/// operations of [`ChannelStats::push`] in the same order.
 #[derive(Debug, Clone)]
 pub struct StatsObserver {
     /// Time from which samples count, s.
     pub start_s: f64,
-    /// Statistics per channel.
-    pub stats: Vec<ChannelStats>,
+    count: u64,
+    sum: Vec<f64>,
+    sum_sq: Vec<f64>,
+    min: Vec<f64>,
+    max: Vec<f64>,
 }
 
 impl StatsObserver {
     /// Statistics for `channels` channels from `start_s` (s) on.
     pub fn new(channels: usize, start_s: f64) -> Self {
+        let empty = ChannelStats::default();
         StatsObserver {
             start_s,
-            stats: vec![ChannelStats::default(); channels],
+            count: 0,
+            sum: vec![empty.sum; channels],
+            sum_sq: vec![empty.sum_sq; channels],
+            min: vec![empty.min; channels],
+            max: vec![empty.max; channels],
         }
+    }
+
+    /// Statistics per channel.
+    pub fn stats(&self) -> Vec<ChannelStats> {
+        (0..self.sum.len())
+            .map(|i| ChannelStats {
+                count: self.count,
+                sum: self.sum[i],
+                sum_sq: self.sum_sq[i],
+                min: self.min[i],
+                max: self.max[i],
+            })
+            .collect()
     }
 }
 
 impl Observer for StatsObserver {
     fn observe(&mut self, _step: u64, t_s: f64, channels: &[f64]) {
         if t_s + 1e-12 >= self.start_s {
-            for (s, &x) in self.stats.iter_mut().zip(channels) {
-                s.push(x);
+            let n = self.sum.len();
+            let x = &channels[..n];
+            self.count += 1;
+            for (s, &x) in self.sum[..n].iter_mut().zip(x) {
+                *s += x;
+            }
+            for (s, &x) in self.sum_sq[..n].iter_mut().zip(x) {
+                *s += x * x;
+            }
+            for (m, &x) in self.min[..n].iter_mut().zip(x) {
+                *m = m.min(x);
+            }
+            for (m, &x) in self.max[..n].iter_mut().zip(x) {
+                *m = m.max(x);
             }
         }
     }
@@ -436,5 +473,45 @@ impl Observer for PlotObserver {
             self.pending = None;
         }
         self.sample += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The structure-of-arrays statistics give each channel the bits of `ChannelStats::push`
+    /// over the same samples, and ignore samples before `start_s`.
+    #[test]
+    fn stats_observer_matches_channel_stats() {
+        let channels = 37;
+        let mut obs = StatsObserver::new(channels, 0.01);
+        let mut reference = vec![ChannelStats::default(); channels];
+        for step in 0..500u64 {
+            let t = step as f64 * 1e-4;
+            let x: Vec<f64> = (0..channels)
+                .map(|c| {
+                    ((step * 31 + c as u64 * 17) % 97) as f64 * 0.37 - 15.0 + (t * c as f64).sin()
+                })
+                .collect();
+            obs.observe(step, t, &x);
+            if t + 1e-12 >= 0.01 {
+                for (r, &v) in reference.iter_mut().zip(&x) {
+                    r.push(v);
+                }
+            }
+        }
+        let got = obs.stats();
+        assert_eq!(got.len(), channels);
+        for (g, r) in got.iter().zip(&reference) {
+            assert_eq!(g.count, r.count);
+            assert_eq!(g.mean().to_bits(), r.mean().to_bits());
+            assert_eq!(g.rms().to_bits(), r.rms().to_bits());
+            assert_eq!(
+                (g.min.to_bits(), g.max.to_bits()),
+                (r.min.to_bits(), r.max.to_bits())
+            );
+        }
+        assert_eq!(got[0].count, 400);
     }
 }

@@ -598,7 +598,7 @@ impl Simulation {
             recorded,
             spectra,
             plots,
-            stats: stats.stats,
+            stats: stats.stats(),
             static_wheel_forces_n: self.static_wheel_forces_n.clone(),
             speed_m_s,
             distance_m: speed_m_s * duration,
