@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the vehicle–track hot paths: one coupled step (single wheel, and the
 //! locomotive with linear motor bearings), the Miner damage step of the locomotive's twelve
-//! bearings, the track forces
+//! bearings, the running channel statistics, the track forces
 //! alone, a whole 10 s single-wheel run at 80 km/h (the real-time factor of README), and the
 //! dense solve of the static equilibrium's Newton step (390 unknowns, as for the locomotive on
 //! the default track) with locodyn's LU beside nalgebra's.
@@ -9,7 +9,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use locodyn::case::Case;
-use locodyn::simulation::{ExternalInputs, MinerObserver, Simulation};
+use locodyn::simulation::{ExternalInputs, MinerObserver, Observer, Simulation, StatsObserver};
 use locodyn::solver::zhai::Zhai;
 use locodyn::track::{BallastedTrack, TrackParams};
 
@@ -52,6 +52,22 @@ fn locomotive_linear_step(c: &mut Criterion) {
     let t = sim.state.t_s;
     c.bench_function("miner_observer_step_12_bearings", |b| {
         b.iter(|| miner.observe(black_box(t), black_box(dt), &sim.system.vehicle))
+    });
+}
+
+/// The running statistics of the 152 reference channels, one step.
+fn channel_statistics(c: &mut Criterion) {
+    let channels = 152;
+    let mut stats = StatsObserver::new(channels, 0.0);
+    let x: Vec<f64> = (0..channels)
+        .map(|i| (i as f64 * 0.37).sin() * 1e4)
+        .collect();
+    let mut step = 0;
+    c.bench_function("stats_observer_step_152_channels", |b| {
+        b.iter(|| {
+            step += 1;
+            stats.observe(step, 1.0, black_box(&x))
+        })
     });
 }
 
@@ -139,6 +155,7 @@ criterion_group!(
     benches,
     vehicle_track_step,
     locomotive_linear_step,
+    channel_statistics,
     track_forces,
     mode_shapes,
     single_wheel_run_10s,
