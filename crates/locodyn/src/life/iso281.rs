@@ -722,16 +722,14 @@ mod tests {
     /// The per-step damage (inlined exp/ln) is 1/L_nm of the libm path (`powf`, ISO 281
     /// eqs. 34–36) to rounding, over loads from 10 N to 4·C, on every κ branch, in the capped
     /// region, with the EP rule, with C_u = 0 and without lubrication data.
-    /// The four-lane damage gives each model's scalar bits (every κ branch, the capped region,
-    /// the EP rule, C_u = 0, no lubrication data; loads from −1 N and 0 to 4·C), and its basic
-    /// damage is 1/L_10 of ISO 281 eq. 1 ((C/P)^(10/3) Mrev) to rounding.
-    #[test]
-    fn damage_lanes_give_the_scalar_bits() {
+    /// ISO 281 inputs on every branch of a_ISO (κ from 2.5/ν to 400/ν, with and without the EP
+    /// rule), with C_u = 0 and without lubrication data, at reliability `reliability_percent`.
+    fn branch_cases(reliability_percent: f64) -> Vec<Iso281Params> {
         let lubricated = |nu: f64, ep: bool, cu: f64| Iso281Params {
             dynamic_rating_n: 119e3,
             fatigue_limit_n: cu,
             pitch_diameter_mm: 98.5,
-            reliability_percent: 90.0,
+            reliability_percent,
             lubrication: Some(Lubrication {
                 viscosity_mm2_s: nu,
                 contamination: Contamination::Value(0.5),
@@ -747,6 +745,15 @@ mod tests {
             models.push(lubricated(nu, true, 16.7e3));
         }
         models.push(lubricated(20.0, false, 0.0));
+        models
+    }
+
+    /// The four-lane damage gives each model's scalar bits (every κ branch, the capped region,
+    /// the EP rule, C_u = 0, no lubrication data; loads from −1 N and 0 to 4·C), and its basic
+    /// damage is 1/L_10 of ISO 281 eq. 1 ((C/P)^(10/3) Mrev) to rounding.
+    #[test]
+    fn damage_lanes_give_the_scalar_bits() {
+        let models = branch_cases(90.0);
         let models: Vec<Iso281Life> = models.iter().map(|p| p.at_speed(2000.0).unwrap()).collect();
         let (mut worst_basic, mut p, mut k) = (0.0_f64, 1.0_f64, 0);
         let mut loads = vec![-1.0, 0.0];
@@ -783,26 +790,7 @@ mod tests {
 
     #[test]
     fn damage_per_rev_is_one_over_the_modified_life() {
-        let lubricated = |nu: f64, ep: bool, cu: f64| Iso281Params {
-            dynamic_rating_n: 119e3,
-            fatigue_limit_n: cu,
-            pitch_diameter_mm: 98.5,
-            reliability_percent: 99.0,
-            lubrication: Some(Lubrication {
-                viscosity_mm2_s: nu,
-                contamination: Contamination::Value(0.5),
-                ep_additives: ep,
-            }),
-        };
-        let mut models = vec![Iso281Params {
-            lubrication: None,
-            ..lubricated(20.0, false, 16.7e3)
-        }];
-        for nu in [2.5, 6.0, 12.0, 40.0, 400.0] {
-            models.push(lubricated(nu, false, 16.7e3));
-            models.push(lubricated(nu, true, 16.7e3));
-        }
-        models.push(lubricated(20.0, false, 0.0));
+        let models = branch_cases(99.0);
         let mut worst: f64 = 0.0;
         for params in models {
             let m = params.at_speed(2000.0).unwrap();
