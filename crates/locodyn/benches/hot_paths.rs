@@ -20,17 +20,23 @@ fn single_wheel_case() -> Case {
     c
 }
 
-fn vehicle_track_step(c: &mut Criterion) {
-    let case = single_wheel_case();
-    let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
+/// One Zhai step of the coupled system of `case`, benchmarked as `name`; returns the
+/// simulation after the benchmark, for benchmarks of what follows a step.
+fn coupled_step(c: &mut Criterion, name: &str, case: &Case) -> Simulation {
+    let mut sim = Simulation::from_case(case, &ExternalInputs::default()).unwrap();
     let mut zhai = Zhai::new(sim.state.x.len());
     let dt = case.numerics.time_step_s;
-    c.bench_function("single_wheel_vehicle_track_step", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
             zhai.step(&mut sim.system, &mut sim.state, black_box(dt))
                 .unwrap()
         })
     });
+    sim
+}
+
+fn vehicle_track_step(c: &mut Criterion) {
+    coupled_step(c, "single_wheel_vehicle_track_step", &single_wheel_case());
 }
 
 /// One step of the locomotive with linear motor bearings (six wheels on the track, no roller
@@ -39,15 +45,8 @@ fn locomotive_linear_step(c: &mut Criterion) {
     let mut case = Case::default();
     case.vehicle.locomotive.motor_bearings.model =
         locodyn::vehicle::motor_bearings::MotorBearingModel::Linear;
-    let mut sim = Simulation::from_case(&case, &ExternalInputs::default()).unwrap();
-    let mut zhai = Zhai::new(sim.state.x.len());
+    let sim = coupled_step(c, "locomotive_linear_vehicle_track_step", &case);
     let dt = case.numerics.time_step_s;
-    c.bench_function("locomotive_linear_vehicle_track_step", |b| {
-        b.iter(|| {
-            zhai.step(&mut sim.system, &mut sim.state, black_box(dt))
-                .unwrap()
-        })
-    });
     let mut miner = MinerObserver::new(&sim.system.vehicle, &sim.bearing_life, 0.0).unwrap();
     let t = sim.state.t_s;
     c.bench_function("miner_observer_step_12_bearings", |b| {
