@@ -1,8 +1,15 @@
-//! The reference case's key results, pinned to release 0.1.0's output (the values of
-//! `locodyn run` with no case, 10 s, before the library was restructured): the restructuring of
-//! parameters, derivative, damage observer and results must not move them. Relative tolerance
-//! 1e-9: the restructured code is bit-identical in practice; the margin only absorbs a
-//! different summation order, never a model change.
+//! The reference case's key results, pinned to the output of `locodyn run` with no case (10 s):
+//! refactoring and optimisation must not move them. Relative tolerance 1e-9: the code is
+//! bit-identical in practice; the margin only absorbs a different summation order, never a
+//! model change.
+//!
+//! History of the pins: release 0.1.0's values held through the restructuring of parameters,
+//! derivative, damage observer and results and through the SIMD kernels. They were re-pinned
+//! once, on 2026-12-20, for a model change: Kalker's C11 of the creep law from his table instead
+//! of a quadratic fit that was 6.1 % high at the default contact (a/b = 1.63). That moved the
+//! wheel-1 peak force by +0.16 %, the gear-1 mesh-force RMS by +0.002 %, the drive-end lives by
+//! −0.001 … +0.036 % (L–P and ISO 281) and the non-drive-end lives by −0.009 … +0.54 % (lightly
+//! loaded bearings, whose lives move by up to 0.4 % with rounding alone, docs/convergence.md).
 //!
 //! The full 10 s reference case takes about 20 s in the test profile, the quasi-static one a
 //! fifth of that.
@@ -31,18 +38,18 @@ fn close(what: &str, got: f64, pinned: f64) {
 /// The twelve bearings' lives of the reference case (roller model): id, Lundberg–Palmgren and
 /// ISO 281 life, km.
 const REFERENCE_LIVES_KM: [(&str, f64, f64); 12] = [
-    ("1-de", 255651.93967999428, 319200.7865692082),
-    ("1-nde", 143934287.0425612, 2618926115.3177752),
-    ("2-de", 255263.96020394884, 318406.311489143),
-    ("2-nde", 151664360.3523466, 2793854406.1298127),
-    ("3-de", 453873.7179537678, 691361.1644022351),
-    ("3-nde", 13426012.811500438, 93351555.64336179),
-    ("4-de", 256220.58886812246, 320409.1398982288),
-    ("4-nde", 152780610.96617955, 2814587403.018374),
-    ("5-de", 450835.90254685405, 682615.4137133968),
-    ("5-nde", 13407078.141534824, 92914363.22244166),
-    ("6-de", 446923.1170387699, 671144.1816289069),
-    ("6-nde", 13364805.813458398, 91857180.8276107),
+    ("1-de", 255701.9846555176, 319314.7041721641),
+    ("1-nde", 144654939.5974051, 2632948607.9198794),
+    ("2-de", 255274.88465348457, 318472.0819370885),
+    ("2-nde", 151733319.98370764, 2794082658.1472707),
+    ("3-de", 453868.7653188848, 691374.196871508),
+    ("3-nde", 13430966.495059097, 93398408.26885347),
+    ("4-de", 256231.7661410417, 320454.4910008189),
+    ("4-nde", 152797756.8544922, 2814343352.5148525),
+    ("5-de", 450891.863377478, 682808.9378583374),
+    ("5-nde", 13409237.763100684, 93022493.29744709),
+    ("6-de", 447010.6201716462, 671353.8627503373),
+    ("6-nde", 13371418.693596842, 91962971.99989563),
 ];
 
 /// Reference case: wheel-1 peak and RMS force, mesh-force RMS, and both lives of all twelve
@@ -51,12 +58,12 @@ const REFERENCE_LIVES_KM: [(&str, f64, f64); 12] = [
 fn reference_case_results_are_pinned() {
     let out = run(&Case::default());
     let w = stat(&out, "wheel_1_rail_force_n");
-    close("wheel 1 peak force", w.max, 183510.98936260046);
-    close("wheel 1 force RMS", w.rms(), 120457.89276046946);
+    close("wheel 1 peak force", w.max, 183800.87321410852);
+    close("wheel 1 force RMS", w.rms(), 120457.85907288195);
     close(
         "gear 1 mesh force RMS",
         stat(&out, "gear_1_mesh_force_n").rms(),
-        25894.639602868094,
+        25895.133245351775,
     );
     let pinned = REFERENCE_LIVES_KM;
     assert_eq!(out.bearings.len(), pinned.len());
@@ -111,9 +118,9 @@ fn quasi_static_bearings_stay_close_to_the_roller_model() {
         );
     };
     let w = stat(&out, "wheel_1_rail_force_n");
-    within("wheel 1 peak force", w.max, 183510.98936260046, 1e-3);
+    within("wheel 1 peak force", w.max, 183800.87321410852, 1e-3);
     let mesh = stat(&out, "gear_1_mesh_force_n").rms();
-    within("gear 1 mesh force RMS", mesh, 25894.639602868094, 1e-3);
+    within("gear 1 mesh force RMS", mesh, 25895.133245351775, 1e-3);
     assert_eq!(out.bearings.len(), REFERENCE_LIVES_KM.len());
     for (b, (id, lp_km, iso_km)) in out.bearings.iter().zip(REFERENCE_LIVES_KM) {
         assert_eq!(b.id, id);
