@@ -1,7 +1,10 @@
 //! `summary.json` against fixtures written by the code before the typed summary
 //! (`tests/fixtures/`, produced by `locodyn run --set run.duration_s=1` and the same with
 //! `--set vehicle.model=single-wheel`): the same JSON value, every key and every number, except
-//! the timings in `performance`.
+//! the timings in `performance`. The locomotive fixture was rewritten once, on 2026-12-20, for
+//! the model change of Kalker's C11 from his table (the reference pins' history), with the
+//! keys it had before (no `warnings`, no `iso281_basic`); the single-wheel model has no creep
+//! force and its fixture is the original.
 
 use std::path::Path;
 use std::process::Command;
