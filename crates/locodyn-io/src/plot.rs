@@ -6,7 +6,9 @@
 //! (3 px). Axis labels are `quantity, unit`; on linear axes the values are scaled to an SI
 //! prefix (N → kN, m → mm or µm) or, for compound and dimensionless units, by a power of ten
 //! shown in the label (`×10⁻¹²`), so tick labels never read `0.0`. Marker labels (e.g. fw, 2fw,
-//! fm) are staggered over three heights so neighbours do not overlap.
+//! fm) are staggered over three heights so neighbours do not overlap. The legend takes the corner
+//! the lines cross least (above the data if they cross every one); a series of a few points
+//! (a study's cases) has a dot at each.
 
 use std::path::Path;
 use std::sync::Once;
@@ -240,6 +242,107 @@ fn range(values: impl Iterator<Item = f64>, scale: Scale) -> (f64, f64) {
     }
 }
 
+/// Series with at most this many points are drawn with a dot at each point.
+const SPARSE_POINTS: usize = 40;
+/// Radius of those dots, px.
+const DOT_PX: u32 = 6;
+
+/// Where the legend goes: the corner of the axes the data cross least, and the y range,
+/// raised when every corner is crossed so that the legend sits above the data.
+///
+/// Each series' polyline and each band's outline is traced over a 40 × 40 grid of the axes;
+/// the legend's box is estimated from its entries (one line of tick text each, the 48 px
+/// sample, the label at about 0.55 em per character) against the plot area; ties go to upper
+/// right, upper left, lower right, lower left, in that order.
+fn legend_layout(
+    series: &[(Vec<f64>, Vec<f64>)],
+    outlines: &[(usize, Vec<(f64, f64)>)],
+    labels: &[&str],
+    xs: (f64, f64),
+    ys: (f64, f64),
+    spec: &PlotSpec,
+) -> (SeriesLabelPosition, (f64, f64)) {
+    const N: usize = 40;
+    // Plot area, px: the figure less the label areas, margins and caption of `draw`.
+    let (area_w, area_h) = (
+        (WIDTH - 150 - 16 - 36) as f64,
+        (HEIGHT - 90 - 32 - 2 * TITLE_PX) as f64,
+    );
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
+    let box_w = (48.0 + 0.55 * TICK_PX as f64 * longest + 30.0) / area_w;
+    let box_h = (labels.len() as f64 * (TICK_PX as f64 + 10.0) + 20.0) / area_h;
+    let frac = |v: f64, r: (f64, f64), scale: Scale| match scale {
+        Scale::Linear => (v - r.0) / (r.1 - r.0),
+        Scale::Log => (v / r.0).ln() / (r.1 / r.0).ln(),
+    };
+    let mut touched = [[false; N]; N];
+    let mut trace = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
+        let mut last: Option<(f64, f64)> = None;
+        for (x, y) in pts {
+            if !(keep(x, spec.x_scale) && keep(y, spec.y_scale)) {
+                last = None;
+                continue;
+            }
+            let p = (frac(x, xs, spec.x_scale), frac(y, ys, spec.y_scale));
+            let from = last.unwrap_or(p);
+            let steps = ((p.0 - from.0).abs().max((p.1 - from.1).abs()) * N as f64).ceil() as usize;
+            for k in 0..=steps.min(4 * N) {
+                let t = if steps == 0 {
+                    1.0
+                } else {
+                    k as f64 / steps as f64
+                };
+                let (fx, fy) = (from.0 + t * (p.0 - from.0), from.1 + t * (p.1 - from.1));
+                if (0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy) {
+                    let (i, j) = (
+                        ((fx * N as f64) as usize).min(N - 1),
+                        ((fy * N as f64) as usize).min(N - 1),
+                    );
+                    touched[i][j] = true;
+                }
+            }
+            last = Some(p);
+        }
+    };
+    for (x, y) in series {
+        trace(&mut x.iter().copied().zip(y.iter().copied()));
+    }
+    for (_, pts) in outlines {
+        trace(&mut pts.iter().copied());
+    }
+    let (w, h) = (
+        ((box_w * N as f64).ceil() as usize).min(N),
+        ((box_h * N as f64).ceil() as usize).min(N),
+    );
+    let count = |right: bool, upper: bool| {
+        let cols = if right { N - w..N } else { 0..w };
+        cols.map(|i| {
+            let rows = if upper { N - h..N } else { 0..h };
+            rows.filter(|&j| touched[i][j]).count()
+        })
+        .sum::<usize>()
+    };
+    let (corner, crossed) = [
+        (SeriesLabelPosition::UpperRight, count(true, true)),
+        (SeriesLabelPosition::UpperLeft, count(false, true)),
+        (SeriesLabelPosition::LowerRight, count(true, false)),
+        (SeriesLabelPosition::LowerLeft, count(false, false)),
+    ]
+    .into_iter()
+    .min_by_key(|c| c.1)
+    .unwrap_or((SeriesLabelPosition::UpperRight, 0));
+    if crossed == 0 || box_h >= 0.6 {
+        return (corner, ys);
+    }
+    // Every corner is crossed: make room above the data for the legend.
+    let keep_share = 1.0 - box_h - 0.03;
+    let raised = match spec.y_scale {
+        Scale::Linear => (ys.0, ys.0 + (ys.1 - ys.0) / keep_share),
+        Scale::Log => (ys.0, ys.0 * (ys.1 / ys.0).powf(1.0 / keep_share)),
+    };
+    (SeriesLabelPosition::UpperRight, raised)
+}
+
 /// The points of a line as drawn at the figure's resolution: of each run of consecutive points
 /// that fall in one pixel column (of [`WIDTH`] across `x_range`, on the axis `scale`), the
 /// first, the lowest, the highest and the last, in their order. This is the M4 aggregation
@@ -400,6 +503,16 @@ where
     } else {
         (ys.0, ys.1 * (ys.1 / ys.0).powf(0.25))
     };
+    let labels: Vec<&str> = bands
+        .iter()
+        .map(|b| b.label)
+        .chain(series.iter().map(|s| s.label))
+        .collect();
+    let (legend_at, ys) = if labels.len() > 1 {
+        legend_layout(&scaled, &outlines, &labels, xs, ys, spec)
+    } else {
+        (SeriesLabelPosition::UpperRight, ys)
+    };
     let (xstep, ystep) = ((xs.1 - xs.0) / 6.0, (ys.1 - ys.0) / 6.0);
     let mut builder = ChartBuilder::on(root);
     builder
@@ -463,6 +576,11 @@ where
                 // polyline spike far out of the axes at the sharp turns of a min/max envelope.
                 // SVG viewers limit mitres themselves, and one polyline keeps the file small.
                 let style = colour.stroke_width(LINE_PX);
+                let dots = if points.len() <= SPARSE_POINTS {
+                    points.clone()
+                } else {
+                    Vec::new()
+                };
                 let drawn = if segments {
                     chart.draw_series(
                         points
@@ -472,9 +590,17 @@ where
                 } else {
                     chart.draw_series(std::iter::once(PathElement::new(points, style)))
                 };
-                drawn.map_err(err)?.label(s.label).legend(move |(x, y)| {
+                let drawn = drawn.map_err(err)?;
+                drawn.label(s.label).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 36, y)], colour.stroke_width(LINE_PX))
                 });
+                // A study's few points each get a dot, so a reader sees where the cases are.
+                chart
+                    .draw_series(
+                        dots.into_iter()
+                            .map(|p| Circle::new(p, DOT_PX, colour.filled())),
+                    )
+                    .map_err(err)?;
             }
             let mut shown = 0usize;
             for (value, label) in &markers {
@@ -516,7 +642,8 @@ where
             if series.len() + bands.len() > 1 {
                 chart
                     .configure_series_labels()
-                    .position(SeriesLabelPosition::LowerLeft)
+                    .position(legend_at.clone())
+                    .legend_area_size(48)
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", TICK_PX))
@@ -603,6 +730,40 @@ mod tests {
     }
 
     use super::*;
+
+    /// The legend goes where no line passes, and above the data when every corner is taken.
+    #[test]
+    fn legend_avoids_the_data() {
+        let spec = PlotSpec {
+            title: "t",
+            x_label: "x, m",
+            y_label: "y, m",
+            x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
+            markers: &[],
+        };
+        let x: Vec<f64> = (0..=10).map(|i| i as f64).collect();
+        let (xs, ys) = ((0.0, 10.0), (0.0, 10.0));
+        let labels = ["first", "second"];
+        // Two lines high across the whole width: a lower corner, the range kept.
+        let high = vec![(x.clone(), vec![9.5; 11]), (x.clone(), vec![8.5; 11])];
+        let (at, range) = legend_layout(&high, &[], &labels, xs, ys, &spec);
+        assert!(matches!(at, SeriesLabelPosition::LowerRight), "{at:?}");
+        assert_eq!(range, ys);
+        // A rising line leaves the upper left and lower right corners free: upper left.
+        let rising = vec![(x.clone(), x.clone()), (x.clone(), x.clone())];
+        let (at, _) = legend_layout(&rising, &[], &labels, xs, ys, &spec);
+        assert!(matches!(at, SeriesLabelPosition::UpperLeft), "{at:?}");
+        // One line along the top, one along the bottom: every corner crossed, so upper right
+        // with the range raised by about the legend's height.
+        let both = vec![(x.clone(), vec![9.8; 11]), (x.clone(), vec![0.2; 11])];
+        let (at, range) = legend_layout(&both, &[], &labels, xs, ys, &spec);
+        assert!(matches!(at, SeriesLabelPosition::UpperRight), "{at:?}");
+        assert!(
+            range.0 == 0.0 && range.1 > 12.0 && range.1 < 20.0,
+            "{range:?}"
+        );
+    }
 
     #[test]
     fn writes_svg_and_png() {

@@ -6,7 +6,7 @@
 //! History of the pins: release 0.1.0's values held through the restructuring of parameters,
 //! derivative, damage observer and results and through the SIMD kernels. They were re-pinned
 //! once, on 2026-12-20, for a model change: Kalker's C11 of the creep law from his table instead
-//! of a quadratic fit that was 6.1 % high at the default contact (a/b = 1.63). That moved the
+//! of a quadratic fit that was 6.5 % high at the default contact (a/b = 1.63). That moved the
 //! wheel-1 peak force by +0.16 %, the gear-1 mesh-force RMS by +0.002 %, the drive-end lives by
 //! −0.001 … +0.036 % (L–P and ISO 281) and the non-drive-end lives by −0.009 … +0.54 % (lightly
 //! loaded bearings, whose lives move by up to 0.4 % with rounding alone, docs/convergence.md).

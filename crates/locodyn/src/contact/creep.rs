@@ -370,10 +370,13 @@ mod tests {
         }
     }
 
-    /// The default contact (wheel 0.625 m on a 0.3 m rail crown: a/b = 1.63, ν = 0.28): the
-    /// slope is Kalker's tabulated f11 (C11 ≈ 4.87) within 1 %. The quadratic fit in a/b used
-    /// before (Open Rails' C11 = 0.32955g² + 0.48538g + 3.4992) gave 5.17 here, 6.1 % high: it
+    /// The default contact (wheel 0.625 m on a 0.3 m rail crown: a/b = (0.625/0.3)^(2/3) = 1.631,
+    /// ν = 0.28): Kalker's table read by hand gives C11 = 4.852 (rows b/a = 0.6 and 0.7, each
+    /// interpolated to ν = 0.28 on 1/C11: 4.883 and 4.644, then 13.1 % of the way in g), and the
+    /// force law's slope is the f11 of that C11 within 0.1 %. The quadratic fit in a/b used
+    /// before (Open Rails' C11 = 0.32955g² + 0.48538g + 3.4992) gave 5.168 here, 6.5 % high: it
     /// was made for a/b ≤ 1.
+    #[test]
     fn slope_is_kalkers_tabulated_f11_at_the_default_contact() {
         let n = 122.6e3;
         let p = CreepParams::default();
@@ -381,8 +384,11 @@ mod tests {
         let (v, tiny) = (22.0, 1e-7);
         let slope = m.force_n(n, v, v * (1.0 + tiny)) / tiny;
         let (f11, a_over_b) = kalker_f11(&p, n);
+        assert!((a_over_b - 1.631).abs() < 1e-3, "a/b {a_over_b}");
+        let c11 = kalker_c11(a_over_b, p.poisson_ratio);
+        assert!((c11 - 4.852).abs() < 1e-3, "C11 {c11}");
         assert!(
-            (slope / f11 - 1.0).abs() < 0.01,
+            (slope / f11 - 1.0).abs() < 1e-3,
             "a/b {a_over_b:.3}: slope {slope:e} vs Kalker {f11:e}"
         );
     }
