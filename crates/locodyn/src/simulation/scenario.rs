@@ -852,10 +852,17 @@ pub fn stable_time_step<V: Vehicle>(
     }
     let a = &mut vec![0.0; n];
     system.accelerations(0.0, x, v, a)?;
+    // Many DOFs share their (ω, c) bit for bit (the sleepers and ballast blocks of a uniform
+    // track): each distinct pair is searched once.
+    let mut searched: std::collections::HashMap<(u64, u64), Option<f64>> =
+        std::collections::HashMap::new();
     Ok(candidates
         .into_iter()
         .filter_map(|(w, c, dof, kind)| {
-            zhai_critical_step_s(w, c, psi, phi).map(|dt| StepLimit {
+            let dt = *searched
+                .entry((w.to_bits(), c.to_bits()))
+                .or_insert_with(|| zhai_critical_step_s(w, c, psi, phi));
+            dt.map(|dt| StepLimit {
                 critical_step_s: dt,
                 omega_rad_s: w,
                 damping_per_s: c.max(0.0),
