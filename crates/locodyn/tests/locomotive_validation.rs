@@ -177,26 +177,60 @@ fn healthy_versus_flat_at_80kmh() {
         "the car body is isolated by the suspensions: {dc} vs {dws} m/s²"
     );
     let _ = c0;
-    // The wheelset acceleration spectrum of the flat case has lines at f_w and harmonics.
-    let s = spectrum(
-        &f,
-        "wheelset_1_acceleration_m_s2",
-        f.time_s[1] - f.time_s[0],
-    );
+    // The flat's own response has lines at f_w and its harmonics. Both runs see the same
+    // irregularity (seed 1), whose response is nearly the same in both, so the flat's part is
+    // the difference of the two histories. The flat case's spectrum alone does not show every
+    // line in a 3 s record: at 3·f_w and 10·f_w the irregularity's response is larger (a check
+    // on it passed at 3·f_w only because the irregularity happens to peak within 1.5 bins).
+    let dt = f.time_s[1] - f.time_s[0];
     let fw = f.wheel_rotation_hz;
-    let m = spectrum(&f, "motor_1_acceleration_m_s2", f.time_s[1] - f.time_s[0]);
-    for k in [3.0, 5.0, 10.0, 20.0] {
-        let p = s.peak_near(k * fw, 1.5 * s.resolution()).unwrap();
-        assert!(p.local_maximum, "wheelset acceleration line at {k}·fw");
-        let p = m.peak_near(k * fw, 1.5 * m.resolution()).unwrap();
-        assert!(p.local_maximum, "motor acceleration line at {k}·fw");
+    for name in ["wheelset_1_acceleration_m_s2", "motor_1_acceleration_m_s2"] {
+        let (i, j) = (channel(&f, name), channel(&h, name));
+        let diff: Vec<f64> = f.data[i]
+            .iter()
+            .zip(&h.data[j])
+            .map(|(a, b)| a - b)
+            .collect();
+        let s = amplitude_spectrum(
+            &diff,
+            1.0 / dt,
+            SpectrumOptions {
+                window: Window::Hann,
+                remove_mean: true,
+            },
+        )
+        .unwrap();
+        // Median amplitude of the difference from 2 to 25·f_w: the floor between the lines.
+        let mut band: Vec<f64> = (s.frequency.iter().zip(&s.amplitude))
+            .filter(|(fr, _)| **fr > 2.0 * fw && **fr < 25.0 * fw)
+            .map(|(_, a)| *a)
+            .collect();
+        band.sort_by(f64::total_cmp);
+        let floor = band[band.len() / 2];
+        for k in [1.0, 3.0, 5.0, 10.0, 20.0] {
+            let p = s.peak_near(k * fw, 1.5 * s.resolution()).unwrap();
+            assert!(
+                p.local_maximum && (p.interpolated_frequency - k * fw).abs() <= s.resolution(),
+                "{name}: the flat's line at {k}·fw = {:.2} Hz: {p:?}",
+                k * fw
+            );
+            // Measured: 14–200 times the floor from 3·f_w on; at f_w itself an acceleration
+            // line is weak (ω² times a displacement), 2 times the floor.
+            if k >= 3.0 {
+                assert!(
+                    p.value > 10.0 * floor,
+                    "{name}: the line at {k}·fw, {:e}, stands out of the floor {floor:e}",
+                    p.value
+                );
+            }
+        }
     }
 }
 
 /// The mesh-force RMS converges in the vehicle time step and in the rail modes, and the table
 /// of docs/convergence.md ("Locomotive, 30 mm flat on wheelset 1, 80 km/h") is this run's to
-/// its printed 0.1 N. Measured: 5e-5 → 2.5e-5 s moves it by 0.042 %, 2.5e-5 → 1.25e-5 s by
-/// 0.004 % (the error falls about tenfold per halving); rail modes to λ = 0.545 m by 0.001 %.
+/// its printed 0.1 N. Measured: 5e-5 → 2.5e-5 s moves it by 0.043 %, 2.5e-5 → 1.25e-5 s by
+/// 0.002 % (the error falls about twentyfold per halving); rail modes to λ = 0.545 m by 0.001 %.
 #[test]
 fn mesh_force_rms_converges() {
     let base = short(Case::default(), 1.5);
