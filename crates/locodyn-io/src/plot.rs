@@ -85,6 +85,13 @@ const HEIGHT: u32 = 640;
 const TICK_PX: u32 = 30;
 const AXIS_PX: u32 = 34;
 const TITLE_PX: u32 = 28;
+/// Layout of the axes in the figure, px: outer margin (right margin wider, for the last tick
+/// label), label areas below and left of the axes, and the legend's room for its line sample.
+const MARGIN_PX: u32 = 16;
+const MARGIN_RIGHT_PX: u32 = 36;
+const X_LABEL_AREA_PX: u32 = 90;
+const Y_LABEL_AREA_PX: u32 = 150;
+const LEGEND_SAMPLE_PX: u32 = 48;
 /// Line width, px (0.7 pt at 300 dpi).
 const LINE_PX: u32 = 3;
 const COLOURS: [RGBColor; 6] = [
@@ -265,11 +272,11 @@ fn legend_layout(
     const N: usize = 40;
     // Plot area, px: the figure less the label areas, margins and caption of `draw`.
     let (area_w, area_h) = (
-        (WIDTH - 150 - 16 - 36) as f64,
-        (HEIGHT - 90 - 32 - 2 * TITLE_PX) as f64,
+        (WIDTH - Y_LABEL_AREA_PX - MARGIN_PX - MARGIN_RIGHT_PX) as f64,
+        (HEIGHT - X_LABEL_AREA_PX - 2 * MARGIN_PX - 2 * TITLE_PX) as f64,
     );
     let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
-    let box_w = (48.0 + 0.55 * TICK_PX as f64 * longest + 30.0) / area_w;
+    let box_w = (LEGEND_SAMPLE_PX as f64 + 0.55 * TICK_PX as f64 * longest + 30.0) / area_w;
     let box_h = (labels.len() as f64 * (TICK_PX as f64 + 10.0) + 20.0) / area_h;
     let frac = |v: f64, r: (f64, f64), scale: Scale| match scale {
         Scale::Linear => (v - r.0) / (r.1 - r.0),
@@ -517,10 +524,10 @@ where
     let mut builder = ChartBuilder::on(root);
     builder
         .caption(spec.title, ("sans-serif", TITLE_PX))
-        .margin(16)
-        .margin_right(36)
-        .x_label_area_size(90)
-        .y_label_area_size(150);
+        .margin(MARGIN_PX)
+        .margin_right(MARGIN_RIGHT_PX)
+        .x_label_area_size(X_LABEL_AREA_PX)
+        .y_label_area_size(Y_LABEL_AREA_PX);
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -643,7 +650,7 @@ where
                 chart
                     .configure_series_labels()
                     .position(legend_at.clone())
-                    .legend_area_size(48)
+                    .legend_area_size(LEGEND_SAMPLE_PX)
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", TICK_PX))
