@@ -43,7 +43,7 @@ const KALKER_C11_B_OVER_A: [[f64; 3]; 10] = [
 /// Inside the table (min(a/b, b/a) ≥ 0.1): linear in g between its rows, and in ν the parabola
 /// through the three columns taken on 1/C11, which is close to linear in ν (C11 ∝ 1/(1 − ν) for
 /// a/b → 0). This is how Kalker's successors' program CONTACT interpolates the table. Beyond it,
-/// Kalker's asymptotes for the slender ellipse (Kalker 1990, §E): C11 = π²/(4(1 − ν)) for
+/// Kalker's asymptotes for the slender ellipse (Kalker 1990, Appendix E): C11 = π²/(4(1 − ν)) for
 /// a/b → 0, and for b/a = g → 0, with Λ = ln(16/g²),
 /// C11 = 2π/((Λ − 2ν)g)·[1 + (3 − ln 4)/(Λ − 2ν)].
 pub fn kalker_c11(a_over_b: f64, poisson: f64) -> f64 {
@@ -231,8 +231,8 @@ mod tests {
     }
 
     /// C11 by a second, simpler reading of Kalker's table (linear in ν between its columns
-    /// instead of the library's parabola on 1/C11, linear in g between its rows): the two agree
-    /// to the table's digits or the interpolation's own uncertainty, never exactly.
+    /// instead of the library's parabola on 1/C11, linear in g between its rows): equal to the
+    /// library's at the table's nodes, apart from it between the ν columns.
     fn kalker_c11_linear_in_nu(a_over_b: f64, nu: f64) -> f64 {
         let (table, g) = if a_over_b <= 1.0 {
             (&KALKER_C11_A_OVER_B, a_over_b)
