@@ -96,9 +96,13 @@ fn torque_and_creep_balance_in_steady_running() {
 }
 
 fn spectrum(out: &RunOutput, name: &str, dt: f64) -> locodyn::signal::Spectrum {
-    let i = channel(out, name);
+    spectrum_of(&out.data[channel(out, name)], dt)
+}
+
+/// Hann-windowed amplitude spectrum of `samples` taken every `dt` s, mean removed.
+fn spectrum_of(samples: &[f64], dt: f64) -> locodyn::signal::Spectrum {
     amplitude_spectrum(
-        &out.data[i],
+        samples,
         1.0 / dt,
         SpectrumOptions {
             window: Window::Hann,
@@ -191,15 +195,7 @@ fn healthy_versus_flat_at_80kmh() {
             .zip(&h.data[j])
             .map(|(a, b)| a - b)
             .collect();
-        let s = amplitude_spectrum(
-            &diff,
-            1.0 / dt,
-            SpectrumOptions {
-                window: Window::Hann,
-                remove_mean: true,
-            },
-        )
-        .unwrap();
+        let s = spectrum_of(&diff, dt);
         // Median amplitude of the difference from 2 to 25·f_w: the floor between the lines.
         let mut band: Vec<f64> = (s.frequency.iter().zip(&s.amplitude))
             .filter(|(fr, _)| **fr > 2.0 * fw && **fr < 25.0 * fw)
