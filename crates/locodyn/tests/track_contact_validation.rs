@@ -404,3 +404,175 @@ fn flat_impact_versus_speed() {
     assert_eq!(last.1.0, 0.0, "the 60 mm flat loses contact at 140 km/h");
     assert!(last.0.0 > 0.0, "the 40 mm flat keeps contact at 140 km/h");
 }
+
+/// Dynamic stiffness K(f) = F/w of the track alone at `x_m` (N/m, complex as (re, im)) at the
+/// frequencies `f_hz`, from the rail's response to a unit impulse there: K = 1/H with the
+/// receptance H(ω) = ∫ w(t) e^{−iωt} dt (the response has died out within `record_s`).
+fn track_dynamic_stiffness(p: &TrackParams, x_m: f64, f_hz: &[f64]) -> Vec<(f64, f64)> {
+    let mut model = TrackOnly(BallastedTrack::new(p.clone()).unwrap());
+    let modes = model.0.mode_count();
+    let mut shape = vec![0.0; modes];
+    model.0.mode_shapes_at(x_m, &mut shape);
+    let n = model.dof();
+    let mut v = vec![0.0; n];
+    v[..modes].copy_from_slice(&shape); // unit impulse, unit-modal-mass shapes
+    let mut s = State::new(&mut model, 0.0, vec![0.0; n], v).unwrap();
+    let mut z = Zhai::new(n);
+    let (dt, record_s) = (2e-5, 1.0);
+    let steps = (record_s / dt) as usize;
+    let mut w = Vec::with_capacity(steps + 1);
+    w.push(0.0);
+    for _ in 0..steps {
+        z.step(&mut model, &mut s, dt).unwrap();
+        w.push(BallastedTrack::rail_at(&shape, &s.x[..modes]));
+    }
+    f_hz.iter()
+        .map(|f| {
+            let om = 2.0 * std::f64::consts::PI * f;
+            // Trapezoidal rule; w(0) = 0.
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, wi) in w.iter().enumerate() {
+                let weight = if i == steps { 0.5 } else { 1.0 };
+                let ph = om * i as f64 * dt;
+                re += weight * wi * ph.cos() * dt;
+                im -= weight * wi * ph.sin() * dt;
+            }
+            let d = re * re + im * im;
+            (re / d, -im / d)
+        })
+        .collect()
+}
+
+/// The force `x` (sampled every `dt_s`) low-passed without phase shift: its spectrum is kept
+/// below `f_pass_hz`, removed above `f_stop_hz` and tapered by a raised cosine between.
+fn low_pass(x: &[f64], dt_s: f64, f_pass_hz: f64, f_stop_hz: f64) -> Vec<f64> {
+    let n = x.len();
+    let mut planner = realfft::RealFftPlanner::<f64>::new();
+    let (fwd, inv) = (planner.plan_fft_forward(n), planner.plan_fft_inverse(n));
+    let mut input = x.to_vec();
+    let mut spectrum = fwd.make_output_vec();
+    fwd.process(&mut input, &mut spectrum).unwrap();
+    for (k, c) in spectrum.iter_mut().enumerate() {
+        let f = k as f64 / (n as f64 * dt_s);
+        let gain = if f <= f_pass_hz {
+            1.0
+        } else if f >= f_stop_hz {
+            0.0
+        } else {
+            0.5 * (1.0 + (std::f64::consts::PI * (f - f_pass_hz) / (f_stop_hz - f_pass_hz)).cos())
+        };
+        *c *= gain / n as f64;
+    }
+    spectrum[0].im = 0.0;
+    if n % 2 == 0 {
+        spectrum[n / 2].im = 0.0;
+    }
+    let mut out = inv.make_output_vec();
+    inv.process(&mut spectrum, &mut out).unwrap();
+    out
+}
+
+/// Jenkins' lumped track k_t − m_t·ω² + iω·c_t fitted to the model's track: stiffness and
+/// mass by least squares on Re K, damping as the mean of Im K/ω, over 5–30 Hz (below the P2
+/// resonance and the subgrade's at about 55 Hz). Returns (k_t N/m, m_t kg, c_t N·s/m, the
+/// largest relative misfit of Re K).
+fn lumped_track(p: &TrackParams) -> (f64, f64, f64, f64) {
+    let f: Vec<f64> = (1..=6).map(|i| 5.0 * i as f64).collect();
+    let k = track_dynamic_stiffness(p, 0.25 * p.sleeper_spacing_m, &f);
+    let om2: Vec<f64> = f
+        .iter()
+        .map(|fi| (2.0 * std::f64::consts::PI * fi).powi(2))
+        .collect();
+    let n = f.len() as f64;
+    let (sx, sy) = (om2.iter().sum::<f64>(), k.iter().map(|c| c.0).sum::<f64>());
+    let sxx: f64 = om2.iter().map(|x| x * x).sum();
+    let sxy: f64 = om2.iter().zip(&k).map(|(x, c)| x * c.0).sum();
+    let m_t = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
+    let k_t = (sy + m_t * sx) / n;
+    let c_t = om2.iter().zip(&k).map(|(x, c)| c.1 / x.sqrt()).sum::<f64>() / n;
+    let misfit = om2
+        .iter()
+        .zip(&k)
+        .map(|(x, c)| ((k_t - m_t * x) / c.0 - 1.0).abs())
+        .fold(0.0, f64::max);
+    (k_t, m_t, c_t, misfit)
+}
+
+/// docs/validation.md "Wheel–rail contact and flat": the P2 force of Jenkins et al. (1974),
+/// P2 = P0 + 2α·V·√(m_u/(m_u+m_t))·[1 − c_t·π/(4√(k_t(m_u+m_t)))]·√(k_t·m_u) with 2α = 2πD/L
+/// for a haversine flat, bounds the low-frequency part of the flat's impact.
+///
+/// The lumped track (k_t, m_t, c_t) is fitted to the model's own track receptance below the P2
+/// resonance; its stiffness must equal the static one (P0 over the static rail deflection),
+/// which checks the receptance against the static solve (measured: k_t = 92.8 MN/m against
+/// 92.5 MN/m static, m_t = 341 kg, c_t = 55.1 kN·s/m, Re K within 0.3 % of the lumped
+/// form). The simulated P2 is the peak of the
+/// wheel–rail force low-passed without phase shift (raised-cosine taper from 1.5 to 3 times the
+/// lumped P2 frequency √(k_t/(m_u+m_t))/2π, 39 Hz here), for flats of 20–60 mm at 10–120
+/// km/h and of 100 mm up to 40 km/h (it loses contact at 80). Measured: it lies between 0.006 (20 mm, 80 km/h: a short flat hardly excites the
+/// P2 mode, whose period is 26 ms) and 0.73 (60 and 100 mm at 10 km/h) of Jenkins' increment.
+/// So the bound is close at low speed, where the flat is long against the P2 period.
+#[test]
+fn jenkins_p2_bounds_the_low_frequency_flat_force() {
+    use std::f64::consts::PI;
+    let healthy = healthy_case();
+    let p = healthy.track.to_params();
+    let (w0, p0) = static_rail_deflection(&healthy);
+    let (k_t, m_t, c_t, misfit) = lumped_track(&p);
+    assert!(
+        (k_t / (p0 / w0) - 1.0).abs() < 0.01,
+        "low-frequency dynamic stiffness {k_t:.4e} N/m vs static {:.4e} N/m",
+        p0 / w0
+    );
+    assert!(
+        misfit < 0.02,
+        "the lumped track misfits Re K by {misfit:.3}"
+    );
+    assert!(
+        (100.0..1000.0).contains(&m_t) && c_t > 0.0,
+        "m_t {m_t} kg, c_t {c_t} N·s/m"
+    );
+    let m_u = 1200.0; // the single wheel's unsprung mass, kg
+    let m = m_u + m_t;
+    let f_p2 = (k_t / m).sqrt() / (2.0 * PI);
+    let damping = 1.0 - c_t * PI / (4.0 * (k_t * m).sqrt());
+    for speed_kmh in [10.0_f64, 20.0, 40.0, 80.0, 120.0] {
+        let v = speed_kmh / 3.6;
+        let mut last = 0.0;
+        // Jenkins' force assumes contact: a 100 mm flat loses it from 80 km/h.
+        let lengths: &[f64] = if speed_kmh <= 40.0 {
+            &[20.0, 40.0, 60.0, 100.0]
+        } else {
+            &[20.0, 40.0, 60.0]
+        };
+        for &length_mm in lengths {
+            let mut c = flat_case(length_mm, speed_kmh);
+            // The first impact (the flat's edge reaches the rail at 30° of rotation) and 0.35 s
+            // of its decay (about 14 P2 periods).
+            c.run.duration_s = 2.0 * PI * 0.625 / v * 30.0 / 360.0 + 0.35;
+            let mut sim = Simulation::from_case(&c, &ExternalInputs::default()).unwrap();
+            let out = sim.run(&mut |_| {}).unwrap();
+            assert!(
+                out.stats[0].min > 0.0,
+                "{length_mm} mm at {speed_kmh} km/h keeps contact"
+            );
+            let dynamic: Vec<f64> = out.data[0].iter().map(|f| f - p0).collect();
+            let dt = out.time_s[1] - out.time_s[0];
+            let low = low_pass(&dynamic, dt, 1.5 * f_p2, 3.0 * f_p2);
+            let p2 = low.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let length = length_mm * 1e-3;
+            let depth = length * length / (16.0 * 0.625);
+            let two_alpha = 2.0 * PI * depth / length;
+            let jenkins = two_alpha * v * (m_u / m).sqrt() * damping * (k_t * m_u).sqrt();
+            assert!(
+                p2 > 0.0 && p2 <= jenkins,
+                "{length_mm} mm at {speed_kmh} km/h: P2 − P0 = {p2:.0} N, Jenkins {jenkins:.0} N"
+            );
+            assert!(
+                p2 > last,
+                "{length_mm} mm at {speed_kmh} km/h: P2 − P0 = {p2:.0} N, not above the shorter flat's {last:.0} N"
+            );
+            last = p2;
+        }
+    }
+}
