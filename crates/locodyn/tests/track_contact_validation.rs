@@ -464,7 +464,7 @@ fn low_pass(x: &[f64], dt_s: f64, f_pass_hz: f64, f_stop_hz: f64) -> Vec<f64> {
         *c *= gain / n as f64;
     }
     spectrum[0].im = 0.0;
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         spectrum[n / 2].im = 0.0;
     }
     let mut out = inv.make_output_vec();
