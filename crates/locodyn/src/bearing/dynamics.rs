@@ -497,6 +497,11 @@ roller_arrays! {
     /// of the orbit and spin accelerations (rad/s³).
     tc_load_i, tc_load_o, tc_slip_i, tc_slip_o, tc_cos, tc_sin, tc_base_vel, tc_base_spin,
     ft_vel, ft_spin,
+    /// Each roller's term of the sums over rollers (formed in lanes, summed in roller order
+    /// by `eval`): P_j·R_m − R_r·μ_c·N_c·ρ_j of the cage torque (N·m), the inner and outer
+    /// ring force components x and z (N), the inner and outer ring torques (N·m), the pocket
+    /// penetration (m).
+    term_cage, term_fxi, term_fzi, term_fxo, term_fzo, term_ti, term_to, term_pen,
 }
 
 /// Model with its per-roller arrays; the state vector lives outside (ROS2 stages).
@@ -960,6 +965,7 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
         let (gxv, gzv) = (splat(gx), splat(gz));
         let (mass, rm, rr) = (splat(c.mass), splat(c.r_m), splat(c.r_r));
         let neg_fric = splat(-(c.r_r * c.mu_c));
+        let fric = splat(c.r_r * c.mu_c);
         let (pocket_half, kc, cc) = (splat(c.pocket_half), splat(c.k_c), splat(c.c_c));
         let (one, vreg2) = (splat(1.0), splat(c.v_reg2));
         let neg_drag = splat(-c.roller_drag);
@@ -998,23 +1004,38 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
             store_padded(out.vel, i, (fi + fo + p + ft_grav + f_drag) * inv_mrm);
             store_padded(out.spin, i, (rr * (fo - fi) + t_pf) * inv_ir);
 
-            store(&mut r.fb, i, fb);
-            store(&mut r.q_inner, i, qi);
-            store(&mut r.q_outer, i, qo);
-            store(&mut r.slip_inner, i, sli);
-            store(&mut r.slip_outer, i, slo);
-            store(&mut r.mu_i, i, mui);
-            store(&mut r.dmu_i, i, dmui);
-            store(&mut r.mu_o, i, muo);
-            store(&mut r.dmu_o, i, dmuo);
-            store(&mut r.f_inner, i, fi);
-            store(&mut r.f_outer, i, fo);
-            store(&mut r.pocket, i, p);
-            store(&mut r.nc, i, nc);
-            store(&mut r.rho, i, rho);
-            store(&mut r.inv_den, i, inv_den);
-            store(&mut r.sgn, i, sgn);
-            store(&mut r.contact, i, contact);
+            // Each roller's terms of the sums over rollers, in the operations and order of
+            // the scalar expressions they replaced (same bits). The second stage needs only
+            // the cage torque; the rest serves the preparation of W and the outputs, which
+            // never read a second stage's values.
+            store(&mut r.term_cage, i, p * rm - fric * nc * rho);
+            if !second {
+                let (fot, r_i, r_o) = (fo + f_drag, splat(c.r_i), splat(c.r_o));
+                store(&mut r.term_fxi, i, fi * sj - qi * cj);
+                store(&mut r.term_fzi, i, qi * sj + fi * cj);
+                store(&mut r.term_fxo, i, qo * cj + fot * sj);
+                store(&mut r.term_fzo, i, qo * sj - fot * cj);
+                store(&mut r.term_ti, i, fi * r_i);
+                store(&mut r.term_to, i, fo * r_o + f_drag * rm);
+                store(&mut r.term_pen, i, pen);
+                store(&mut r.pocket, i, p);
+                store(&mut r.nc, i, nc);
+                store(&mut r.rho, i, rho);
+                store(&mut r.fb, i, fb);
+                store(&mut r.q_inner, i, qi);
+                store(&mut r.q_outer, i, qo);
+                store(&mut r.slip_inner, i, sli);
+                store(&mut r.slip_outer, i, slo);
+                store(&mut r.mu_i, i, mui);
+                store(&mut r.dmu_i, i, dmui);
+                store(&mut r.mu_o, i, muo);
+                store(&mut r.dmu_o, i, dmuo);
+                store(&mut r.f_inner, i, fi);
+                store(&mut r.f_outer, i, fo);
+                store(&mut r.inv_den, i, inv_den);
+                store(&mut r.sgn, i, sgn);
+                store(&mut r.contact, i, contact);
+            }
         }
     }
 }
@@ -1069,38 +1090,33 @@ impl ros2::LinearlyImplicit for Model {
         // outputs (not in the second stage, whose values are intermediate).
         {
             let wo = m.outer_speed_rad_s;
-            let fric = c.r_r * c.mu_c;
-            let (pk, ncv, rhov) = (&r.pocket[..z], &r.nc[..z], &r.rho[..z]);
+            let tc = &r.term_cage[..z];
             let mut cage_torque = 0.0;
             let cage_drag = -c.cage_drag * (om_c - wo);
             if second {
-                for j in 0..z {
-                    cage_torque -= pk[j] * c.r_m - fric * ncv[j] * rhov[j];
+                for t in tc {
+                    cage_torque -= t;
                 }
             } else {
                 // One loop for all the sums, so their (independent, latency-bound) chains run
                 // side by side; each keeps its roller order.
-                let r_m = c.r_m;
-                let (cs, sn, de) = (&r.cos[..z], &r.sin[..z], &r.delta[..z]);
-                let (qi, qo) = (&r.q_inner[..z], &r.q_outer[..z]);
-                let (fin, fout) = (&r.f_inner[..z], &r.f_outer[..z]);
+                let de = &r.delta[..z];
+                let (t_fxi, t_fzi) = (&r.term_fxi[..z], &r.term_fzi[..z]);
+                let (t_fxo, t_fzo) = (&r.term_fxo[..z], &r.term_fzo[..z]);
+                let (t_ti, t_to, t_pen) = (&r.term_ti[..z], &r.term_to[..z], &r.term_pen[..z]);
                 let (mut fxi, mut fzi, mut fxo, mut fzo, mut ti, mut to) =
                     (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
                 let (mut max_pen, mut max_approach) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
                 for j in 0..z {
-                    cage_torque -= pk[j] * c.r_m - fric * ncv[j] * rhov[j];
+                    cage_torque -= tc[j];
                     max_approach = max_approach.max(de[j]);
-                    let (cj, sj) = (cs[j], sn[j]);
-                    let (ni, no, fi, fo) = (qi[j], qo[j], fin[j], fout[j]);
-                    let f_drag = -c.roller_drag * r_m * (vel[j] - wo);
-                    fxi += fi * sj - ni * cj;
-                    fzi -= ni * sj + fi * cj;
-                    let fot = fo + f_drag;
-                    fxo += no * cj + fot * sj;
-                    fzo += no * sj - fot * cj;
-                    ti -= fi * c.r_i;
-                    to -= fo * c.r_o + f_drag * r_m;
-                    max_pen = max_pen.max((r_m * phi[j]).abs() - c.pocket_half);
+                    fxi += t_fxi[j];
+                    fzi -= t_fzi[j];
+                    fxo += t_fxo[j];
+                    fzo += t_fzo[j];
+                    ti -= t_ti[j];
+                    to -= t_to[j];
+                    max_pen = max_pen.max(t_pen[j]);
                 }
                 let rows = c.rows;
                 self.forces = RingForces {
