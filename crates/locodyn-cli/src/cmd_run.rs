@@ -27,7 +27,8 @@ pub struct RunArgs {
     /// Override a case key, e.g. `--set run.speed_kmh=60 --set defects.0.length_mm=40`.
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
-    /// Print nothing but errors.
+    /// Print nothing but errors and warnings (a model used outside its fitted range; summary.json
+    /// lists them too).
     #[arg(long, short)]
     pub quiet: bool,
     /// Also print the statistics of every channel (the terminal summary shows the bearing
