@@ -223,6 +223,25 @@ impl Mask {
     }
 }
 
+/// `s` as its first `n` whole vectors. A kernel that views all its arrays with one `n` and
+/// loops over `k in 0..n` indexes them without a bounds check per access.
+#[inline(always)]
+pub(crate) fn vectors(s: &[f64], n: usize) -> &[[f64; LANES]] {
+    &s.as_chunks::<LANES>().0[..n]
+}
+
+/// [`vectors`], writable.
+#[inline(always)]
+pub(crate) fn vectors_mut(s: &mut [f64], n: usize) -> &mut [[f64; LANES]] {
+    &mut s.as_chunks_mut::<LANES>().0[..n]
+}
+
+/// Writes `v` as vector `k` of `a` (an array of [`vectors_mut`]).
+#[inline(always)]
+pub(crate) fn store_vector(a: &mut [[f64; LANES]], k: usize, v: F) {
+    a[k] = v.0;
+}
+
 /// The vector at `s[i..i + LANES]`.
 #[inline(always)]
 pub(crate) fn load(s: &[f64], i: usize) -> F {

@@ -96,7 +96,9 @@
 
 use super::geometry::BearingGeometry;
 use super::traction::TractionCurve;
-use crate::lanes::{self, F, LANES, load, load_padded, select, splat, store, store_padded};
+use crate::lanes::{
+    self, F, LANES, load_padded, select, splat, store_padded, store_vector, vectors, vectors_mut,
+};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -704,6 +706,45 @@ fn prepare_rollers(
     secant: bool,
 ) {
     let zp = r.cos.len();
+    let nv = zp / LANES;
+    // The per-roller arrays as nv whole vectors each (see `lanes::vectors`).
+    let contact_lanes = vectors(&r.contact, nv);
+    let cos_lanes = vectors(&r.cos, nv);
+    let dmu_i_lanes = vectors(&r.dmu_i, nv);
+    let dmu_o_lanes = vectors(&r.dmu_o, nv);
+    let fb_lanes = vectors(&r.fb, nv);
+    let inv_den_lanes = vectors(&r.inv_den, nv);
+    let lin_dq_lanes = vectors(&r.lin_dq, nv);
+    let mu_i_lanes = vectors(&r.mu_i, nv);
+    let mu_o_lanes = vectors(&r.mu_o, nv);
+    let nc_lanes = vectors(&r.nc, nv);
+    let q_inner_lanes = vectors(&r.q_inner, nv);
+    let q_outer_lanes = vectors(&r.q_outer, nv);
+    let rho_lanes = vectors(&r.rho, nv);
+    let sgn_lanes = vectors(&r.sgn, nv);
+    let sin_lanes = vectors(&r.sin, nv);
+    let slip_inner_lanes = vectors(&r.slip_inner, nv);
+    let slip_outer_lanes = vectors(&r.slip_outer, nv);
+    let a_phi_lanes = vectors_mut(&mut r.a_phi, nv);
+    let a_v_lanes = vectors_mut(&mut r.a_v, nv);
+    let a_w_lanes = vectors_mut(&mut r.a_w, nv);
+    let ga1_lanes = vectors_mut(&mut r.ga1, nv);
+    let gb1_lanes = vectors_mut(&mut r.gb1, nv);
+    let gk1_lanes = vectors_mut(&mut r.gk1, nv);
+    let gk2_lanes = vectors_mut(&mut r.gk2, nv);
+    let gk3_lanes = vectors_mut(&mut r.gk3, nv);
+    let p11_lanes = vectors_mut(&mut r.p11, nv);
+    let p12_lanes = vectors_mut(&mut r.p12, nv);
+    let p21_lanes = vectors_mut(&mut r.p21, nv);
+    let p22_lanes = vectors_mut(&mut r.p22, nv);
+    let tc_base_spin_lanes = vectors_mut(&mut r.tc_base_spin, nv);
+    let tc_base_vel_lanes = vectors_mut(&mut r.tc_base_vel, nv);
+    let tc_cos_lanes = vectors_mut(&mut r.tc_cos, nv);
+    let tc_load_i_lanes = vectors_mut(&mut r.tc_load_i, nv);
+    let tc_load_o_lanes = vectors_mut(&mut r.tc_load_o, nv);
+    let tc_sin_lanes = vectors_mut(&mut r.tc_sin, nv);
+    let tc_slip_i_lanes = vectors_mut(&mut r.tc_slip_i, nv);
+    let tc_slip_o_lanes = vectors_mut(&mut r.tc_slip_o, nv);
     let [dx, dz] = motion.displacement_m;
     let [vx, vz] = motion.velocity_m_s;
     let (gx, gz) = (c.gravity[0] * c.mass, c.gravity[1] * c.mass);
@@ -723,13 +764,14 @@ fn prepare_rollers(
     let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
     let two_mass = splat(2.0 * c.mass);
     let (slope0, tiny, vreg2) = (splat(c.mu_slope0), splat(1e-12), splat(c.v_reg2));
-    for i in (0..zp).step_by(LANES) {
+    for k in 0..nv {
+        let i = k * LANES;
         let v = load_padded(vel, i);
-        let (mu_i, mu_o) = (load(&r.mu_i, i), load(&r.mu_o, i));
-        let inv_den = load(&r.inv_den, i);
+        let (mu_i, mu_o) = (F(mu_i_lanes[k]), F(mu_o_lanes[k]));
+        let inv_den = F(inv_den_lanes[k]);
         // Friction slopes: secants μ/ΔV by default (see `secant_jacobian`).
         let (slope_i, slope_o, drho) = if secant {
-            let (s_i, s_o) = (load(&r.slip_inner, i), load(&r.slip_outer, i));
+            let (s_i, s_o) = (F(slip_inner_lanes[k]), F(slip_outer_lanes[k]));
             (
                 select(s_i.abs().simd_gt(tiny), mu_i / s_i, slope0),
                 select(s_o.abs().simd_gt(tiny), mu_o / s_o, slope0),
@@ -737,23 +779,23 @@ fn prepare_rollers(
             )
         } else {
             let d = inv_den;
-            (load(&r.dmu_i, i), load(&r.dmu_o, i), rr * vreg2 * d * d * d)
+            (F(dmu_i_lanes[k]), F(dmu_o_lanes[k]), rr * vreg2 * d * d * d)
         };
-        let dfi_ds = slope_i * load(&r.q_inner, i);
-        let dfo_ds = slope_o * load(&r.q_outer, i);
+        let dfi_ds = slope_i * F(q_inner_lanes[k]);
+        let dfo_ds = slope_o * F(q_outer_lanes[k]);
         // The centrifugal force moves N_o (or N_i when the roller rests on the inner ring).
         let dfb_dv = two_mass * v * rm;
-        let outward = load(&r.fb, i).simd_ge(zero);
+        let outward = F(fb_lanes[k]).simd_ge(zero);
         let dni_dv = select(outward, zero, -dfb_dv);
         let dno_dv = select(outward, dfb_dv, zero);
         let dfi_dv = mu_i * dni_dv - rm * dfi_ds;
         let dfo_dv = mu_o * dno_dv - rm * dfo_ds;
         let (dfi_dw, dfo_dw) = (rr * dfi_ds, neg_rr * dfo_ds);
-        let contact = load(&r.contact, i);
+        let contact = F(contact_lanes[k]);
         let kc_eff = contact * kc;
         let cc_eff = contact * cc;
-        let pf = frv * load(&r.rho, i) * load(&r.sgn, i); // ∂(pocket friction torque)/∂N_c, with sign
-        let fn_ = frv * load(&r.nc, i) * drho;
+        let pf = frv * F(rho_lanes[k]) * F(sgn_lanes[k]); // ∂(pocket friction torque)/∂N_c, with sign
+        let fn_ = frv * F(nc_lanes[k]) * drho;
         let a1 = -kc_eff * rm * inv_mrm;
         let a2 = (dfi_dv + dfo_dv - (cc_eff + drag) * rm) * inv_mrm;
         let a3 = (dfi_dw + dfo_dw) * inv_mrm;
@@ -776,24 +818,24 @@ fn prepare_rollers(
         let ew = gv * b4 - g2v * b1;
         let av = q11 * ev + q12 * ew;
         let aw = q21 * ev + q22 * ew;
-        store(&mut r.p11, i, q11);
-        store(&mut r.p12, i, q12);
-        store(&mut r.p21, i, q21);
-        store(&mut r.p22, i, q22);
-        store(&mut r.ga1, i, gv * a1);
-        store(&mut r.gb1, i, gv * b1);
-        store(&mut r.a_v, i, av);
-        store(&mut r.a_w, i, aw);
-        store(&mut r.a_phi, i, gv * av - gv);
-        store(&mut r.gk1, i, gv * k1);
-        store(&mut r.gk2, i, gv * k2);
-        store(&mut r.gk3, i, gv * k3);
+        store_vector(p11_lanes, k, q11);
+        store_vector(p12_lanes, k, q12);
+        store_vector(p21_lanes, k, q21);
+        store_vector(p22_lanes, k, q22);
+        store_vector(ga1_lanes, k, gv * a1);
+        store_vector(gb1_lanes, k, gv * b1);
+        store_vector(a_v_lanes, k, av);
+        store_vector(a_w_lanes, k, aw);
+        store_vector(a_phi_lanes, k, gv * av - gv);
+        store_vector(gk1_lanes, k, gv * k1);
+        store_vector(gk2_lanes, k, gv * k2);
+        store_vector(gk3_lanes, k, gv * k3);
 
         // ∂f/∂t, split into the roller moving through the load field at its orbital speed
         // (the position dependence J leaves out; "base") and terms linear in the rates of
         // the ring motion, applied by `refresh_time_derivative`.
-        let (cj, sj) = (load(&r.cos, i), load(&r.sin, i));
-        let lin_dq = load(&r.lin_dq, i);
+        let (cj, sj) = (F(cos_lanes[k]), F(sin_lanes[k]));
+        let lin_dq = F(lin_dq_lanes[k]);
         let dq_pos = lin_dq * (dzv * cj - dxv * sj) * v;
         let dfb = (gzv * cj - gxv * sj) * v;
         let dni = select(outward, dq_pos, dq_pos - dfb);
@@ -802,14 +844,14 @@ fn prepare_rollers(
         let dfi = mu_i * dni + dfi_ds * dsi_pos;
         let dfo = mu_o * dno;
         let dgrav = -(gxv * cj + gzv * sj) * v;
-        store(&mut r.tc_load_i, i, mu_i * lin_dq);
-        store(&mut r.tc_load_o, i, mu_o * lin_dq);
-        store(&mut r.tc_slip_i, i, dfi_ds);
-        store(&mut r.tc_slip_o, i, dfo_ds);
-        store(&mut r.tc_cos, i, cj);
-        store(&mut r.tc_sin, i, sj);
-        store(&mut r.tc_base_vel, i, (dfi + dfo + dgrav) * inv_mrm);
-        store(&mut r.tc_base_spin, i, rr * (dfo - dfi) * inv_ir);
+        store_vector(tc_load_i_lanes, k, mu_i * lin_dq);
+        store_vector(tc_load_o_lanes, k, mu_o * lin_dq);
+        store_vector(tc_slip_i_lanes, k, dfi_ds);
+        store_vector(tc_slip_o_lanes, k, dfo_ds);
+        store_vector(tc_cos_lanes, k, cj);
+        store_vector(tc_sin_lanes, k, sj);
+        store_vector(tc_base_vel_lanes, k, (dfi + dfo + dgrav) * inv_mrm);
+        store_vector(tc_base_spin_lanes, k, rr * (dfo - dfi) * inv_ir);
     }
 }
 
@@ -888,6 +930,42 @@ struct EvalPoint<'a> {
 fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
     let z = c.z;
     let zp = r.cos.len();
+    let nv = zp / LANES;
+    // The per-roller arrays as nv whole vectors each (see `lanes::vectors`).
+    let pocket_cos_lanes = vectors(&r.pocket_cos, nv);
+    let pocket_sin_lanes = vectors(&r.pocket_sin, nv);
+    let contact_lanes = vectors_mut(&mut r.contact, nv);
+    let cos_lanes = vectors_mut(&mut r.cos, nv);
+    let delta_lanes = vectors_mut(&mut r.delta, nv);
+    let dmu_i_lanes = vectors_mut(&mut r.dmu_i, nv);
+    let dmu_o_lanes = vectors_mut(&mut r.dmu_o, nv);
+    let f_inner_lanes = vectors_mut(&mut r.f_inner, nv);
+    let f_outer_lanes = vectors_mut(&mut r.f_outer, nv);
+    let fb_lanes = vectors_mut(&mut r.fb, nv);
+    let inv_den_lanes = vectors_mut(&mut r.inv_den, nv);
+    let lin_delta_lanes = vectors_mut(&mut r.lin_delta, nv);
+    let lin_dq_lanes = vectors_mut(&mut r.lin_dq, nv);
+    let lin_q_lanes = vectors_mut(&mut r.lin_q, nv);
+    let mu_i_lanes = vectors_mut(&mut r.mu_i, nv);
+    let mu_o_lanes = vectors_mut(&mut r.mu_o, nv);
+    let nc_lanes = vectors_mut(&mut r.nc, nv);
+    let pocket_lanes = vectors_mut(&mut r.pocket, nv);
+    let q_lanes = vectors_mut(&mut r.q, nv);
+    let q_inner_lanes = vectors_mut(&mut r.q_inner, nv);
+    let q_outer_lanes = vectors_mut(&mut r.q_outer, nv);
+    let rho_lanes = vectors_mut(&mut r.rho, nv);
+    let sgn_lanes = vectors_mut(&mut r.sgn, nv);
+    let sin_lanes = vectors_mut(&mut r.sin, nv);
+    let slip_inner_lanes = vectors_mut(&mut r.slip_inner, nv);
+    let slip_outer_lanes = vectors_mut(&mut r.slip_outer, nv);
+    let term_cage_lanes = vectors_mut(&mut r.term_cage, nv);
+    let term_fxi_lanes = vectors_mut(&mut r.term_fxi, nv);
+    let term_fxo_lanes = vectors_mut(&mut r.term_fxo, nv);
+    let term_fzi_lanes = vectors_mut(&mut r.term_fzi, nv);
+    let term_fzo_lanes = vectors_mut(&mut r.term_fzo, nv);
+    let term_pen_lanes = vectors_mut(&mut r.term_pen, nv);
+    let term_ti_lanes = vectors_mut(&mut r.term_ti, nv);
+    let term_to_lanes = vectors_mut(&mut r.term_to, nv);
     let phi = &p.phi[..z];
     let (sc, cc, om_c, second) = (p.sin_cage, p.cos_cage, p.cage_speed, p.second);
     let prepare = p.prepare;
@@ -897,20 +975,24 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
     {
         let (scv, ccv) = (splat(sc), splat(cc));
         let (dxv, dzv, half_cl) = (splat(dx), splat(dz), splat(c.half_clearance));
-        for i in (0..zp).step_by(LANES) {
-            let (pc, ps) = (load(&r.pocket_cos, i), load(&r.pocket_sin, i));
+        for k in 0..nv {
+            let i = k * LANES;
+            let (pc, ps) = (F(pocket_cos_lanes[k]), F(pocket_sin_lanes[k]));
             let cb = ccv * pc - scv * ps;
             let sb = scv * pc + ccv * ps;
             let (sf, cf) = sin_cos_series(load_padded(phi, i));
             let (cj, sj) = (cb * cf - sb * sf, sb * cf + cb * sf);
-            store(&mut r.cos, i, cj);
-            store(&mut r.sin, i, sj);
-            store(&mut r.delta, i, dxv * cj + dzv * sj - half_cl);
+            store_vector(cos_lanes, k, cj);
+            store_vector(sin_lanes, k, sj);
+            store_vector(delta_lanes, k, dxv * cj + dzv * sj - half_cl);
         }
         if phi.iter().any(|p| p.abs() >= SMALL_ANGLE) {
             // Never in normal running (the pocket holds φ to ~10⁻³ rad): exact fallback.
-            let (pc, ps) = (&r.pocket_cos[..z], &r.pocket_sin[..z]);
-            let (cs, sn, de) = (&mut r.cos[..z], &mut r.sin[..z], &mut r.delta[..z]);
+            let pc = &pocket_cos_lanes.as_flattened()[..z];
+            let ps = &pocket_sin_lanes.as_flattened()[..z];
+            let cs = &mut cos_lanes.as_flattened_mut()[..z];
+            let sn = &mut sin_lanes.as_flattened_mut()[..z];
+            let de = &mut delta_lanes.as_flattened_mut()[..z];
             for j in 0..z {
                 let (s, co) = (sc * pc[j] + cc * ps[j], cc * pc[j] - sc * ps[j]);
                 let (sf, cf) = phi[j].sin_cos();
@@ -926,13 +1008,13 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
     {
         let zero = splat(0.0);
         let (k_e, n) = (splat(c.k_e), splat(LINE_CONTACT_EXPONENT));
-        for i in (0..zp).step_by(LANES) {
-            let d = load(&r.delta, i);
+        for k in 0..nv {
+            let d = F(delta_lanes[k]);
             let loaded = d.simd_gt(zero);
             let q = if second {
-                let ld = load(&r.lin_delta, i);
+                let ld = F(lin_delta_lanes[k]);
                 let expanded = ld.simd_gt(zero);
-                let lin = load(&r.lin_q, i) + load(&r.lin_dq, i) * (d - ld);
+                let lin = F(lin_q_lanes[k]) + F(lin_dq_lanes[k]) * (d - ld);
                 // The power only where a roller has entered the load zone since.
                 let fresh = if (loaded & !expanded).any() {
                     k_e * pow_10_9(d)
@@ -943,11 +1025,11 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
             } else {
                 select(loaded, k_e * pow_10_9(d), zero)
             };
-            store(&mut r.q, i, q);
+            store_vector(q_lanes, k, q);
             if prepare {
-                store(&mut r.lin_delta, i, d);
-                store(&mut r.lin_q, i, q);
-                store(&mut r.lin_dq, i, select(loaded, n * q / d, zero));
+                store_vector(lin_delta_lanes, k, d);
+                store_vector(lin_q_lanes, k, q);
+                store_vector(lin_dq_lanes, k, select(loaded, n * q / d, zero));
             }
         }
     }
@@ -971,8 +1053,9 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
         let neg_drag = splat(-c.roller_drag);
         let (inv_mrm, inv_ir) = (splat(c.inv_m_rm), splat(c.inv_ir));
         let traction = c.traction;
-        for i in (0..zp).step_by(LANES) {
-            let (cj, sj, q) = (load(&r.cos, i), load(&r.sin, i), load(&r.q, i));
+        for k in 0..nv {
+            let i = k * LANES;
+            let (cj, sj, q) = (F(cos_lanes[k]), F(sin_lanes[k]), F(q_lanes[k]));
             let (v, w) = (load_padded(p.vel, i), load_padded(p.spin, i));
             let ph = load_padded(phi, i);
             let fb = mass * v * v * rm + gxv * cj + gzv * sj;
@@ -1008,33 +1091,33 @@ fn eval_rollers(c: &Consts, r: &mut Rollers, p: &EvalPoint, out: Rates) {
             // the scalar expressions they replaced (same bits). The second stage needs only
             // the cage torque; the rest serves the preparation of W and the outputs, which
             // never read a second stage's values.
-            store(&mut r.term_cage, i, p * rm - fric * nc * rho);
+            store_vector(term_cage_lanes, k, p * rm - fric * nc * rho);
             if !second {
                 let (fot, r_i, r_o) = (fo + f_drag, splat(c.r_i), splat(c.r_o));
-                store(&mut r.term_fxi, i, fi * sj - qi * cj);
-                store(&mut r.term_fzi, i, qi * sj + fi * cj);
-                store(&mut r.term_fxo, i, qo * cj + fot * sj);
-                store(&mut r.term_fzo, i, qo * sj - fot * cj);
-                store(&mut r.term_ti, i, fi * r_i);
-                store(&mut r.term_to, i, fo * r_o + f_drag * rm);
-                store(&mut r.term_pen, i, pen);
-                store(&mut r.pocket, i, p);
-                store(&mut r.nc, i, nc);
-                store(&mut r.rho, i, rho);
-                store(&mut r.fb, i, fb);
-                store(&mut r.q_inner, i, qi);
-                store(&mut r.q_outer, i, qo);
-                store(&mut r.slip_inner, i, sli);
-                store(&mut r.slip_outer, i, slo);
-                store(&mut r.mu_i, i, mui);
-                store(&mut r.dmu_i, i, dmui);
-                store(&mut r.mu_o, i, muo);
-                store(&mut r.dmu_o, i, dmuo);
-                store(&mut r.f_inner, i, fi);
-                store(&mut r.f_outer, i, fo);
-                store(&mut r.inv_den, i, inv_den);
-                store(&mut r.sgn, i, sgn);
-                store(&mut r.contact, i, contact);
+                store_vector(term_fxi_lanes, k, fi * sj - qi * cj);
+                store_vector(term_fzi_lanes, k, qi * sj + fi * cj);
+                store_vector(term_fxo_lanes, k, qo * cj + fot * sj);
+                store_vector(term_fzo_lanes, k, qo * sj - fot * cj);
+                store_vector(term_ti_lanes, k, fi * r_i);
+                store_vector(term_to_lanes, k, fo * r_o + f_drag * rm);
+                store_vector(term_pen_lanes, k, pen);
+                store_vector(pocket_lanes, k, p);
+                store_vector(nc_lanes, k, nc);
+                store_vector(rho_lanes, k, rho);
+                store_vector(fb_lanes, k, fb);
+                store_vector(q_inner_lanes, k, qi);
+                store_vector(q_outer_lanes, k, qo);
+                store_vector(slip_inner_lanes, k, sli);
+                store_vector(slip_outer_lanes, k, slo);
+                store_vector(mu_i_lanes, k, mui);
+                store_vector(dmu_i_lanes, k, dmui);
+                store_vector(mu_o_lanes, k, muo);
+                store_vector(dmu_o_lanes, k, dmuo);
+                store_vector(f_inner_lanes, k, fi);
+                store_vector(f_outer_lanes, k, fo);
+                store_vector(inv_den_lanes, k, inv_den);
+                store_vector(sgn_lanes, k, sgn);
+                store_vector(contact_lanes, k, contact);
             }
         }
     }
