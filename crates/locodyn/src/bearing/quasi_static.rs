@@ -19,7 +19,7 @@
 use super::BearingGeometry;
 use super::dynamics::{RingMotion, pow_10_9};
 use super::kinematics::cage_speed_rad_s;
-use crate::lanes::{self, LANES, load, select, splat, store};
+use crate::lanes::{self, F, LANES, select, splat, store_vector, vectors, vectors_mut};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -161,17 +161,24 @@ struct RollerLoadInputs<'a> {
 fn roller_loads(p: &RollerLoadInputs, cos: &mut [f64], sin: &mut [f64], loads: &mut [f64]) {
     let (c0, s0) = (splat(p.cage_cos), splat(p.cage_sin));
     let (x, z) = (splat(p.displacement_m[0]), splat(p.displacement_m[1]));
-    let (half, k, zero) = (splat(p.half_clearance_m), splat(p.stiffness), splat(0.0));
-    for i in (0..loads.len()).step_by(LANES) {
-        let (bc, bs) = (load(p.base_cos, i), load(p.base_sin, i));
+    let (half, k_e, zero) = (splat(p.half_clearance_m), splat(p.stiffness), splat(0.0));
+    let nv = loads.len() / LANES;
+    let (base_cos, base_sin) = (vectors(p.base_cos, nv), vectors(p.base_sin, nv));
+    let (cos, sin, loads) = (
+        vectors_mut(cos, nv),
+        vectors_mut(sin, nv),
+        vectors_mut(loads, nv),
+    );
+    for k in 0..nv {
+        let (bc, bs) = (F(base_cos[k]), F(base_sin[k]));
         let c = bc * c0 - bs * s0;
         let s = bs * c0 + bc * s0;
         let d = x * c + z * s - half;
         // δ^(10/9) by the inlined exp and ln of the roller model (a few ulp).
-        let q = select(d.simd_gt(zero), k * pow_10_9(d), zero);
-        store(cos, i, c);
-        store(sin, i, s);
-        store(loads, i, q);
+        let q = select(d.simd_gt(zero), k_e * pow_10_9(d), zero);
+        store_vector(cos, k, c);
+        store_vector(sin, k, s);
+        store_vector(loads, k, q);
     }
 }
 
