@@ -14,6 +14,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{Context, Result};
+use plotters::coord::CoordTranslate;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -120,12 +121,32 @@ pub fn band_plot(stem: &Path, spec: &PlotSpec, series: &[Series], bands: &[Band]
             .with_context(|| format!("drawing {}", svg.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
+    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     {
-        let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area();
         draw(&root, spec, series, bands, true)
             .with_context(|| format!("drawing {}", png.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
+    write_png(&png, &pixels).with_context(|| format!("writing {}", png.display()))
+}
+
+/// Encodes RGB `pixels` of a WIDTH × HEIGHT figure as PNG: the fast deflate and the Paeth
+/// row filter on every row. The encoder's default (the same deflate, and an adaptive filter
+/// that tries all five filters on each row) spent most of the encoding time choosing. The 30
+/// figures of a short linear-bearing run took 3.63 MB with Paeth against 3.54 MB adaptive
+/// (9.1–9.4 MB with the "sub" or "up" filter, 30 MB unfiltered); the slower zlib-level deflate
+/// would make them 2.1 MB at three times the instructions of the whole run.
+fn write_png(path: &Path, pixels: &[u8]) -> Result<()> {
+    use image::ImageEncoder;
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    PngEncoder::new_with_quality(file, CompressionType::Fast, FilterType::Paeth).write_image(
+        pixels,
+        WIDTH,
+        HEIGHT,
+        image::ColorType::Rgb8,
+    )?;
     Ok(())
 }
 
@@ -411,6 +432,43 @@ fn column_envelope(
     out
 }
 
+/// A polyline `LINE_PX` wide through the backend pixels `pixels`, clipped to `area`: each
+/// segment as `LINE_PX` one-pixel lines side by side (shifted across its steeper direction)
+/// and a `LINE_PX` square at each vertex for the joins. The rasteriser would fill a polygon
+/// per segment instead, with an edge sort and allocations each (most of a run's figure time).
+fn thick_polyline<DB: DrawingBackend, CT: CoordTranslate>(
+    area: &DrawingArea<DB, CT>,
+    pixels: &[(i32, i32)],
+    colour: RGBColor,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let base = area.get_base_pixel();
+    let local: Vec<(i32, i32)> = pixels
+        .iter()
+        .map(|p| (p.0 - base.0, p.1 - base.1))
+        .collect();
+    let area = area.strip_coord_spec();
+    let half = (LINE_PX as i32 - 1) / 2;
+    let thin = colour.stroke_width(1);
+    for w in local.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let across_y = (b.0 - a.0).abs() >= (b.1 - a.1).abs();
+        for d in -half..=half {
+            let (dx, dy) = if across_y { (0, d) } else { (d, 0) };
+            area.draw(&PathElement::new(
+                vec![(a.0 + dx, a.1 + dy), (b.0 + dx, b.1 + dy)],
+                thin,
+            ))?;
+        }
+    }
+    for p in &local {
+        area.draw(&Rectangle::new(
+            [(p.0 - half, p.1 - half), (p.0 + half, p.1 + half)],
+            colour.filled(),
+        ))?;
+    }
+    Ok(())
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     spec: &PlotSpec,
@@ -579,9 +637,10 @@ where
                     xs,
                     spec.x_scale,
                 );
-                // In bitmaps segment by segment: the rasteriser's mitre joins of a thick
-                // polyline spike far out of the axes at the sharp turns of a min/max envelope.
-                // SVG viewers limit mitres themselves, and one polyline keeps the file small.
+                // In bitmaps segment by segment (`thick_polyline`): the rasteriser's mitre
+                // joins of a thick polyline spike far out of the axes at the sharp turns of a
+                // min/max envelope. SVG viewers limit mitres themselves, and one polyline
+                // keeps the file small.
                 let style = colour.stroke_width(LINE_PX);
                 let dots = if points.len() <= SPARSE_POINTS {
                     points.clone()
@@ -589,11 +648,11 @@ where
                     Vec::new()
                 };
                 let drawn = if segments {
-                    chart.draw_series(
-                        points
-                            .windows(2)
-                            .map(|w| PathElement::new(vec![w[0], w[1]], style)),
-                    )
+                    let pixels: Vec<(i32, i32)> =
+                        points.iter().map(|p| chart.backend_coord(p)).collect();
+                    thick_polyline(chart.plotting_area(), &pixels, colour).map_err(err)?;
+                    // The series' legend entry, without elements of its own.
+                    chart.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                 } else {
                     chart.draw_series(std::iter::once(PathElement::new(points, style)))
                 };
