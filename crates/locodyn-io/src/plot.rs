@@ -289,12 +289,13 @@ fn legend_layout(
     xs: (f64, f64),
     ys: (f64, f64),
     spec: &PlotSpec,
+    title_px: u32,
 ) -> (SeriesLabelPosition, (f64, f64)) {
     const N: usize = 40;
     // Plot area, px: the figure less the label areas, margins and caption of `draw`.
     let (area_w, area_h) = (
         (WIDTH - Y_LABEL_AREA_PX - MARGIN_PX - MARGIN_RIGHT_PX) as f64,
-        (HEIGHT - X_LABEL_AREA_PX - 2 * MARGIN_PX - 2 * TITLE_PX) as f64,
+        (HEIGHT - X_LABEL_AREA_PX - 2 * MARGIN_PX - 2 * title_px) as f64,
     );
     let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
     let box_w = (LEGEND_SAMPLE_PX as f64 + 0.55 * TICK_PX as f64 * longest + 30.0) / area_w;
@@ -469,6 +470,20 @@ fn thick_polyline<DB: DrawingBackend, CT: CoordTranslate>(
     Ok(())
 }
 
+/// The title's font size, px: `TITLE_PX`, or smaller (down to two thirds of it) so that a long
+/// title fits between the figure's side margins instead of being cut at both edges.
+fn title_size<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str) -> u32 {
+    let room = WIDTH - 2 * MARGIN_PX;
+    let mut px = TITLE_PX;
+    while px > TITLE_PX * 2 / 3 {
+        match root.estimate_text_size(title, &("sans-serif", px).into_text_style(root)) {
+            Ok((w, _)) if w > room => px -= 1,
+            _ => break,
+        }
+    }
+    px
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     spec: &PlotSpec,
@@ -573,15 +588,16 @@ where
         .map(|b| b.label)
         .chain(series.iter().map(|s| s.label))
         .collect();
+    let title_px = title_size(root, spec.title);
     let (legend_at, ys) = if labels.len() > 1 {
-        legend_layout(&scaled, &outlines, &labels, xs, ys, spec)
+        legend_layout(&scaled, &outlines, &labels, xs, ys, spec, title_px)
     } else {
         (SeriesLabelPosition::UpperRight, ys)
     };
     let (xstep, ystep) = ((xs.1 - xs.0) / 6.0, (ys.1 - ys.0) / 6.0);
     let mut builder = ChartBuilder::on(root);
     builder
-        .caption(spec.title, ("sans-serif", TITLE_PX))
+        .caption(spec.title, ("sans-serif", title_px))
         .margin(MARGIN_PX)
         .margin_right(MARGIN_RIGHT_PX)
         .x_label_area_size(X_LABEL_AREA_PX)
@@ -751,6 +767,30 @@ where
 
 #[cfg(test)]
 mod tests {
+    /// A title too long for the figure is set smaller, so that it fits between the margins
+    /// (a zoom figure's title was cut at both edges); a short one keeps the full size.
+    #[test]
+    fn long_titles_shrink_to_fit() {
+        use super::*;
+        register_font();
+        let mut svg = String::new();
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        assert_eq!(title_size(&root, "wheel 1 rail force"), TITLE_PX);
+        let long = "roller 1 of bearing 1-de load — one wheel revolution from t = 5.962 s (largest impact)";
+        let px = title_size(&root, long);
+        let style = ("sans-serif", px).into_text_style(&root);
+        let (w, _) = root.estimate_text_size(long, &style).unwrap();
+        assert!(
+            px < TITLE_PX && w <= WIDTH - 2 * MARGIN_PX,
+            "{px} px, {w} px wide"
+        );
+        let full = ("sans-serif", TITLE_PX).into_text_style(&root);
+        let (w_full, _) = root.estimate_text_size(long, &full).unwrap();
+        assert!(
+            w_full > WIDTH - 2 * MARGIN_PX,
+            "the title would have been cut: {w_full} px"
+        );
+    }
 
     /// M4 decimation: a dense noisy line keeps at most four points per pixel column and, in
     /// every column, the first, last, lowest and highest point of the full data (so the
@@ -813,17 +853,17 @@ mod tests {
         let labels = ["first", "second"];
         // Two lines high across the whole width: a lower corner, the range kept.
         let high = vec![(x.clone(), vec![9.5; 11]), (x.clone(), vec![8.5; 11])];
-        let (at, range) = legend_layout(&high, &[], &labels, xs, ys, &spec);
+        let (at, range) = legend_layout(&high, &[], &labels, xs, ys, &spec, TITLE_PX);
         assert!(matches!(at, SeriesLabelPosition::LowerRight), "{at:?}");
         assert_eq!(range, ys);
         // A rising line leaves the upper left and lower right corners free: upper left.
         let rising = vec![(x.clone(), x.clone()), (x.clone(), x.clone())];
-        let (at, _) = legend_layout(&rising, &[], &labels, xs, ys, &spec);
+        let (at, _) = legend_layout(&rising, &[], &labels, xs, ys, &spec, TITLE_PX);
         assert!(matches!(at, SeriesLabelPosition::UpperLeft), "{at:?}");
         // One line along the top, one along the bottom: every corner crossed, so upper right
         // with the range raised by about the legend's height.
         let both = vec![(x.clone(), vec![9.8; 11]), (x.clone(), vec![0.2; 11])];
-        let (at, range) = legend_layout(&both, &[], &labels, xs, ys, &spec);
+        let (at, range) = legend_layout(&both, &[], &labels, xs, ys, &spec, TITLE_PX);
         assert!(matches!(at, SeriesLabelPosition::UpperRight), "{at:?}");
         assert!(
             range.0 == 0.0 && range.1 > 12.0 && range.1 < 20.0,
