@@ -102,22 +102,8 @@ fn pinned_pinned_resonance() {
         * (p.bending_stiffness_n_m2() / p.rail_mass_kg_m).sqrt()
         / (2.0 * std::f64::consts::PI);
     let response = |x_m: f64| -> (f64, f64) {
-        let mut model = TrackOnly(BallastedTrack::new(p.clone()).unwrap());
-        let modes = model.0.mode_count();
-        let mut shape = vec![0.0; modes];
-        model.0.mode_shapes_at(x_m, &mut shape);
-        let n = model.dof();
-        let mut v = vec![0.0; n];
-        v[..modes].copy_from_slice(&shape); // unit impulse at x_m
-        let mut s = State::new(&mut model, 0.0, vec![0.0; n], v).unwrap();
-        let mut z = Zhai::new(n);
         let dt = 1e-5;
-        let samples: Vec<f64> = (0..4000)
-            .map(|_| {
-                z.step(&mut model, &mut s, dt).unwrap();
-                BallastedTrack::rail_at(&shape, &s.x[..modes])
-            })
-            .collect();
+        let samples = rail_impulse_response(&p, x_m, dt, 4000);
         // Direct DFT magnitude at 1..3 kHz, the largest peak.
         let mut best = (0.0, 0.0);
         let mut f = 1000.0;
@@ -405,31 +391,41 @@ fn flat_impact_versus_speed() {
     assert!(last.0.0 > 0.0, "the 40 mm flat keeps contact at 140 km/h");
 }
 
-/// Dynamic stiffness K(f) = F/w of the track alone at `x_m` (N/m, complex as (re, im)) at the
-/// frequencies `f_hz`, from the rail's response to a unit impulse there: K = 1/H with the
-/// receptance H(ω) = ∫ w(t) e^{−iωt} dt (the response has died out within `record_s`).
-fn track_dynamic_stiffness(p: &TrackParams, x_m: f64, f_hz: &[f64]) -> Vec<(f64, f64)> {
+/// The rail's displacement at `x_m` (m) after each of `steps` Zhai steps of `dt_s` of the
+/// track alone, after a unit impulse (1 N·s) there at t = 0: the shapes have unit modal mass,
+/// so the impulse gives each mode the velocity of its shape at `x_m`.
+fn rail_impulse_response(p: &TrackParams, x_m: f64, dt_s: f64, steps: usize) -> Vec<f64> {
     let mut model = TrackOnly(BallastedTrack::new(p.clone()).unwrap());
     let modes = model.0.mode_count();
     let mut shape = vec![0.0; modes];
     model.0.mode_shapes_at(x_m, &mut shape);
     let n = model.dof();
     let mut v = vec![0.0; n];
-    v[..modes].copy_from_slice(&shape); // unit impulse, unit-modal-mass shapes
+    v[..modes].copy_from_slice(&shape);
     let mut s = State::new(&mut model, 0.0, vec![0.0; n], v).unwrap();
     let mut z = Zhai::new(n);
+    (0..steps)
+        .map(|_| {
+            z.step(&mut model, &mut s, dt_s).unwrap();
+            BallastedTrack::rail_at(&shape, &s.x[..modes])
+        })
+        .collect()
+}
+
+/// Dynamic stiffness K(f) = F/w of the track alone at `x_m` (N/m, complex as (re, im)) at the
+/// frequencies `f_hz`, from the rail's response to a unit impulse there: K = 1/H with the
+/// receptance H(ω) = ∫ w(t) e^{−iωt} dt (the response has died out within `record_s`).
+fn track_dynamic_stiffness(p: &TrackParams, x_m: f64, f_hz: &[f64]) -> Vec<(f64, f64)> {
     let (dt, record_s) = (2e-5, 1.0);
     let steps = (record_s / dt) as usize;
-    let mut w = Vec::with_capacity(steps + 1);
-    w.push(0.0);
-    for _ in 0..steps {
-        z.step(&mut model, &mut s, dt).unwrap();
-        w.push(BallastedTrack::rail_at(&shape, &s.x[..modes]));
-    }
+    // w(0) = 0, then the samples after each step.
+    let w: Vec<f64> = std::iter::once(0.0)
+        .chain(rail_impulse_response(p, x_m, dt, steps))
+        .collect();
     f_hz.iter()
         .map(|f| {
             let om = 2.0 * std::f64::consts::PI * f;
-            // Trapezoidal rule; w(0) = 0.
+            // Trapezoidal rule.
             let (mut re, mut im) = (0.0, 0.0);
             for (i, wi) in w.iter().enumerate() {
                 let weight = if i == steps { 0.5 } else { 1.0 };
